@@ -1,0 +1,1 @@
+"""Parameter sets (TOML) and the code that turns them into YADE objects."""

@@ -1,0 +1,258 @@
+"""The paper's bonded-disk contact law built from stock YADE 2023.02a pieces.
+
+Bonds are CohFrictPhys (Law2_ScGeom6D_CohFrictPhys_CohesionMoment) with
+normalAdhesion = Fn0, shearAdhesion = Ft0 and a friction slope Ft0/Fn0 while
+intact, which is exactly the paper's envelope |Ft| >= Ft0 (1 + Fn/Fn0).
+Every other contact gets the variant's unbonded law (see variants.toml).
+A BondRegistry finds broken bonds and erases their interactions, so that a
+broken pair still in contact comes back as an ordinary unbonded contact (mu,
+dashpot) instead of sliding on the bond's slope Ft0/Fn0.
+"""
+import math
+
+import numpy as np
+from yade import Omega, utils
+from yade.wrapper import (
+    CohFrictMat,
+    CohFrictPhys,
+    ForceResetter,
+    FrictViscoMat,
+    Bo1_Sphere_Aabb,
+    InsertionSortCollider,
+    InteractionLoop,
+    Ig2_Sphere_Sphere_ScGeom6D,
+    Ip2_CohFrictMat_CohFrictMat_CohFrictPhys,
+    Ip2_FrictViscoMat_FrictViscoMat_FrictViscoPhys,
+    Ip2_ViscElMat_ViscElMat_ViscElPhys,
+    Law2_ScGeom6D_CohFrictPhys_CohesionMoment,
+    Law2_ScGeom_FrictViscoPhys_CundallStrackVisco,
+    Law2_ScGeom_ViscElPhys_Basic,
+    MatchMaker,
+    NewtonIntegrator,
+    ViscElMat,
+)
+from yade.minieigenHP import Vector3
+
+O = Omega()
+
+# Cohesion used only during the bonding step, so that no bond breaks before
+# the per-bond thresholds are written (they replace it right after).
+_UNBREAKABLE_DURING_BONDING = 1e30
+# Length of the one bonding step relative to dt: the bonding step must not
+# move the disks (forces then act for dt * this factor only).
+_BONDING_STEP_FRACTION = 1e-9
+COLLIDER_VERLET_DIST = 0.1  # in d; YADE's collider skin, not physics
+
+SIZE_SMALL, SIZE_LARGE = 0, 1
+
+
+class ContactModel:
+    """YADE materials and engines for one Material and one Variant.
+
+    Materials are created per disk size, so that every size pair gets the same
+    kn, kt and eta whatever rule YADE uses to combine the two materials.
+    """
+
+    def __init__(self, material, variant):
+        self.material = material
+        self.variant = variant
+        self.bonding_materials = [self._bonding_material(size) for size in (SIZE_SMALL, SIZE_LARGE)]
+        self.unbonded_materials = [self._unbonded_material(size) for size in (SIZE_SMALL, SIZE_LARGE)]
+        self.ig2 = Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=1.0)
+        self.bo1 = Bo1_Sphere_Aabb(aabbEnlargeFactor=1.0)
+        self.ip2_cohesive = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=False, setCohesionOnNewContacts=False)
+        self.newton = None
+
+    # -- materials ---------------------------------------------------------
+    def radius(self, size):
+        return 0.5 * (self.material.diameter_small if size == SIZE_SMALL else self.material.diameter_large)
+
+    def size_of(self, radius):
+        threshold = 0.25 * (self.material.diameter_small + self.material.diameter_large)
+        return SIZE_SMALL if radius < threshold else SIZE_LARGE
+
+    def _bonding_material(self, size):
+        # kn = 2 E1 R1 E2 R2 / (E1 R1 + E2 R2) in YADE: E = kn / R gives kn for every pair.
+        m = self.material
+        return CohFrictMat(
+            young=m.kn / self.radius(size),
+            poisson=m.kt_over_kn,
+            frictionAngle=math.atan(m.mu),
+            normalCohesion=_UNBREAKABLE_DURING_BONDING,
+            shearCohesion=_UNBREAKABLE_DURING_BONDING,
+            momentRotationLaw=False,
+            fragile=True,
+            isCohesive=True,
+            density=1.0,
+            label=f"bond_{size}",
+        )
+
+    def _frictvisco_betan(self, size):
+        # cn = 2 sqrt(mbar kn) * mean(betan1, betan2) in YADE: betan per size gives
+        # eta_n exactly for equal sizes and within 1.4 % for mixed pairs.
+        mass = self.material.disk_mass(2 * self.radius(size))
+        return self.material.eta_n / (2.0 * math.sqrt(0.5 * mass * self.material.kn))
+
+    def unbonded_eta_n(self, size1, size2):
+        """The normal dashpot an unbonded contact of these sizes gets from YADE."""
+        m = self.material
+        law = self.variant.unbonded_law
+        if law == "frictvisco":
+            m1, m2 = (m.disk_mass(2 * self.radius(s)) for s in (size1, size2))
+            betan = 0.5 * (self._frictvisco_betan(size1) + self._frictvisco_betan(size2))
+            return betan * 2.0 * math.sqrt(m1 * m2 / (m1 + m2) * m.kn)
+        return m.eta_n if law == "viscel" else 0.0
+
+    def _unbonded_material(self, size):
+        m = self.material
+        law = self.variant.unbonded_law
+        if law == "frictvisco":
+            betan = self._frictvisco_betan(size)
+            return FrictViscoMat(
+                young=m.kn / self.radius(size),
+                poisson=m.kt_over_kn,
+                frictionAngle=math.atan(m.mu),
+                betan=betan,
+                density=1.0,
+                label=f"frictvisco_{size}",
+            )
+        if law == "viscel":
+            # ViscElMat combines in series: material values are twice the contact ones.
+            return ViscElMat(
+                kn=2 * m.kn,
+                ks=2 * m.kt,
+                cn=2 * m.eta_n,
+                cs=2 * m.eta_t,
+                frictionAngle=math.atan(m.mu),
+                density=1.0,
+                label=f"viscel_{size}",
+            )
+        if law == "cohfrict":
+            return CohFrictMat(
+                young=m.kn / self.radius(size),
+                poisson=m.kt_over_kn,
+                frictionAngle=math.atan(m.mu),
+                normalCohesion=0.0,
+                shearCohesion=0.0,
+                momentRotationLaw=False,
+                isCohesive=False,
+                density=1.0,
+                label=f"cohfrict_{size}",
+            )
+        raise ValueError(f"unknown unbonded law {law!r}")
+
+    def register_materials(self):
+        for mat in self.bonding_materials + self.unbonded_materials:
+            O.materials.append(mat)
+
+    # -- bodies ------------------------------------------------------------
+    def disk(self, center, radius):
+        """A 2D disk: in-plane motion and spin only, mass and inertia of a disk."""
+        size = self.size_of(radius)
+        body = utils.sphere(Vector3(center[0], center[1], 0.0), radius, material=self.bonding_materials[size])
+        mass = self.material.disk_mass(2 * radius)
+        inertia = self.material.disk_inertia(mass, radius)
+        body.state.mass = mass
+        body.state.inertia = Vector3(inertia, inertia, inertia)
+        body.state.blockedDOFs = "zXY"
+        return body
+
+    def use_unbonded_materials(self):
+        """After bonding, new contacts must get the unbonded law."""
+        for body in O.bodies:
+            body.material = self.unbonded_materials[self.size_of(body.shape.radius)]
+
+    # -- engines -----------------------------------------------------------
+    def engines(self, extra=()):
+        m = self.material
+        ip2 = [self.ip2_cohesive]
+        law2 = [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True, always_use_moment_law=False)]
+        if self.variant.unbonded_law == "frictvisco":
+            ip2.append(Ip2_FrictViscoMat_FrictViscoMat_FrictViscoPhys(
+                kn=MatchMaker(algo="val", val=m.kn), kRatio=MatchMaker(algo="val", val=m.kt_over_kn)))
+            law2.append(Law2_ScGeom_FrictViscoPhys_CundallStrackVisco(sphericalBodies=True))
+        elif self.variant.unbonded_law == "viscel":
+            ip2.append(Ip2_ViscElMat_ViscElMat_ViscElPhys())
+            law2.append(Law2_ScGeom_ViscElPhys_Basic())
+        self.newton = NewtonIntegrator(damping=self.variant.newton_damping, gravity=Vector3(0, 0, 0))
+        return [
+            ForceResetter(),
+            InsertionSortCollider([self.bo1], verletDist=COLLIDER_VERLET_DIST * m.diameter_small),
+            InteractionLoop([self.ig2], ip2, law2),
+            self.newton,
+            *extra,
+        ]
+
+    # -- bonds -------------------------------------------------------------
+    def form_bonds(self, allowed_pairs=None):
+        """Bond every pair with gap < u d_ij (optionally only the listed pairs).
+
+        One step of negligible length with a detection distance (1 + u) d_ij
+        creates the interactions; the per-bond thresholds are then written and
+        the detection distance goes back to d_ij. Returns the bonds as an
+        (n, 2) int array with id1 < id2.
+        """
+        m = self.material
+        allowed = None if allowed_pairs is None else {tuple(sorted(map(int, p))) for p in allowed_pairs}
+        dt = O.dt
+        self.ig2.interactionDetectionFactor = 1.0 + m.u
+        self.bo1.aabbEnlargeFactor = 1.0 + m.u
+        self.ip2_cohesive.setCohesionNow = True
+        O.dt = dt * _BONDING_STEP_FRACTION
+        O.step()
+        O.dt = dt
+        self.ig2.interactionDetectionFactor = 1.0
+        self.bo1.aabbEnlargeFactor = 1.0
+        self.ip2_cohesive.setCohesionNow = False
+        bonds = []
+        for inter in O.interactions:
+            pair = (min(inter.id1, inter.id2), max(inter.id1, inter.id2))
+            if allowed is not None and pair not in allowed:
+                O.interactions.erase(inter.id1, inter.id2)
+                continue
+            phys = inter.phys
+            phys.kn = m.kn
+            phys.ks = m.kt
+            phys.normalAdhesion = m.Fn0
+            phys.shearAdhesion = m.Ft0
+            phys.tangensOfFrictionAngle = m.Ft0 / m.Fn0
+            phys.fragile = True
+            phys.momentRotationLaw = False
+            bonds.append(pair)
+        if allowed is not None:
+            missing = allowed - set(bonds)
+            if missing:
+                raise RuntimeError(f"{len(missing)} listed bonds were not detected by YADE, e.g. {sorted(missing)[0]}")
+        self.use_unbonded_materials()
+        return np.array(sorted(bonds), dtype=np.int64).reshape(-1, 2)
+
+
+def bond_is_intact(interaction):
+    phys = interaction.phys
+    return isinstance(phys, CohFrictPhys) and not phys.cohesionBroken
+
+
+class BondRegistry:
+    """The list of intact bonds, kept up to date from YADE's interactions.
+
+    A bond is broken when its interaction is gone (tension) or flagged
+    cohesionBroken (shear). A broken bond still in contact is erased, so the
+    collider gives the pair the unbonded law at the next step.
+    """
+
+    def __init__(self, bonds):
+        self.bonds = np.asarray(bonds, dtype=np.int64).reshape(-1, 2)
+        self.initial_count = len(self.bonds)
+
+    def update(self):
+        """Drop broken bonds; return how many broke since the last call."""
+        intact = []
+        for id1, id2 in self.bonds.tolist():
+            inter = O.interactions[id1, id2] if O.interactions.has(id1, id2) else None
+            if inter is not None and inter.isReal and bond_is_intact(inter):
+                intact.append((id1, id2))
+            elif inter is not None:
+                O.interactions.erase(id1, id2)
+        broken = len(self.bonds) - len(intact)
+        self.bonds = np.array(intact, dtype=np.int64).reshape(-1, 2)
+        return broken

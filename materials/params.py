@@ -1,0 +1,184 @@
+"""Load and validate the parameter files of materials/.
+
+Every loader checks the whole file before anything runs and raises
+ParameterError with one line naming the file, the key and what is allowed.
+"""
+import math
+import tomllib
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+from postproc import paths
+
+
+class ParameterError(ValueError):
+    """A parameter file is unreadable, incomplete or out of range."""
+
+
+def _positive(x):
+    return x > 0
+
+
+def _non_negative(x):
+    return x >= 0
+
+
+def _unit_interval(x):
+    return 0 <= x < 1
+
+
+def _above_one(x):
+    return x > 1
+
+
+# section -> key -> (check, description of the allowed range)
+MATERIAL_SCHEMA = {
+    "particles": {
+        "diameter_small": (_positive, "> 0"),
+        "diameter_ratio": (_above_one, "> 1"),
+        "mass_small": (_positive, "> 0"),
+    },
+    "contact": {
+        "kn": (_positive, "> 0"),
+        "kt_over_kn": (_positive, "> 0"),
+        "eta_n": (_non_negative, ">= 0"),
+        "eta_t": (_non_negative, ">= 0"),
+        "mu": (_non_negative, ">= 0"),
+    },
+    "bond": {
+        "Fn0": (_positive, "> 0"),
+        "Ft0": (_positive, "> 0"),
+        "u": (_positive, "> 0"),
+    },
+}
+
+UNBONDED_LAWS = ("frictvisco", "viscel", "cohfrict")
+
+VARIANT_SCHEMA = {
+    "unbonded_law": (lambda x: x in UNBONDED_LAWS, "one of " + ", ".join(UNBONDED_LAWS)),
+    "newton_damping": (_unit_interval, "in [0, 1)"),
+    "broken_bond_check_steps": (lambda x: isinstance(x, int) and x >= 1, "an integer >= 1"),
+}
+
+
+@dataclass(frozen=True)
+class Material:
+    """The paper's contact parameters, reduced units (d = m = kn = 1)."""
+
+    diameter_small: float
+    diameter_ratio: float
+    mass_small: float
+    kn: float
+    kt_over_kn: float
+    eta_n: float
+    eta_t: float
+    mu: float
+    Fn0: float
+    Ft0: float
+    u: float
+    source: str
+
+    @property
+    def kt(self):
+        return self.kt_over_kn * self.kn
+
+    @property
+    def diameter_large(self):
+        return self.diameter_small * self.diameter_ratio
+
+    def disk_mass(self, diameter):
+        """Mass of a disk: it grows with area (2D), mass_small at diameter_small."""
+        return self.mass_small * (diameter / self.diameter_small) ** 2
+
+    @staticmethod
+    def disk_inertia(mass, radius):
+        """Moment of inertia of a uniform disk about its axis."""
+        return 0.5 * mass * radius ** 2
+
+    @property
+    def mean_disk_area(self):
+        """Mean disk area for the 1:1 number mix of the two sizes."""
+        return 0.5 * math.pi / 4 * (self.diameter_small ** 2 + self.diameter_large ** 2)
+
+    def as_dict(self):
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+@dataclass(frozen=True)
+class Variant:
+    """How the paper's law is realised with stock YADE laws."""
+
+    name: str
+    unbonded_law: str
+    newton_damping: float
+    broken_bond_check_steps: int
+
+    def as_dict(self):
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def read_toml(path):
+    path = Path(path)
+    try:
+        with open(path, "rb") as handle:
+            return tomllib.load(handle)
+    except FileNotFoundError:
+        raise ParameterError(f"{path}: file not found") from None
+    except tomllib.TOMLDecodeError as error:
+        raise ParameterError(f"{path}: not valid TOML ({error})") from None
+
+
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def check_table(path, where, table, schema, numeric=True):
+    """Reject unknown and missing keys and out-of-range values of one table."""
+    unknown = sorted(set(table) - set(schema))
+    if unknown:
+        raise ParameterError(f"{path}: unknown key '{where}{unknown[0]}' (allowed: {', '.join(schema)})")
+    for key, (check, allowed) in schema.items():
+        if key not in table:
+            raise ParameterError(f"{path}: missing key '{where}{key}' (must be {allowed})")
+        value = table[key]
+        if numeric and not _is_number(value):
+            raise ParameterError(f"{path}: key '{where}{key}' = {value!r} is not a number (must be {allowed})")
+        if not check(value):
+            raise ParameterError(f"{path}: key '{where}{key}' = {value!r} is out of range (must be {allowed})")
+
+
+def load_material(path=paths.PAPER_MATERIAL):
+    """Read a material file such as materials/paper.toml into a Material."""
+    data = read_toml(path)
+    unknown = sorted(set(data) - set(MATERIAL_SCHEMA))
+    if unknown:
+        raise ParameterError(f"{path}: unknown section '[{unknown[0]}]' (allowed: {', '.join(MATERIAL_SCHEMA)})")
+    values = {}
+    for section, schema in MATERIAL_SCHEMA.items():
+        table = data.get(section)
+        if not isinstance(table, dict):
+            raise ParameterError(f"{path}: missing section '[{section}]'")
+        check_table(path, f"{section}.", table, schema)
+        values.update({key: float(value) for key, value in table.items()})
+    return Material(source=str(path), **values)
+
+
+def load_variant(name=None, path=paths.VARIANTS):
+    """Read one named variant of materials/variants.toml (its default if name is None)."""
+    data = read_toml(path)
+    default = data.get("default")
+    tables = {key: value for key, value in data.items() if isinstance(value, dict)}
+    if default not in tables:
+        raise ParameterError(f"{path}: key 'default' = {default!r} must name one of its variants ({', '.join(tables)})")
+    name = default if name is None else name
+    if name not in tables:
+        raise ParameterError(f"{path}: unknown variant '{name}' (known: {', '.join(tables)})")
+    table = tables[name]
+    check_table(path, f"{name}.", table, VARIANT_SCHEMA, numeric=False)
+    if not _is_number(table["newton_damping"]):
+        raise ParameterError(f"{path}: key '{name}.newton_damping' is not a number (must be in [0, 1))")
+    return Variant(name=name, **table)
+
+
+def variant_names(path=paths.VARIANTS):
+    return [key for key, value in read_toml(path).items() if isinstance(value, dict)]

@@ -1,0 +1,1 @@
+"""Post-processing of the crushable-cluster shear study (importable without YADE)."""

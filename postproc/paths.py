@@ -1,0 +1,24 @@
+"""Every folder of the project, built from the repository root.
+
+No other module spells a project path: import the constant from here.
+"""
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+MATERIALS = ROOT / "materials"
+PAPER_MATERIAL = MATERIALS / "paper.toml"
+VARIANTS = MATERIALS / "variants.toml"
+SCENE_PRESETS = MATERIALS / "scenes.toml"
+YADE_SCRIPTS = ROOT / "yade_scripts"
+RESULTS = ROOT / "results"
+CONTACT_LAW_RESULTS = RESULTS / "contact_law.json"
+CLUSTER_LIBRARY = ROOT / "library" / "clusters"
+SCENES = ROOT / "scenes"
+RUNS = ROOT / "runs"
+FIGURES = ROOT / "figures"
+REPORT = ROOT / "REPORT.md"
+
+
+def scene_file(preset, seed):
+    """The scene file built from a preset and a seed."""
+    return SCENES / f"{preset}_seed{seed:02d}.npz"

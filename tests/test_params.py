@@ -1,0 +1,66 @@
+"""Loading materials/*.toml: every bad input is refused with the file, key and allowed range."""
+import pytest
+
+from materials import params
+from postproc import paths
+
+PAPER_TEXT = paths.PAPER_MATERIAL.read_text()
+
+
+def write(tmp_path, text, name="m.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_paper_values_in_reduced_units():
+    m = params.load_material()
+    assert (m.kn, m.kt, m.eta_n, m.eta_t, m.mu) == (1.0, 1.0, 1.0, 1.0, 0.3)
+    assert (m.Fn0, m.Ft0, m.u) == (5e-3, 5e-3, 5e-3)
+    assert m.disk_mass(1.4) == pytest.approx(1.96, rel=1e-12)
+
+
+@pytest.mark.parametrize("old, new, key, allowed", [
+    ("kn = 1.0", "kn = 0.0", "contact.kn", "> 0"),
+    ("Fn0 = 5.0e-3", "Fn0 = -1e-3", "bond.Fn0", "> 0"),
+    ("u = 5.0e-3", "u = 0", "bond.u", "> 0"),
+    ("mu = 0.3", "mu = -0.1", "contact.mu", ">= 0"),
+    ("kn = 1.0", "kn = 1.0\nkm = 2.0", "contact.km", "unknown"),
+    ("mu = 0.3", "", "contact.mu", "missing"),
+    ("kn = 1.0", 'kn = "one"', "contact.kn", "not a number"),
+])
+def test_bad_material_is_refused(tmp_path, old, new, key, allowed):
+    path = write(tmp_path, PAPER_TEXT.replace(old, new, 1))
+    with pytest.raises(params.ParameterError) as error:
+        params.load_material(path)
+    message = str(error.value)
+    assert str(path) in message and key in message and allowed in message, message
+
+
+def test_missing_file_is_refused(tmp_path):
+    with pytest.raises(params.ParameterError, match="file not found"):
+        params.load_material(tmp_path / "nope.toml")
+
+
+@pytest.mark.parametrize("damping", ["1.0", "-0.1", "1.5"])
+def test_damping_outside_unit_interval_is_refused(tmp_path, damping):
+    text = ('default = "a"\n[a]\nunbonded_law = "frictvisco"\n'
+            f"newton_damping = {damping}\nbroken_bond_check_steps = 1\n")
+    path = write(tmp_path, text, "v.toml")
+    with pytest.raises(params.ParameterError, match=r"a\.newton_damping.*\[0, 1\)"):
+        params.load_variant(path=path)
+
+
+def test_unknown_variant_and_law_are_refused(tmp_path):
+    with pytest.raises(params.ParameterError, match="unknown variant 'nope'"):
+        params.load_variant("nope")
+    text = 'default = "a"\n[a]\nunbonded_law = "hertz"\nnewton_damping = 0.0\nbroken_bond_check_steps = 1\n'
+    with pytest.raises(params.ParameterError, match="a.unbonded_law"):
+        params.load_variant(path=write(tmp_path, text, "v.toml"))
+
+
+def test_every_shipped_variant_loads():
+    names = params.variant_names()
+    assert params.load_variant().name in names
+    for name in names:
+        assert params.load_variant(name).unbonded_law in params.UNBONDED_LAWS
