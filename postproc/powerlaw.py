@@ -1,0 +1,126 @@
+"""Exponent of a truncated discrete power law P(k) = k^-alpha / Z(alpha), k_min <= k <= k_max.
+
+The estimate is the discrete maximum-likelihood one (not a least-squares fit
+of a histogram, which is biased by the binning and by empty bins). Only sizes
+inside [k_min, k_max] enter; restricted to that window a power law is still a
+power law normalised by the finite sum Z(alpha) = sum_{k=k_min}^{k_max} k^-alpha,
+so fragments outside it (dust below, surviving clusters above) do not bias alpha.
+
+The log-likelihood per sample is -alpha <ln k> - ln Z(alpha): the mean of
+ln k is a sufficient statistic, which makes the run bootstrap cheap.
+"""
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+from scipy.special import logsumexp
+
+
+class ExponentFit(NamedTuple):
+    """alpha_hat and the number of sizes inside [k_min, k_max] it used."""
+    alpha: float
+    n_samples: int
+
+
+@dataclass(frozen=True)
+class BootstrapExponent:
+    """alpha from the pooled runs and its percentile bootstrap interval over runs."""
+    alpha: float
+    low: float
+    high: float
+    n_samples: int
+    n_runs: int
+
+
+def _support_logs(k_min, k_max):
+    """ln k for every integer of the support, refusing an empty or non-positive one."""
+    if not (1 <= k_min <= k_max):
+        raise ValueError(f"need 1 <= k_min <= k_max, got {k_min}, {k_max}")
+    return np.log(np.arange(k_min, k_max + 1, dtype=float))
+
+
+def _window(sizes, k_min, k_max):
+    sizes = np.asarray(sizes).ravel()
+    return sizes[(sizes >= k_min) & (sizes <= k_max)]
+
+
+def _mle_from_mean_log(mean_log, log_support, alpha_bounds):
+    """alpha maximising -alpha * mean_log - ln Z(alpha) (per-sample log-likelihood)."""
+    def negative_log_likelihood(alpha):
+        return alpha * mean_log + logsumexp(-alpha * log_support)
+
+    result = minimize_scalar(negative_log_likelihood, bounds=alpha_bounds,
+                             method="bounded", options={"xatol": 1e-10})
+    return float(result.x)
+
+
+def fit_exponent(sizes, k_min, k_max, alpha_bounds=(0.0, 6.0)):
+    """Discrete MLE of alpha from the sizes in [k_min, k_max].
+
+    Returns ExponentFit(alpha, n_samples); alpha is nan with no sample in the
+    window. With k_min == k_max, or all samples at k_min, the likelihood has
+    no interior maximum and alpha sits at a bound.
+    """
+    log_support = _support_logs(k_min, k_max)
+    inside = _window(sizes, k_min, k_max)
+    if inside.size == 0:
+        return ExponentFit(float("nan"), 0)
+    mean_log = float(np.mean(np.log(inside)))
+    return ExponentFit(_mle_from_mean_log(mean_log, log_support, alpha_bounds), int(inside.size))
+
+
+def bootstrap_exponent(size_arrays_per_run, k_min, k_max, n_boot=1000, seed=0,
+                       level=0.95, alpha_bounds=(0.0, 6.0)):
+    """alpha of the pooled runs with a percentile interval from resampling whole runs.
+
+    Runs, not fragments, are resampled with replacement: fragments of one run
+    are correlated (they come from the same clusters and the same shear
+    history), so runs are the independent units. Resamples with no size in the
+    window are skipped.
+    """
+    log_support = _support_logs(k_min, k_max)
+    # per run: number of sizes in the window and their sum of ln k
+    counts, log_sums = [], []
+    for sizes in size_arrays_per_run:
+        inside = _window(sizes, k_min, k_max)
+        counts.append(inside.size)
+        log_sums.append(np.log(inside).sum())
+    counts, log_sums = np.array(counts, dtype=float), np.array(log_sums)
+    n_runs, n_samples = len(counts), int(counts.sum())
+    if n_samples == 0:
+        nan = float("nan")
+        return BootstrapExponent(nan, nan, nan, 0, n_runs)
+    alpha = _mle_from_mean_log(log_sums.sum() / n_samples, log_support, alpha_bounds)
+
+    rng = np.random.default_rng(seed)
+    picks = rng.integers(0, n_runs, size=(n_boot, n_runs))
+    boot_counts, boot_sums = counts[picks].sum(axis=1), log_sums[picks].sum(axis=1)
+    boot = np.array([_mle_from_mean_log(s / c, log_support, alpha_bounds)
+                     for c, s in zip(boot_counts, boot_sums) if c > 0])
+    tail = 50.0 * (1.0 - level)
+    low, high = np.percentile(boot, [tail, 100.0 - tail])
+    return BootstrapExponent(alpha, float(low), float(high), n_samples, n_runs)
+
+
+def exponent_standard_error(alpha, k_min, k_max, n):
+    """Asymptotic standard error of alpha_hat from n samples (inverse Fisher information).
+
+    The Fisher information per sample is Var[ln k] under P(k), so
+    se = 1 / sqrt(n Var[ln k]).
+    """
+    log_support = _support_logs(k_min, k_max)
+    log_pmf = -alpha * log_support
+    pmf = np.exp(log_pmf - logsumexp(log_pmf))
+    mean = pmf @ log_support
+    variance = pmf @ (log_support - mean) ** 2
+    return float(1.0 / np.sqrt(n * variance))
+
+
+def sample_discrete_powerlaw(alpha, k_min, k_max, n, rng):
+    """n integers drawn from P(k) ∝ k^-alpha on k_min..k_max by inverse CDF."""
+    log_support = _support_logs(k_min, k_max)
+    log_pmf = -alpha * log_support
+    cdf = np.cumsum(np.exp(log_pmf - logsumexp(log_pmf)))
+    cdf[-1] = 1.0  # rounding must not leave uniforms above the last step
+    return k_min + np.searchsorted(cdf, rng.random(n), side="right")
