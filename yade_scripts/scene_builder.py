@@ -1,0 +1,216 @@
+"""Build a periodic scene of crushable clusters from a preset of materials/scenes.toml.
+
+Clusters (cached, see cluster_packing) are placed without overlap in a square
+periodic cell at the cluster area fraction, each with a random rotation. The
+cluster circles are placed by growing them from random centres while
+minimising their overlap energy; no bond joins two clusters.
+"""
+import json
+import math
+import os
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.optimize import minimize
+
+from materials import params
+from postproc import paths
+from postproc.fragments import fragment_stats
+from yade_scripts import cluster_packing
+
+# Bidisperse disks (size ratio ~1.4) jam near 0.84 in 2D; random placement
+# with overlap removal cannot go beyond it.
+MAX_CLUSTER_FRACTION = 0.84
+PRESET_KEYS = ("n_small", "N_small", "n_large", "N_large")
+# Circles are grown to this relative excess, so that at their true size they keep a gap.
+CIRCLE_MARGIN = 1e-6
+GROWTH_STEPS = 12
+PLACEMENT_ATTEMPTS = 20
+
+
+@dataclass(frozen=True)
+class SceneSpec:
+    preset: str
+    n_small: int
+    N_small: int
+    n_large: int
+    N_large: int
+    cluster_fraction: float
+    seed: int
+
+
+def load_spec(preset, seed, overrides=None, path=paths.SCENE_PRESETS):
+    """A validated SceneSpec; overrides may replace any of n_small, N_small, n_large, N_large."""
+    data = params.read_toml(path)
+    fraction = data.get("cluster_fraction")
+    presets = {key: value for key, value in data.items() if isinstance(value, dict)}
+    if preset not in presets:
+        raise params.ParameterError(f"{path}: unknown preset '{preset}' (known: {', '.join(presets)})")
+    if not isinstance(fraction, (int, float)) or not 0 < fraction <= MAX_CLUSTER_FRACTION:
+        raise params.ParameterError(
+            f"{path}: cluster_fraction = {fraction!r} cannot be reached (must be in (0, {MAX_CLUSTER_FRACTION}])")
+    table = dict(presets[preset])
+    unknown = sorted(set(table) - set(PRESET_KEYS))
+    if unknown:
+        raise params.ParameterError(f"{path}: unknown key '{preset}.{unknown[0]}' (allowed: {', '.join(PRESET_KEYS)})")
+    for key, value in (overrides or {}).items():
+        if key not in PRESET_KEYS:
+            raise params.ParameterError(f"override '{key}' is not a scene count (allowed: {', '.join(PRESET_KEYS)})")
+        if value is not None:
+            table[key] = value
+    for key in PRESET_KEYS:
+        value = table.get(key)
+        if not isinstance(value, int) or isinstance(value, bool):
+            raise params.ParameterError(f"{path}: '{preset}.{key}' = {value!r} must be an integer")
+    for key in ("n_small", "n_large"):
+        if table[key] < 0:
+            raise params.ParameterError(f"{path}: '{preset}.{key}' = {table[key]} must be >= 0")
+    for count, size in (("n_small", "N_small"), ("n_large", "N_large")):
+        if table[count] > 0 and table[size] < 2:
+            raise params.ParameterError(f"{path}: '{preset}.{size}' = {table[size]} must be >= 2 disks per cluster")
+    if table["n_small"] + table["n_large"] < 1:
+        raise params.ParameterError(f"{path}: preset '{preset}' has no cluster (n_small + n_large must be >= 1)")
+    if not isinstance(seed, int) or seed < 0:
+        raise params.ParameterError(f"seed = {seed!r} must be an integer >= 0")
+    return SceneSpec(preset=preset, cluster_fraction=float(fraction), seed=seed, **table)
+
+
+def cluster_sizes(spec):
+    return [spec.N_small] * spec.n_small + [spec.N_large] * spec.n_large
+
+
+def cell_size(diameters, cluster_fraction):
+    """L with sum of cluster areas / L^2 = cluster_fraction."""
+    return math.sqrt(np.sum(math.pi / 4 * np.asarray(diameters) ** 2) / cluster_fraction)
+
+
+def check_cell(diameters, L):
+    if L <= max(diameters):
+        raise params.ParameterError(
+            f"the periodic cell (L = {L:.2f} d) would be smaller than a cluster (D = {max(diameters):.2f} d): "
+            f"add clusters or lower cluster_fraction")
+
+
+def _overlap_energy(flat, radii, L):
+    x = flat.reshape(-1, 2)
+    i, j = np.triu_indices(len(radii), 1)
+    delta = x[j] - x[i]
+    delta -= L * np.round(delta / L)
+    dist = np.sqrt(np.sum(delta ** 2, axis=1))
+    overlap = np.maximum(0.0, radii[i] + radii[j] - dist)
+    energy = np.sum(overlap ** 2)
+    coef = (2 * overlap / np.maximum(dist, 1e-300))[:, None] * delta
+    grad = np.zeros_like(x)
+    np.add.at(grad, i, coef)
+    np.add.at(grad, j, -coef)
+    return energy, grad.ravel()
+
+
+def min_circle_gap(centres, radii, L):
+    i, j = np.triu_indices(len(radii), 1)
+    if len(i) == 0:
+        return math.inf
+    delta = centres[j] - centres[i]
+    delta -= L * np.round(delta / L)
+    return float(np.min(np.sqrt(np.sum(delta ** 2, axis=1)) - radii[i] - radii[j]))
+
+
+def place_circles(diameters, L, rng):
+    """Centres of non-overlapping circles in the periodic square of side L."""
+    radii = 0.5 * np.asarray(diameters, dtype=float)
+    for _ in range(PLACEMENT_ATTEMPTS):
+        x = rng.random((len(radii), 2)) * L
+        for scale in np.linspace(0.5, 1.0 + CIRCLE_MARGIN, GROWTH_STEPS):
+            result = minimize(_overlap_energy, x.ravel(), args=(radii * scale, L), jac=True, method="L-BFGS-B",
+                              options={"maxiter": 5000, "ftol": 1e-30, "gtol": 1e-14})
+            x = result.x.reshape(-1, 2)
+        if min_circle_gap(x, radii, L) >= 0:
+            return np.mod(x, L)
+    raise params.ParameterError(f"cluster fraction cannot be reached: no overlap-free placement of "
+                                f"{len(radii)} clusters in {PLACEMENT_ATTEMPTS} attempts")
+
+
+def rotate(points, angle):
+    c, s = math.cos(angle), math.sin(angle)
+    return points @ np.array([[c, s], [-s, c]])
+
+
+@dataclass
+class Scene:
+    positions: np.ndarray  # (n, 2) in [0, L)
+    radii: np.ndarray
+    masses: np.ndarray
+    cluster_id: np.ndarray
+    bonds: np.ndarray      # (m, 2), id1 < id2, only inside clusters
+    L: float
+    metadata: dict
+
+
+def cluster_seed(spec, size_index, k):
+    """Distinct clusters across scene seeds: the k-th cluster of one size in scene seed s."""
+    count = spec.n_small if size_index == 0 else spec.n_large
+    return spec.seed * max(count, 1) + k
+
+
+def build_scene(spec, material, packing, progress=print):
+    sizes = cluster_sizes(spec)
+    fraction = packing["cluster"]["packing_fraction"]
+    diameters = [cluster_packing.cluster_diameter(n, material, fraction) for n in sizes]
+    L = cell_size(diameters, spec.cluster_fraction)
+    check_cell(diameters, L)
+    rng = np.random.default_rng(spec.seed)
+    centres = place_circles(diameters, L, rng)
+    positions, radii, cluster_id, bonds, reports = [], [], [], [], []
+    offset = 0
+    for index, n_disks in enumerate(sizes):
+        size_index = 0 if index < spec.n_small else 1
+        k = index if size_index == 0 else index - spec.n_small
+        cluster, cached = cluster_packing.load_or_pack(n_disks, cluster_seed(spec, size_index, k), material, packing)
+        progress(f"cluster {index + 1}/{len(sizes)}: N = {n_disks}, seed {cluster.seed}"
+                 f"{' (cached)' if cached else ' (packed)'}")
+        reports.append(asdict(cluster_packing.cluster_report(cluster, material.u)))
+        local = rotate(cluster.positions, rng.uniform(0, 2 * math.pi))
+        positions.append(np.mod(local + centres[index], L))
+        radii.append(cluster.radii)
+        cluster_id.append(np.full(n_disks, index))
+        bonds.append(cluster_packing.bonded_pairs(local, cluster.radii, material.u) + offset)
+        offset += n_disks
+    radii = np.concatenate(radii)
+    bonds = np.concatenate(bonds) if bonds else np.empty((0, 2), dtype=np.int64)
+    bonds = np.sort(bonds, axis=1)
+    metadata = {
+        "spec": asdict(spec), "material": material.as_dict(), "packing": packing,
+        "L": L, "cluster_diameters": diameters, "cluster_centres": centres.tolist(), "clusters": reports,
+    }
+    return Scene(np.concatenate(positions), radii, np.array([material.disk_mass(2 * r) for r in radii]),
+                 np.concatenate(cluster_id), bonds[np.lexsort((bonds[:, 1], bonds[:, 0]))], L, metadata)
+
+
+def scene_summary(scene):
+    stats = fragment_stats(len(scene.radii), scene.bonds)
+    degree = np.bincount(scene.bonds.ravel(), minlength=len(scene.radii))
+    disk_area = np.sum(math.pi * scene.radii ** 2)
+    cluster_area = np.sum(math.pi / 4 * np.asarray(scene.metadata["cluster_diameters"]) ** 2)
+    return {
+        "disks": len(scene.radii), "clusters": int(scene.cluster_id.max()) + 1, "bonds": len(scene.bonds),
+        "bonds_per_disk": 2 * len(scene.bonds) / len(scene.radii), "isolated_disks": int(np.sum(degree == 0)),
+        "initial_mean_fragment_size": stats.mean_size, "fragments": stats.n_fragments,
+        "largest_fragment": stats.largest, "L": scene.L,
+        "cluster_area_fraction": cluster_area / scene.L ** 2, "disk_area_fraction": disk_area / scene.L ** 2,
+    }
+
+
+def save_scene(scene, path):
+    """One .npz per scene, written atomically (no partial file on a crash)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.stem + f".tmp{os.getpid()}.npz")
+    metadata = dict(scene.metadata, summary=scene_summary(scene))
+    np.savez(tmp, positions=scene.positions, radii=scene.radii, masses=scene.masses, cluster_id=scene.cluster_id,
+             bonds=scene.bonds, L=scene.L, metadata=json.dumps(metadata))
+    tmp.replace(path)
+
+
+def load_scene(path):
+    with np.load(path) as data:
+        return Scene(data["positions"], data["radii"], data["masses"], data["cluster_id"], data["bonds"],
+                     float(data["L"]), json.loads(str(data["metadata"])))
