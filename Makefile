@@ -6,6 +6,7 @@ YADE := yade
 YADE_PY := /usr/lib/x86_64-linux-gnu/yade-double/py
 export PYTHONPATH := $(ROOT):$(YADE_PY)
 export MPLCONFIGDIR := $(ROOT)/.mplconfig
+export OMP_NUM_THREADS ?= 1
 DEB_PACKAGES := yade python3-numpy python3-scipy python3-matplotlib python3-pandas python3-pytest
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -26,3 +27,17 @@ test: deps ## run the test suite (real YADE runs)
 
 verify-contact: deps ## pair-level checks of the contact law -> results/contact_law.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/verify_contact.py $(VARIANTS)
+
+PRESET ?= demo
+SEED ?= 0
+.PHONY: scene run bench-pack bench-fragments
+
+scene: deps ## build a scene: make scene PRESET=paper SEED=0 -> scenes/<preset>_seed<NN>.npz
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/build_scene.py $(PRESET) $(SEED)
+
+run: deps ## shear one run: make run RUN=path/to/run.toml (resumes if interrupted)
+	@test -n "$(RUN)" || { echo "make run: give RUN=path/to/run.toml"; exit 2; }
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/shear.py $(abspath $(RUN))
+
+bench-fragments: deps ## time fragment labelling of a 30 000-disk snapshot
+	cd $(ROOT) && $(PYTHON) -m postproc.bench_fragments

@@ -166,7 +166,9 @@ class ContactModel:
     def engines(self, extra=()):
         m = self.material
         ip2 = [self.ip2_cohesive]
-        law2 = [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True, always_use_moment_law=False)]
+        # traceEnergy: its plastic dissipation jumps when a bond breaks in shear (BondRegistry)
+        law2 = [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True, always_use_moment_law=False,
+                                                          traceEnergy=True)]
         if self.variant.unbonded_law == "frictvisco":
             ip2.append(Ip2_FrictViscoMat_FrictViscoMat_FrictViscoPhys(
                 kn=MatchMaker(algo="val", val=m.kn), kRatio=MatchMaker(algo="val", val=m.kt_over_kn)))
@@ -204,11 +206,13 @@ class ContactModel:
         self.ig2.interactionDetectionFactor = 1.0
         self.bo1.aabbEnlargeFactor = 1.0
         self.ip2_cohesive.setCohesionNow = False
-        bonds = []
+        bonds, strangers = [], []
         for inter in O.interactions:
+            if not inter.isReal:
+                continue
             pair = (min(inter.id1, inter.id2), max(inter.id1, inter.id2))
             if allowed is not None and pair not in allowed:
-                O.interactions.erase(inter.id1, inter.id2)
+                strangers.append(pair)
                 continue
             phys = inter.phys
             phys.kn = m.kn
@@ -219,6 +223,8 @@ class ContactModel:
             phys.fragile = True
             phys.momentRotationLaw = False
             bonds.append(pair)
+        for id1, id2 in strangers:  # close pairs of different clusters: never bonded
+            O.interactions.erase(id1, id2)
         if allowed is not None:
             missing = allowed - set(bonds)
             if missing:
@@ -232,6 +238,22 @@ def bond_is_intact(interaction):
     return isinstance(phys, CohFrictPhys) and not phys.cohesionBroken
 
 
+def intact_bonds():
+    """Every intact bond in YADE's interactions, as an (n, 2) array with id1 < id2."""
+    pairs = [(min(i.id1, i.id2), max(i.id1, i.id2)) for i in O.interactions if i.isReal and bond_is_intact(i)]
+    return np.array(sorted(pairs), dtype=np.int64).reshape(-1, 2)
+
+
+def cohesive_law():
+    """The CohFrictPhys law functor of the running scene's InteractionLoop."""
+    for engine in O.engines:
+        if isinstance(engine, InteractionLoop):
+            for functor in engine.lawDispatcher.functors:
+                if isinstance(functor, Law2_ScGeom6D_CohFrictPhys_CohesionMoment):
+                    return functor
+    raise RuntimeError("the scene has no Law2_ScGeom6D_CohFrictPhys_CohesionMoment")
+
+
 class BondRegistry:
     """The list of intact bonds, kept up to date from YADE's interactions.
 
@@ -243,6 +265,18 @@ class BondRegistry:
     def __init__(self, bonds):
         self.bonds = np.asarray(bonds, dtype=np.int64).reshape(-1, 2)
         self.initial_count = len(self.bonds)
+        self._dissipation_seen = None
+
+    def update_if_sheared(self):
+        """Scan only if a bond broke in shear since the last scan (cheap test, every few steps).
+
+        A bond that breaks in shear stays a CohFrictPhys contact sliding on the
+        bond's slope; the law's plastic dissipation grows from that moment on.
+        Bonds broken in tension are erased by the law itself and need no hurry.
+        """
+        if cohesive_law().plasticDissipation() == self._dissipation_seen:
+            return 0
+        return self.update()
 
     def update(self):
         """Drop broken bonds; return how many broke since the last call."""
@@ -255,4 +289,5 @@ class BondRegistry:
                 O.interactions.erase(id1, id2)
         broken = len(self.bonds) - len(intact)
         self.bonds = np.array(intact, dtype=np.int64).reshape(-1, 2)
+        self._dissipation_seen = cohesive_law().plasticDissipation()
         return broken

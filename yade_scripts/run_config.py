@@ -1,0 +1,125 @@
+"""A shear run's configuration: one TOML file, checked in full before anything runs.
+
+Importable without YADE, so that bad input is refused before the engine starts.
+"""
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from materials import params
+from postproc import paths
+
+STARTS = ("affine", "rest", "rigid_clusters")
+REQUIRED = ("scene", "shear_rate", "gamma_max", "output")
+DEFAULTS_FILE = paths.MATERIALS / "run_defaults.toml"
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    scene: str
+    shear_rate: float
+    gamma_max: float
+    output: str
+    seed: int
+    material: str
+    variant: str
+    dt: float
+    start: str
+    record_interval: float
+    snapshot_strains: tuple
+    checkpoint_interval_s: float
+    sync_steps: int
+    progress_interval_s: float
+    max_overlap: float
+    max_kinetic_energy_per_disk: float
+    stability_fraction: float
+    vtk: bool
+
+    def as_dict(self):
+        data = asdict(self)
+        data["snapshot_strains"] = list(self.snapshot_strains)
+        return data
+
+    @property
+    def output_dir(self):
+        return resolve(self.output)
+
+    @property
+    def scene_path(self):
+        return resolve(self.scene)
+
+    @property
+    def kept_snapshot_strains(self):
+        return tuple(g for g in self.snapshot_strains if g <= self.gamma_max + 1e-12)
+
+
+def resolve(path):
+    """Paths in a run file are relative to the repository root."""
+    path = Path(path)
+    return path if path.is_absolute() else paths.ROOT / path
+
+
+def critical_time_step(material):
+    """Critical dt of one contact between two small disks (central-difference scheme).
+
+    Stiffest mode: tangential, 1/m_t = 1/m1 + 1/m2 + r1^2/I1 + r2^2/I2 = 6/m;
+    the normal mode has 1/m_n = 2/m and a dashpot of ratio zeta, which lowers
+    its bound to (2/omega)(sqrt(1 + zeta^2) - zeta).
+    """
+    m = material.mass_small
+    omega_t = math.sqrt(material.kt * 6.0 / m)
+    omega_n = math.sqrt(material.kn * 2.0 / m)
+    zeta = material.eta_n / (2.0 * math.sqrt(material.kn * m / 2.0))
+    return min(2.0 / omega_t, 2.0 / omega_n * (math.sqrt(1.0 + zeta ** 2) - zeta))
+
+
+def _fail(path, key, value, allowed):
+    raise params.ParameterError(f"{path}: key '{key}' = {value!r} {allowed}")
+
+
+def load_run_config(path):
+    """Read and check a run file; every problem is one ParameterError naming the key."""
+    path = Path(path)
+    data = params.read_toml(path)
+    defaults = params.read_toml(DEFAULTS_FILE)
+    allowed = set(defaults) | set(REQUIRED) | {"seed"}
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise params.ParameterError(f"{path}: unknown key '{unknown[0]}' (allowed: {', '.join(sorted(allowed))})")
+    for key in REQUIRED:
+        if key not in data:
+            raise params.ParameterError(f"{path}: missing key '{key}'")
+    merged = dict(defaults, **data)
+    for key in ("shear_rate", "gamma_max", "dt", "record_interval", "checkpoint_interval_s",
+                "progress_interval_s", "max_overlap", "max_kinetic_energy_per_disk", "stability_fraction"):
+        value = merged[key]
+        if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value <= 0:
+            _fail(path, key, value, "must be a positive number")
+        merged[key] = float(value)
+    if merged["start"] not in STARTS:
+        _fail(path, "start", merged["start"], f"must be one of {', '.join(STARTS)}")
+    if not isinstance(merged["vtk"], bool):
+        _fail(path, "vtk", merged["vtk"], "must be true or false")
+    strains = merged["snapshot_strains"]
+    if not isinstance(strains, list) or any(not isinstance(g, (int, float)) or g < 0 for g in strains):
+        _fail(path, "snapshot_strains", strains, "must be a list of strains >= 0")
+    beyond = [g for g in strains if g > merged["gamma_max"] + 1e-12]
+    if beyond and "snapshot_strains" in data:
+        _fail(path, "snapshot_strains", strains, f"has strains beyond gamma_max = {merged['gamma_max']}")
+    merged["snapshot_strains"] = tuple(float(g) for g in strains)
+    scene = resolve(merged["scene"])
+    if not scene.is_file():
+        _fail(path, "scene", merged["scene"], "is not a readable scene file (build it: make scene)")
+    material = params.load_material(resolve(merged["material"]))
+    params.load_variant(merged["variant"])
+    limit = merged["stability_fraction"] * critical_time_step(material)
+    if merged["dt"] > limit:
+        _fail(path, "dt", merged["dt"], f"is above the stability limit {limit:.3g} t0 of the contact law "
+                                        f"({merged['stability_fraction']} x the one-contact critical step)")
+    if not isinstance(merged["sync_steps"], int) or merged["sync_steps"] < 1:
+        _fail(path, "sync_steps", merged["sync_steps"], "must be an integer >= 1")
+    seed = merged.get("seed", 0)
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        _fail(path, "seed", seed, "must be an integer >= 0")
+    merged["seed"] = seed
+    return RunConfig(**merged)

@@ -1,0 +1,338 @@
+"""One sheared run: build from a scene file (or resume), shear, record, checkpoint.
+
+Simple shear at constant volume in a periodic cell (Lees-Edwards equivalent):
+velGrad = [[0, gamma_dot, 0], 0, 0], Cell.homoDeform = 2 (boundary velocities
+are seen by contacts across the cell), flipFlippable keeps the cell close to
+rectangular. gamma is gamma_dot times the time since the start.
+All events (records, broken-bond checks, end) are counted in steps from the
+start, so that a resumed run repeats exactly what an uninterrupted one does.
+"""
+import datetime
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import yade
+from yade import Omega
+from yade.minieigenHP import Matrix3, Vector3
+
+from materials import params
+from materials.contact_law import BondRegistry, ContactModel, intact_bonds
+from postproc import paths
+from yade_scripts import scene_builder, shear_state
+from yade_scripts.run_config import resolve
+
+O = Omega()
+CELL_DEPTH = 10.0  # in d: the periodic cell must be deeper than twice the largest Aabb
+KICK_STEP_FRACTION = 1e-9  # length of the step that switches the shear on, relative to dt
+SYNC_SLOT = "shear_run_sync"
+
+
+class RunError(RuntimeError):
+    """The run cannot start, or stopped on a numerical failure."""
+
+
+def project_commit():
+    try:
+        commit = subprocess.run(["git", "-C", str(paths.ROOT), "rev-parse", "HEAD"], capture_output=True,
+                                text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(paths.ROOT), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return commit + ("-dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def now():
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+
+def write_atomic(path, text):
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+class ShearRun:
+    def __init__(self, config, log=sys.stderr):
+        self.config = config
+        self.log = log
+        self.out = config.output_dir
+        self.material = params.load_material(resolve(config.material))
+        self.variant = params.load_variant(config.variant)
+        self.steps_total = int(round(config.gamma_max / (config.shear_rate * config.dt)))
+        self.steps_per_record = max(1, int(round(config.record_interval / (config.shear_rate * config.dt))))
+        self.check_steps = self.variant.broken_bond_check_steps
+        # Sync points: records where the scene is reloaded from its own serialization
+        # (see sync), the only steps where a checkpoint may be taken.
+        self.sync_steps = self.steps_per_record * max(1, round(config.sync_steps / self.steps_per_record))
+        self.registry = None
+        self.cluster_id = None
+        self.L = None
+        self.state = None
+
+    # -- files ---------------------------------------------------------------
+    @property
+    def run_json(self):
+        return self.out / "run.json"
+
+    @property
+    def timeseries(self):
+        return self.out / "timeseries.csv"
+
+    @property
+    def checkpoint_json(self):
+        return self.out / "checkpoint.json"
+
+    def snapshot_path(self, gamma):
+        return self.out / "snapshots" / f"gamma_{gamma:g}.npz"
+
+    def status(self):
+        """'new', 'resume' or 'finished'; refuses a folder that holds a different run."""
+        if not self.run_json.exists():
+            if self.out.exists() and any(self.out.iterdir()):
+                raise RunError(f"output folder {self.out} is not empty and holds no run.json")
+            return "new"
+        recorded = json.loads(self.run_json.read_text())
+        if recorded.get("config") != self.config.as_dict():
+            changed = sorted(k for k in self.config.as_dict() if recorded.get("config", {}).get(k) != self.config.as_dict()[k])
+            raise RunError(f"output folder {self.out} holds a different run (differs in: {', '.join(changed)})")
+        if recorded.get("status") == "finished":
+            return "finished"
+        return "resume" if self.checkpoint_json.exists() else "new"
+
+    # -- building ------------------------------------------------------------
+    def build(self):
+        scene = scene_builder.load_scene(self.config.scene_path)
+        if scene.metadata["spec"]["seed"] != self.config.seed:
+            raise RunError(f"run seed {self.config.seed} differs from the scene's seed {scene.metadata['spec']['seed']}")
+        O.reset()
+        O.periodic = True
+        L = scene.L
+        O.cell.hSize = Matrix3(L, 0, 0, 0, L, 0, 0, 0, CELL_DEPTH)
+        O.cell.homoDeform = 2
+        model = ContactModel(self.material, self.variant)
+        model.register_materials()
+        O.engines = model.engines()
+        O.dt = self.config.dt
+        for (x, y), radius, mass in zip(scene.positions, scene.radii, scene.masses):
+            body = model.disk((x, y), radius)
+            if abs(body.state.mass - mass) > 1e-12 * mass:
+                raise RunError(f"scene mass {mass} differs from the material's disk mass {body.state.mass}")
+            O.bodies.append(body)
+        bonds = model.form_bonds(allowed_pairs=scene.bonds)
+        self.registry = BondRegistry(bonds)
+        self.cluster_id = scene.cluster_id
+        self.L = L
+        self.start_shear(scene)
+        self.state = {"iter_start": O.iter, "time_start": O.time, "rows": 0, "bonds_at_last_row": len(bonds),
+                      "snapshots_done": []}
+
+    def start_shear(self, scene):
+        """Switch the shear on; the start option sets the velocities it begins with.
+
+        NewtonIntegrator adds velGrad . x to every velocity in the step where
+        velGrad changes (homoDeform = 2). That step is made negligibly short;
+        the velocities are then set as the start option says.
+        """
+        rate = self.config.shear_rate
+        O.cell.velGrad = Matrix3(0, rate, 0, 0, 0, 0, 0, 0, 0)
+        O.cell.flipFlippable = True
+        dt = O.dt
+        O.dt = dt * KICK_STEP_FRACTION
+        O.step()
+        O.dt = dt
+        start = self.config.start
+        if start == "affine":
+            return
+        if start == "rest":
+            for body in O.bodies:
+                body.state.vel = Vector3(0, 0, 0)
+            return
+        # rigid_clusters: each cluster translates with the flow at its centre and spins at -rate/2
+        centres = np.asarray(scene.metadata["cluster_centres"])
+        pos = np.array([[b.state.pos[0], b.state.pos[1]] for b in O.bodies])
+        offset = pos - centres[scene.cluster_id]
+        offset -= self.L * np.round(offset / self.L)
+        for body, (x, y), (dx, dy) in zip(O.bodies, pos, offset):
+            body.state.vel = Vector3(rate * y - 0.5 * rate * dy, -0.5 * rate * dx, 0)
+            body.state.angVel = Vector3(0, 0, -0.5 * rate)
+
+    # -- checkpoints ------------------------------------------------------------
+    def sync(self, checkpoint):
+        """Reload the scene from its serialization, writing a checkpoint first if asked.
+
+        A loaded scene orders its interactions (and so sums contact forces)
+        differently from the one that was saved; a run resumed from a checkpoint
+        would drift from an uninterrupted one at round-off level. Reloading at
+        every sync point, checkpoint or not, makes both follow the same sequence.
+        """
+        if checkpoint:
+            self.save_checkpoint()
+        else:
+            O.saveTmp(SYNC_SLOT)
+            O.loadTmp(SYNC_SLOT)
+
+    def save_checkpoint(self):
+        """Write checkpoint_<iter>.yade.gz, then reload the scene from it (see sync)."""
+        name = f"checkpoint_{O.iter}.yade.gz"
+        target = self.out / name
+        tmp = self.out / (name + ".tmp.yade.gz")
+        O.save(str(tmp))
+        os.replace(tmp, target)
+        O.load(str(target))
+        previous = json.loads(self.checkpoint_json.read_text())["file"] if self.checkpoint_json.exists() else None
+        state = dict(self.state, file=name, iter=O.iter, cluster_id_file="cluster_id.npy")
+        write_atomic(self.checkpoint_json, json.dumps(state, indent=1))  # the commit point
+        if previous and previous != name:
+            (self.out / previous).unlink(missing_ok=True)
+
+    def resume(self):
+        state = json.loads(self.checkpoint_json.read_text())
+        O.load(str(self.out / state["file"]))
+        if O.iter != state["iter"]:
+            raise RunError(f"checkpoint {state['file']} is at step {O.iter}, its record says {state['iter']}")
+        self.state = {k: state[k] for k in ("iter_start", "time_start", "rows", "bonds_at_last_row", "snapshots_done")}
+        self.cluster_id = np.load(self.out / state["cluster_id_file"])
+        self.L = O.cell.hSize[0, 0]
+        self.registry = BondRegistry(intact_bonds())
+        self.truncate_timeseries(self.state["rows"])
+
+    def truncate_timeseries(self, rows):
+        """Keep the header and the first `rows` complete rows: those the checkpoint has seen."""
+        lines = self.timeseries.read_text().splitlines(keepends=True) if self.timeseries.exists() else []
+        kept = lines[:1 + rows]
+        if len(kept) != 1 + rows or not kept[-1].endswith("\n"):
+            raise RunError(f"{self.timeseries} has fewer rows than its checkpoint recorded ({rows})")
+        write_atomic(self.timeseries, "".join(kept))
+
+    # -- recording -------------------------------------------------------------
+    def gamma(self):
+        return self.config.shear_rate * (O.time - self.state["time_start"])
+
+    def steps_done(self):
+        return O.iter - self.state["iter_start"]
+
+    def record(self, handle):
+        self.registry.update()
+        broken = self.state["bonds_at_last_row"] - len(self.registry.bonds)
+        row = shear_state.Measurement(self.registry, self.gamma(), O.time - self.state["time_start"],
+                                      self.steps_done(), broken, self.material.diameter_small)
+        handle.write(row.csv_line() + "\n")
+        handle.flush()
+        self.state["rows"] += 1
+        self.state["bonds_at_last_row"] = len(self.registry.bonds)
+        self.check_health(row)
+        self.take_due_snapshots()
+        return row
+
+    def take_due_snapshots(self):
+        gamma = self.gamma()
+        half_record = 0.5 * self.steps_per_record * self.config.shear_rate * self.config.dt
+        for target in self.config.kept_snapshot_strains:
+            if target in self.state["snapshots_done"] or gamma < target - half_record:
+                continue
+            path = self.snapshot_path(target)
+            path.parent.mkdir(exist_ok=True)
+            arrays = shear_state.snapshot_arrays(self.registry, self.cluster_id, gamma, self.L)
+            tmp = path.with_name(path.stem + ".tmp.npz")
+            np.savez_compressed(tmp, target_gamma=target, **arrays)
+            os.replace(tmp, path)
+            if self.config.vtk:
+                from yade.export import VTKExporter
+                VTKExporter(str(self.out / "vtk" / f"gamma_{target:g}")).exportSpheres(what=dict(
+                    velocity="b.state.vel", cluster="b.id"))
+            self.state["snapshots_done"].append(target)
+
+    def check_health(self, row):
+        if not row.finite():
+            raise RunError(f"numerical failure at gamma = {row.values['gamma']:.4f}: non-finite stress or energy "
+                           f"(positions or forces are NaN/inf)")
+        overlap = row.values["max_overlap"]
+        if overlap > self.config.max_overlap:
+            raise RunError(f"numerical failure at gamma = {row.values['gamma']:.4f}: overlap {overlap:.3g} d "
+                           f"exceeds max_overlap = {self.config.max_overlap} d (time step too large?)")
+        per_disk = row.values["kinetic_energy"] / len(O.bodies)
+        if per_disk > self.config.max_kinetic_energy_per_disk:
+            raise RunError(f"numerical failure at gamma = {row.values['gamma']:.4f}: fluctuation kinetic energy "
+                           f"{per_disk:.3g} kn d^2 per disk exceeds {self.config.max_kinetic_energy_per_disk} "
+                           f"(energy growing without bound)")
+
+    # -- running ----------------------------------------------------------------
+    def write_run_json(self, **fields):
+        data = json.loads(self.run_json.read_text()) if self.run_json.exists() else {}
+        data.update(fields)
+        write_atomic(self.run_json, json.dumps(data, indent=1))
+
+    def execute(self):
+        status = self.status()
+        if status == "finished":
+            print(f"{self.out}: run already finished, nothing to do", file=self.log)
+            return "finished"
+        self.out.mkdir(parents=True, exist_ok=True)
+        wall_start = time.time()
+        if status == "new":
+            for stale in self.out.glob("checkpoint_*"):
+                stale.unlink()
+            self.build()
+            np.save(self.out / "cluster_id.npy", self.cluster_id)
+            self.write_run_json(config=self.config.as_dict(), seed=self.config.seed, status="running",
+                                yade_version=yade.config.version, project_commit=project_commit(),
+                                started=now(), threads=O.numThreads, steps_total=self.steps_total,
+                                steps_per_record=self.steps_per_record, wall_time_s=0.0, resumes=[])
+            self.timeseries.write_text(",".join(shear_state.TIMESERIES_COLUMNS) + "\n")
+        else:
+            self.resume()
+            recorded = json.loads(self.run_json.read_text())
+            self.write_run_json(resumes=recorded.get("resumes", []) + [{"at": now(), "step": self.steps_done()}],
+                                project_commit_on_resume=project_commit())
+            print(f"{self.out}: resuming at gamma = {self.gamma():.4f}", file=self.log)
+        previous_wall = json.loads(self.run_json.read_text()).get("wall_time_s", 0.0)
+        try:
+            self.loop(wall_start)
+        except RunError as error:
+            self.write_run_json(status=f"failed: {error}", wall_time_s=previous_wall + time.time() - wall_start)
+            raise
+        self.save_checkpoint()
+        self.write_run_json(status="finished", finished=now(), wall_time_s=previous_wall + time.time() - wall_start,
+                            steps_done=self.steps_done(), gamma_reached=self.gamma())
+        return "finished"
+
+    def loop(self, wall_start):
+        last_checkpoint = last_progress = time.time()
+        progress_steps = self.steps_done()
+        with open(self.timeseries, "a") as handle:
+            if self.state["rows"] == 0:
+                self.record(handle)
+            while self.steps_done() < self.steps_total:
+                done = self.steps_done()
+                next_record = (done // self.steps_per_record + 1) * self.steps_per_record
+                next_check = (done // self.check_steps + 1) * self.check_steps
+                target = min(next_record, next_check, self.steps_total)
+                O.run(target - done, True)
+                done = self.steps_done()
+                if done % self.check_steps == 0:
+                    self.registry.update_if_sheared()
+                if done % self.steps_per_record == 0 or done == self.steps_total:
+                    self.record(handle)
+                    now_s = time.time()
+                    if done % self.sync_steps == 0 and done < self.steps_total:
+                        due = now_s - last_checkpoint >= self.config.checkpoint_interval_s
+                        self.sync(checkpoint=due)
+                        last_checkpoint = now_s if due else last_checkpoint
+                    if now_s - last_progress >= self.config.progress_interval_s:
+                        self.progress(done, progress_steps, now_s - last_progress)
+                        last_progress, progress_steps = now_s, done
+
+    def progress(self, done, since_steps, seconds):
+        rate = (done - since_steps) / seconds
+        left = (self.steps_total - done) / rate if rate > 0 else math.inf
+        print(f"{self.out.name}: gamma {self.gamma():.3f} of {self.config.gamma_max:g} "
+              f"({100 * done / self.steps_total:.1f} %), {rate:.0f} steps/s, "
+              f"{rate * len(O.bodies):.2e} disk-steps/s, {len(self.registry.bonds)} bonds, "
+              f"about {left / 60:.1f} min left", file=self.log, flush=True)
+

@@ -1,0 +1,149 @@
+"""Measurements of a running sheared periodic scene: stress, fragments, snapshots.
+
+Stress follows the paper's Eq. 4 with S = L^2 and compression positive:
+P = (1/S) [sum_i m_i v'_i v'_i + sum_contacts r_ij F_ij], v' the velocity
+relative to the affine shear flow velGrad . x.
+"""
+import math
+
+import numpy as np
+from yade import Omega, utils
+
+from postproc.fragments import fragment_labels, fragment_stats
+
+O = Omega()
+
+TIMESERIES_COLUMNS = (
+    "step", "gamma", "time", "Pxx", "Pyy", "Pxy", "Pxy_kinetic", "intact_bonds", "fragments", "mean_fragment_size",
+    "largest_fragment", "kinetic_energy", "contact_number", "bonds_broken", "max_overlap",
+)
+
+
+def cell_area():
+    h = O.cell.hSize
+    return abs(h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0])
+
+
+def cell_depth():
+    return O.cell.hSize[2, 2]
+
+
+def body_arrays():
+    """Positions, velocities, spins, masses, radii of all disks (2D)."""
+    states = [b.state for b in O.bodies]
+    pos = np.array([[s.pos[0], s.pos[1]] for s in states])
+    vel = np.array([[s.vel[0], s.vel[1]] for s in states])
+    spin = np.array([s.angVel[2] for s in states])
+    mass = np.array([s.mass for s in states])
+    radii = np.array([b.shape.radius for b in O.bodies])
+    return pos, vel, spin, mass, radii
+
+
+def fluctuation_velocities(pos, vel):
+    """Velocity minus the affine flow velGrad . x (x as YADE stores it)."""
+    g = O.cell.velGrad
+    grad = np.array([[g[0, 0], g[0, 1]], [g[1, 0], g[1, 1]]])
+    return vel - pos @ grad.T
+
+
+def contact_stress():
+    """Contact part of Eq. 4 (2x2), compression positive, S = L^2.
+
+    YADE's getStress divides by the 3D cell volume and is negative in compression.
+    """
+    sigma = utils.getStress()
+    scale = -cell_depth()
+    return np.array([[sigma[0, 0], sigma[0, 1]], [sigma[1, 0], sigma[1, 1]]]) * scale
+
+
+def kinetic_stress(mass, fluct):
+    return np.einsum("i,ia,ib->ab", mass, fluct, fluct) / cell_area()
+
+
+def contact_number():
+    """2 N_c / N, N_c the real interactions (touching contacts and intact bonds)."""
+    return 2.0 * O.interactions.countReal() / len(O.bodies)
+
+
+def max_overlap_of_smaller_diameter(diameter_small):
+    """Largest overlap in units of d, measured relative to the smaller disk of each pair."""
+    return utils.maxOverlapRatio() * diameter_small
+
+
+def per_disk_stress(pos, fluct, mass):
+    """Each disk's share of S * P (columns xx, yy, xy): m v' v' plus half of r_ij F_ij of its contacts.
+
+    The sum over disks divided by S is the global Eq. 4 tensor.
+    """
+    share = np.zeros((len(mass), 3))
+    share[:, 0] = mass * fluct[:, 0] ** 2
+    share[:, 1] = mass * fluct[:, 1] ** 2
+    share[:, 2] = mass * fluct[:, 0] * fluct[:, 1]
+    h = O.cell.hSize
+    for inter in O.interactions:
+        if not inter.isReal:
+            continue
+        phys = inter.phys
+        force_on_1 = -(phys.normalForce + phys.shearForce)
+        shift = h * inter.cellDist
+        branch = (O.bodies[inter.id1].state.pos - O.bodies[inter.id2].state.pos - shift)  # r_1 - r_2
+        virial = np.array([branch[0] * force_on_1[0], branch[1] * force_on_1[1], branch[0] * force_on_1[1]])
+        share[inter.id1] += 0.5 * virial
+        share[inter.id2] += 0.5 * virial
+    return share
+
+
+def lees_edwards_square(pos, vel, L):
+    """Positions mapped into [0, L)^2 with the Lees-Edwards offset of the sheared cell,
+    and the velocities of those images (an image one cell lower moves slower by velGrad . L)."""
+    shear = O.cell.hSize[0, 1]
+    images = np.floor(pos[:, 1] / L)
+    x = pos[:, 0] - images * shear
+    g = O.cell.velGrad
+    image_vel = vel - images[:, None] * np.array([g[0, 1] * L, g[1, 1] * L])
+    return np.column_stack([np.mod(x, L), pos[:, 1] - images * L]), image_vel
+
+
+class Measurement:
+    """One timeseries row from the current state."""
+
+    def __init__(self, registry, gamma, time, step, bonds_broken, diameter_small):
+        pos, vel, _, mass, _ = body_arrays()
+        fluct = fluctuation_velocities(pos, vel)
+        kinetic = kinetic_stress(mass, fluct)
+        total = contact_stress() + kinetic
+        stats = fragment_stats(len(mass), registry.bonds)
+        self.values = {
+            "step": step, "gamma": gamma, "time": time,
+            "Pxx": total[0, 0], "Pyy": total[1, 1], "Pxy": total[0, 1], "Pxy_kinetic": kinetic[0, 1],
+            "intact_bonds": len(registry.bonds), "fragments": stats.n_fragments,
+            "mean_fragment_size": stats.mean_size, "largest_fragment": stats.largest,
+            "kinetic_energy": 0.5 * float(np.sum(mass[:, None] * fluct ** 2)),
+            "contact_number": contact_number(), "bonds_broken": bonds_broken,
+            "max_overlap": max_overlap_of_smaller_diameter(diameter_small),
+        }
+
+    def csv_line(self):
+        return ",".join(_format(self.values[c]) for c in TIMESERIES_COLUMNS)
+
+    def finite(self):
+        return all(math.isfinite(float(v)) for v in self.values.values())
+
+
+def _format(value):
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    return repr(float(value))
+
+
+def snapshot_arrays(registry, cluster_id, gamma, L):
+    pos, vel, spin, mass, radii = body_arrays()
+    fluct = fluctuation_velocities(pos, vel)
+    square, square_vel = lees_edwards_square(pos, vel, L)
+    return {
+        "gamma": gamma, "time": O.time, "L": L, "cell_shear": O.cell.hSize[0, 1] / L,
+        "positions": square, "positions_raw": pos, "radii": radii, "masses": mass,
+        "cluster_id": cluster_id, "fragment_id": fragment_labels(len(mass), registry.bonds),
+        "velocities": square_vel, "fluctuation_velocities": fluct, "angular_velocities": spin,
+        "disk_stress": per_disk_stress(pos, fluct, mass), "bonds": registry.bonds,
+    }
