@@ -23,7 +23,7 @@ deps: ## install the Debian packages the study needs (only what is missing)
 	else echo "deps: all present"; fi
 
 test: deps ## run the test suite (real YADE runs)
-	cd $(ROOT) && $(PYTHON) -m pytest -q tests
+	cd $(ROOT) && $(PYTHON) -m pytest -q -p no:cacheprovider tests
 
 verify-contact: deps ## pair-level checks of the contact law -> results/contact_law.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/verify_contact.py $(VARIANTS)

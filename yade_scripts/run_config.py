@@ -111,6 +111,9 @@ def load_run_config(path):
     if not scene.is_file():
         _fail(path, "scene", merged["scene"], "is not a readable scene file (build it: make scene)")
     material = params.load_material(resolve(merged["material"]))
+    known = params.variant_names()
+    if merged["variant"] not in known:
+        _fail(path, "variant", merged["variant"], f"is not a variant of materials/variants.toml ({', '.join(known)})")
     params.load_variant(merged["variant"])
     limit = merged["stability_fraction"] * critical_time_step(material)
     if merged["dt"] > limit:

@@ -49,11 +49,13 @@ def fluctuation_velocities(pos, vel):
 def contact_stress():
     """Contact part of Eq. 4 (2x2), compression positive, S = L^2.
 
-    YADE's getStress divides by the 3D cell volume and is negative in compression.
+    YADE's getStress divides by the 3D cell volume, is negative in compression and
+    puts the force first (sigma_ab = sum F_a l_b); Eq. 4 puts the branch first
+    (P_ab = sum r_a F_b), the transpose: it matters for Pxy, as contacts carry torques.
     """
     sigma = utils.getStress()
     scale = -cell_depth()
-    return np.array([[sigma[0, 0], sigma[0, 1]], [sigma[1, 0], sigma[1, 1]]]) * scale
+    return np.array([[sigma[0, 0], sigma[1, 0]], [sigma[0, 1], sigma[1, 1]]]) * scale
 
 
 def kinetic_stress(mass, fluct):

@@ -1,0 +1,217 @@
+"""The shear run on small hand-built scenes: Lees-Edwards kinematics, stress, flips,
+fragments, exact resume after kill -9, refusal of bad input, failure detection.
+
+Runs are real YADE runs (in-process, or `yade -n -x` where a process must be killed).
+"""
+import json
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import synthetic_scenes
+from materials import params
+from postproc import paths
+from postproc.fragments import fragment_stats
+from yade_scripts import run_config
+from yade_scripts.shear_run import RunError, ShearRun
+
+
+def write_run(tmp_path, name, scene_path, **keys):
+    keys = dict({"scene": str(scene_path), "output": str(tmp_path / name)}, **keys)
+    lines = [f"{k} = {json.dumps(v)}" for k, v in keys.items()]
+    path = tmp_path / f"{name}.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def run_in_process(path):
+    config = run_config.load_run_config(path)
+    ShearRun(config).execute()
+    return config.output_dir
+
+
+def timeseries(out):
+    return pd.read_csv(out / "timeseries.csv")
+
+
+@pytest.fixture(scope="module")
+def scenes(tmp_path_factory, material):
+    folder = tmp_path_factory.mktemp("scenes")
+    return {
+        "gas": (folder / "gas.npz", synthetic_scenes.gas_scene(folder / "gas.npz", material, 500, 40.0)),
+        "lattice": (folder / "lattice.npz",
+                    synthetic_scenes.lattice_cluster_scene(folder / "lattice.npz", material, 2, 6.0, 14.0)),
+        "lattice9": (folder / "lattice9.npz",
+                     synthetic_scenes.lattice_cluster_scene(folder / "lattice9.npz", material, 3, 6.0, 13.0)),
+    }
+
+
+def test_sheared_gas_keeps_an_affine_mean_velocity_profile(tmp_path, scenes):
+    """Disks crossing the boundary and colliding across it keep <v_x>(y) = gamma_dot y.
+
+    500 disks at area fraction 0.36, gamma_dot* = 0.01, to gamma = 4: every disk
+    collides many times. Slope tolerance 10 % and intercept 5 % of gamma_dot L:
+    the thermal noise of the bin means is ~2 % of gamma_dot L (measured).
+    """
+    scene_path, scene = scenes["gas"]
+    rate = 0.01
+    out = run_in_process(write_run(tmp_path, "gas", scene_path, shear_rate=rate, gamma_max=4.0, start="affine",
+                                   snapshot_strains=[4.0]))
+    snap = np.load(out / "snapshots" / "gamma_4.npz")
+    y, vx = snap["positions"][:, 1], snap["velocities"][:, 0]
+    slope, intercept = np.polyfit(y, vx, 1)
+    assert abs(slope - rate) <= 0.1 * rate, (slope, rate)
+    assert abs(intercept) <= 0.05 * rate * scene.L, intercept
+    assert np.max(np.abs(snap["fluctuation_velocities"])) > 0.01 * rate, "the gas must have collided"
+
+
+@pytest.fixture(scope="module")
+def lattice_run(tmp_path_factory, scenes):
+    tmp = tmp_path_factory.mktemp("lattice")
+    path = write_run(tmp, "lattice", scenes["lattice"][0], shear_rate=0.01, gamma_max=0.3, start="affine",
+                     snapshot_strains=[0.0, 0.1, 0.2, 0.3])
+    return run_in_process(path)
+
+
+def test_stress_equals_an_independent_sum_over_contacts(lattice_run, scenes):
+    """Eq. 4 from YADE's getStress plus numpy (timeseries) equals the per-disk sum of
+    r_ij F_ij / 2 + m v'v' built in Python from the interactions (snapshot), same state.
+    Tolerance 1e-9 relative: two summation orders of the same numbers."""
+    rows = timeseries(lattice_run)
+    L = scenes["lattice"][1].L
+    for gamma in (0.1, 0.2, 0.3):
+        snap = np.load(lattice_run / "snapshots" / f"gamma_{gamma:g}.npz")
+        row = rows.iloc[(rows.gamma - float(snap["gamma"])).abs().argmin()]
+        total = snap["disk_stress"].sum(axis=0) / L ** 2
+        for k, column in enumerate(("Pxx", "Pyy", "Pxy")):
+            assert abs(total[k] - row[column]) <= 1e-9 * abs(row[column]) + 1e-15, (gamma, column, total[k], row[column])
+        assert abs(row.Pxy) > 1e-7, "the sheared lattice must carry a shear stress"
+
+
+def test_recorded_fragments_equal_fragments_of_the_snapshot_bonds(lattice_run, scenes):
+    """The affine start shreds the lattice clusters: the run's fragment counts at each
+    snapshot equal the connected components of the snapshot's bonds, exactly."""
+    rows = timeseries(lattice_run)
+    scene = scenes["lattice"][1]
+    first = rows.iloc[0]
+    assert (first.fragments, first.largest_fragment, first.intact_bonds) == (4, len(scene.radii) // 4, len(scene.bonds))
+    assert first.mean_fragment_size == len(scene.radii) / 4
+    assert rows.intact_bonds.iloc[-1] < len(scene.bonds), "bonds must break under the affine start"
+    for gamma in (0.1, 0.2, 0.3):
+        snap = np.load(lattice_run / "snapshots" / f"gamma_{gamma:g}.npz")
+        row = rows.iloc[(rows.gamma - float(snap["gamma"])).abs().argmin()]
+        stats = fragment_stats(len(snap["radii"]), snap["bonds"])
+        assert (stats.n_fragments, stats.largest, len(snap["bonds"])) == (row.fragments, row.largest_fragment,
+                                                                            row.intact_bonds)
+        assert np.array_equal(np.unique(snap["fragment_id"]).size, stats.n_fragments)
+
+
+def test_cell_flips_lose_no_interaction_and_keep_stress_continuous(tmp_path, scenes, material):
+    """Unbreakable bonds (Fn0 = Ft0 = 1e3), gamma to 1.7: two flips (at 0.5 and 1.5).
+    Bonds and contacts must all survive; a flip must not jump Pxy more than 3x
+    the largest step-to-step change elsewhere (a lost or doubled contact would)."""
+    strong = tmp_path / "strong.toml"
+    strong.write_text(paths.PAPER_MATERIAL.read_text().replace("Fn0 = 5.0e-3", "Fn0 = 1.0e3")
+                      .replace("Ft0 = 5.0e-3", "Ft0 = 1.0e3"))
+    out = run_in_process(write_run(tmp_path, "flips", scenes["lattice"][0], material=str(strong), shear_rate=0.01,
+                                   gamma_max=1.7, start="rigid_clusters", snapshot_strains=[1.6]))
+    rows = timeseries(out)
+    assert rows.intact_bonds.nunique() == 1 and rows.contact_number.nunique() == 1
+    snap = np.load(out / "snapshots" / "gamma_1.6.npz")
+    assert abs(float(snap["cell_shear"])) <= 0.5, "the cell must have flipped back near rectangular"
+    jumps = rows.Pxy.diff().abs()
+    near_flip = (rows.gamma - 0.5).abs().lt(0.015) | (rows.gamma - 1.5).abs().lt(0.015)
+    assert jumps[near_flip].max() <= 3 * jumps[~near_flip].max() + 1e-12, (jumps[near_flip].max(), jumps[~near_flip].max())
+
+
+def yade_run(path, **kwargs):
+    return subprocess.Popen(["yade", "-n", "-x", str(paths.YADE_SCRIPTS / "shear.py"), str(path)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=paths.ROOT,
+                            env=dict(os.environ, OMP_NUM_THREADS="1"), **kwargs)
+
+
+def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, scenes):
+    """A run killed with SIGKILL after some checkpoints and started again ends with a
+    timeseries.csv byte-identical to an uninterrupted run (one thread)."""
+    keys = dict(shear_rate=0.01, gamma_max=1.5, start="affine", snapshot_strains=[0.0, 1.0], sync_steps=200,
+                checkpoint_interval_s=1e-6)
+    reference = write_run(tmp_path, "reference", scenes["lattice9"][0], **keys)
+    done = yade_run(reference)
+    _, err = done.communicate(timeout=300)
+    assert done.returncode == 0, err
+    killed = write_run(tmp_path, "killed", scenes["lattice9"][0], **keys)
+    out = tmp_path / "killed"
+    process = yade_run(killed)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        rows = (out / "timeseries.csv").read_text().count("\n") if (out / "timeseries.csv").exists() else 0
+        if (out / "checkpoint.json").exists() and rows > 40:
+            break
+        time.sleep(0.05)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    rows_at_kill = (out / "timeseries.csv").read_text().count("\n")
+    assert rows_at_kill < 152, "the run must be killed before it ends"
+    resumed = yade_run(killed)
+    _, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0 and "resuming at gamma" in err, err
+    assert (out / "timeseries.csv").read_bytes() == (tmp_path / "reference" / "timeseries.csv").read_bytes()
+    again = yade_run(killed)
+    _, err = again.communicate(timeout=120)
+    assert again.returncode == 0 and "already finished" in err
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("shear_rate", 0.0, "'shear_rate' = 0.0 must be a positive number"),
+    ("gamma_max", -1.0, "'gamma_max' = -1.0 must be a positive number"),
+    ("dt", 0.0, "'dt' = 0.0 must be a positive number"),
+    ("dt", 0.5, "'dt' = 0.5 is above the stability limit"),
+    ("variant", "nope", "'variant' = 'nope' is not a variant of materials/variants.toml"),
+    ("start", "sideways", "'start' = 'sideways' must be one of"),
+    ("snapshot_strains", [0.0, 9.0], "'snapshot_strains' = [0.0, 9.0] has strains beyond gamma_max"),
+    ("colour", "red", "unknown key 'colour'"),
+    ("scene", "/nonexistent/scene.npz", "'scene' = '/nonexistent/scene.npz' is not a readable scene file"),
+])
+def test_bad_input_is_refused_before_anything_runs(tmp_path, scenes, key, value, message):
+    keys = dict({"shear_rate": 0.01, "gamma_max": 1.0}, **{key: value})
+    path = write_run(tmp_path, "bad", scenes["lattice"][0], **keys)
+    with pytest.raises(params.ParameterError) as error:
+        run_config.load_run_config(path)
+    assert message in str(error.value) and str(path) in str(error.value), str(error.value)
+    assert not (tmp_path / "bad").exists()
+
+
+def test_missing_required_key_and_bad_input_exit_code(tmp_path, scenes):
+    path = tmp_path / "incomplete.toml"
+    path.write_text(f'scene = "{scenes["lattice"][0]}"\nshear_rate = 0.01\noutput = "{tmp_path / "x"}"\n')
+    process = yade_run(path)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 2
+    assert [line for line in err.splitlines() if line.startswith("shear:")] == [
+        f"shear: {path}: missing key 'gamma_max'"]
+    assert not (tmp_path / "x").exists()
+
+
+def test_an_output_folder_holding_another_run_is_refused(tmp_path, scenes, lattice_run):
+    recorded = json.loads((lattice_run / "run.json").read_text())["config"]
+    path = write_run(tmp_path, "other", scenes["lattice"][0], **dict(recorded, shear_rate=0.02))
+    with pytest.raises(RunError, match="holds a different run .*shear_rate"):
+        ShearRun(run_config.load_run_config(path)).status()
+
+
+def test_an_unstable_time_step_stops_the_run_with_a_clear_message(tmp_path, scenes):
+    """dt = 1.5 t0 is beyond the critical step (0.73 t0): the run must stop, keep its rows
+    and say why, instead of writing garbage."""
+    path = write_run(tmp_path, "unstable", scenes["lattice"][0], shear_rate=0.01, gamma_max=1.0, dt=1.5,
+                     stability_fraction=10.0, start="affine")
+    with pytest.raises(RunError, match="numerical failure at gamma"):
+        run_in_process(path)
+    out = tmp_path / "unstable"
+    assert json.loads((out / "run.json").read_text())["status"].startswith("failed: numerical failure")
+    assert len(timeseries(out)) >= 1
