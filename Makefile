@@ -41,3 +41,53 @@ run: deps ## shear one run: make run RUN=path/to/run.toml (resumes if interrupte
 
 bench-fragments: deps ## time fragment labelling of a 30 000-disk snapshot
 	cd $(ROOT) && $(PYTHON) -m postproc.bench_fragments
+
+TABLE ?= materials/sweeps/demo.table
+STUDY_OF = $(basename $(notdir $(1)))
+NPROC := $(shell nproc)
+.PHONY: sweep slurm plan summary figures report demo lite paper
+
+sweep: deps ## run every line of TABLE (make -j N sweep TABLE=...): only what is missing or failed
+	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table makefile $(TABLE) >/dev/null
+	cd $(ROOT) && $(MAKE) --no-print-directory -k -f runs/$(call STUDY_OF,$(TABLE))/sweep.mk all YADE=$(YADE) || true
+	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table summary $(TABLE)
+
+summary: ## done / failed / missing for each run of TABLE
+	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table summary $(TABLE)
+
+slurm: deps ## write runs/<study>/sweep.sbatch, a SLURM job array for TABLE (submit with sbatch)
+	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table sbatch $(TABLE)
+
+results/throughput.json:
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/measure_throughput.py
+
+plan: deps results/throughput.json ## runs, steps, core-hours and disk of TABLE, from this machine's throughput
+	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table plan $(TABLE) \
+	  $$($(PYTHON) -c 'import json; print(json.load(open("results/throughput.json"))["disk_steps_per_s"])')
+
+figures: deps ## all figures of a study: make figures STUDY=demo -> figures/<study>/
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.all runs/$(STUDY)
+
+report: deps ## REPORT.md for a study (figures embedded, every number computed): make report STUDY=demo
+	cd $(ROOT) && $(PYTHON) -m postproc.report runs/$(STUDY)
+
+STUDY ?= demo
+
+demo: deps ## the default study on all cores: demo scenes, 3 rates x 2 seeds to gamma 5, figures, REPORT.md
+	@echo "demo: 6 runs of the demo preset on $(NPROC) cores (about 12 min here); progress below, logs in runs/demo/logs/"
+	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/demo.table
+	$(MAKE) --no-print-directory figures report STUDY=demo
+
+lite: deps ## the longer study (lite preset, 4 rates x 3 seeds), resumable: run overnight
+	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/lite.table
+	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/lite.table
+	$(MAKE) --no-print-directory figures report STUDY=lite
+
+paper: deps ## the paper's full study (60 runs, ~2000 core-hours): prints the plan and writes the SLURM array
+	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/paper.table
+	$(MAKE) --no-print-directory slurm TABLE=materials/sweeps/paper.table
+	@echo "paper: submit runs/paper/sweep.sbatch with sbatch on a cluster, or run 'make -j N sweep TABLE=materials/sweeps/paper.table' here"
+
+.PHONY: bench-run
+bench-run: deps ## cost of recording/fragments/checkpoints over the bare engine loop (demo, lite) -> results/bench_run.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_run.py $(PRESETS)

@@ -1,0 +1,336 @@
+"""Sweep tables: one run per line, in YADE's batch-table format, for three executors.
+
+    python3 -m postproc.sweep_table makefile TABLE   # runs/<study>/sweep.mk for make -j
+    python3 -m postproc.sweep_table sbatch TABLE     # runs/<study>/sweep.sbatch, a SLURM job array
+    python3 -m postproc.sweep_table summary TABLE    # done / failed / missing, exit 1 unless all done
+    python3 -m postproc.sweep_table plan TABLE       # runs, steps, core-hours and disk before starting
+
+The study is the table's file name without suffix; run folders are
+runs/<study>/<preset>_rate<log_rate>_seed<NN>[_<variant>][_dt<dt>][_<start>]
+(suffixes only where a line differs from materials/run_defaults.toml).
+yade-batch reads the same file: `yade-batch TABLE yade_scripts/sweep_run.py`.
+"""
+import json
+import math
+import re
+import shlex
+import sys
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from postproc import paths
+
+REQUIRED = ("preset", "log_rate", "seed", "gamma_max")
+OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem")
+SLURM_DEFAULTS = {"cpus": "1", "time": "1-00:00:00", "mem": "2G"}
+SLURM_TIME = re.compile(r"^(\d+-)?\d{1,2}:\d{2}:\d{2}$|^\d+$")
+SLURM_MEM = re.compile(r"^\d+[KMGT]?$")
+
+
+class TableError(ValueError):
+    """A sweep table line that cannot be run."""
+
+
+@dataclass(frozen=True)
+class SweepLine:
+    table: Path
+    lineno: int
+    preset: str
+    log_rate: float
+    seed: int
+    gamma_max: float
+    dt: float
+    variant: str
+    start: str
+    cpus: int
+    time: str
+    mem: str
+
+    @property
+    def study(self):
+        return self.table.stem
+
+    @property
+    def shear_rate(self):
+        return 10.0 ** self.log_rate
+
+    @property
+    def name(self):
+        defaults = run_defaults()
+        name = f"{self.preset}_rate{self.log_rate:+.1f}_seed{self.seed:02d}"
+        if self.variant != defaults["variant"]:
+            name += f"_{self.variant}"
+        if self.dt != defaults["dt"]:
+            name += f"_dt{self.dt:g}"
+        if self.start != defaults["start"]:
+            name += f"_{self.start}"
+        return name
+
+    @property
+    def run_dir(self):
+        return study_dir(self.table) / self.name
+
+    @property
+    def config_file(self):
+        return study_dir(self.table) / "configs" / f"{self.name}.toml"
+
+    @property
+    def log_file(self):
+        return study_dir(self.table) / "logs" / f"{self.name}.log"
+
+    @property
+    def done_stamp(self):
+        return self.run_dir / ".done"
+
+    @property
+    def scene(self):
+        return paths.scene_file(self.preset, self.seed)
+
+    @property
+    def steps(self):
+        return int(round(self.gamma_max / (self.shear_rate * self.dt)))
+
+    def run_config(self):
+        """The run file's keys for this line (paths relative to the repository root)."""
+        return {
+            "scene": str(self.scene.relative_to(paths.ROOT)), "shear_rate": self.shear_rate,
+            "gamma_max": self.gamma_max, "dt": self.dt, "variant": self.variant, "start": self.start,
+            "seed": self.seed, "output": str(self.run_dir.relative_to(paths.ROOT)),
+            "snapshot_strains": [g for g in run_defaults()["snapshot_strains"] if g <= self.gamma_max],
+        }
+
+
+def run_defaults():
+    with open(paths.MATERIALS / "run_defaults.toml", "rb") as handle:
+        return tomllib.load(handle)
+
+
+def presets():
+    with open(paths.SCENE_PRESETS, "rb") as handle:
+        return {k: v for k, v in tomllib.load(handle).items() if isinstance(v, dict)}
+
+
+def study_dir(table):
+    return paths.RUNS / Path(table).stem
+
+
+def _number(text, kind, where, column):
+    try:
+        return kind(text)
+    except ValueError:
+        raise TableError(f"{where}: column '{column}' = {text!r} is not {'an integer' if kind is int else 'a number'}") from None
+
+
+def parse_table(table):
+    """Every line of a sweep table, checked; a bad line raises TableError naming it."""
+    table = Path(table)
+    try:
+        raw = table.read_text().splitlines()
+    except OSError as error:
+        raise TableError(f"{table}: cannot read the table ({error.strerror})") from None
+    cleaned = [(n, re.sub(r"\s*#.*", "", text).split()) for n, text in enumerate(raw, start=1)]
+    cleaned = [(n, fields) for n, fields in cleaned if fields]
+    if not cleaned:
+        raise TableError(f"{table}: the table is empty")
+    header_line, header = cleaned[0]
+    header = [h.rstrip("!") for h in header]
+    unknown = [h for h in header if h not in REQUIRED + OPTIONAL]
+    if unknown:
+        raise TableError(f"{table}:{header_line}: unknown column '{unknown[0]}' (known: {', '.join(REQUIRED + OPTIONAL)})")
+    missing = [h for h in REQUIRED if h not in header]
+    if missing:
+        raise TableError(f"{table}:{header_line}: missing column '{missing[0]}'")
+    defaults = run_defaults()
+    known_presets = presets()
+    from materials import params  # deferred: keeps `plan` and `summary` light
+    variants = params.variant_names()
+    lines, previous, names = [], None, {}
+    for lineno, fields in cleaned[1:]:
+        where = f"{table}:{lineno}"
+        if len(fields) != len(header):
+            raise TableError(f"{where}: {len(fields)} values for {len(header)} columns")
+        values = dict(zip(header, fields))
+        for key, value in values.items():
+            if value == "=":
+                if previous is None:
+                    raise TableError(f"{where}: '=' in column '{key}' but there is no line above")
+                values[key] = previous[key]
+        previous = values
+        line = SweepLine(
+            table=table, lineno=lineno, preset=values["preset"],
+            log_rate=_number(values["log_rate"], float, where, "log_rate"),
+            seed=_number(values["seed"], int, where, "seed"),
+            gamma_max=_number(values["gamma_max"], float, where, "gamma_max"),
+            dt=_number(values.get("dt", str(defaults["dt"])), float, where, "dt"),
+            variant=values.get("variant", defaults["variant"]), start=values.get("start", defaults["start"]),
+            cpus=_number(values.get("cpus", SLURM_DEFAULTS["cpus"]), int, where, "cpus"),
+            time=values.get("time", SLURM_DEFAULTS["time"]), mem=values.get("mem", SLURM_DEFAULTS["mem"]),
+        )
+        if line.preset not in known_presets:
+            raise TableError(f"{where}: unknown preset '{line.preset}' (known: {', '.join(known_presets)})")
+        if line.variant not in variants:
+            raise TableError(f"{where}: unknown variant '{line.variant}' (known: {', '.join(variants)})")
+        if line.seed < 0 or line.gamma_max <= 0 or line.dt <= 0 or line.cpus < 1 or not math.isfinite(line.log_rate):
+            raise TableError(f"{where}: seed must be >= 0, gamma_max and dt > 0, cpus >= 1")
+        if not SLURM_TIME.match(line.time) or not SLURM_MEM.match(line.mem):
+            raise TableError(f"{where}: time {line.time!r} or mem {line.mem!r} is not in SLURM's format")
+        if line.name in names:
+            raise TableError(f"{where}: same run as line {names[line.name]} ({line.name})")
+        names[line.name] = lineno
+        lines.append(line)
+    if not lines:
+        raise TableError(f"{table}: the table has a header but no run")
+    return lines
+
+
+def line_by_number(table, lineno):
+    for line in parse_table(table):
+        if line.lineno == lineno:
+            return line
+    raise TableError(f"{table}: no run on line {lineno}")
+
+
+def disks_of(preset):
+    p = presets()[preset]
+    return p["n_small"] * p["N_small"] + p["n_large"] * p["N_large"]
+
+
+def relative(path):
+    """A path for the generated files: relative to the repository root where it lies inside."""
+    path = Path(path).resolve()
+    return shlex.quote(str(path.relative_to(paths.ROOT) if path.is_relative_to(paths.ROOT) else path))
+
+
+def write_makefile(table):
+    """runs/<study>/sweep.mk: one target per run folder (its .done stamp), slowest first."""
+    lines = sorted(parse_table(table), key=lambda l: -l.steps * disks_of(l.preset))
+    target = study_dir(table) / "sweep.mk"
+    target.parent.mkdir(parents=True, exist_ok=True)
+    (study_dir(table) / "logs").mkdir(exist_ok=True)
+    table_arg = relative(Path(table).resolve())
+    out = [f"# Written by postproc/sweep_table.py from {table_arg}; run from the repository root.",
+           "YADE ?= yade", "SHELL := /bin/bash", ".SHELLFLAGS := -o pipefail -c", "",
+           "all: " + " ".join(relative(l.done_stamp) for l in lines), ""]
+    for line in lines:
+        out += [f"{relative(line.done_stamp)}: {relative(line.scene)}",
+                f"\t$(YADE) -n -x yade_scripts/sweep_run.py {table_arg} {line.lineno} 2>&1 | tee {relative(line.log_file)}"
+                " | sed -un -E '/^(\\S+: gamma|sweep_run|shear)/p'", ""]
+    for scene in sorted({(l.preset, l.seed) for l in lines}):
+        scene_file = paths.scene_file(*scene)
+        log = study_dir(table) / "logs" / f"scene_{scene_file.stem}.log"
+        out += [f"{relative(scene_file)}:",
+                f"\t$(YADE) -n -x yade_scripts/build_scene.py {scene[0]} {scene[1]} > {relative(log)} 2>&1", ""]
+    out.append(".PHONY: all")
+    target.write_text("\n".join(out) + "\n")
+    return target
+
+
+def write_sbatch(table):
+    """runs/<study>/sweep.sbatch: one array task per line; a requeued task resumes from its checkpoint."""
+    lines = parse_table(table)
+    first = lines[0]
+    uniform = all((l.cpus, l.time, l.mem) == (first.cpus, first.time, first.mem) for l in lines)
+    target = study_dir(table) / "sweep.sbatch"
+    target.parent.mkdir(parents=True, exist_ok=True)
+    (study_dir(table) / "logs").mkdir(exist_ok=True)
+    table_path = shlex.quote(str(Path(table).resolve()))
+    numbers = " ".join(str(l.lineno) for l in lines)
+    resources = " ".join(f"{l.cpus}:{l.time}:{l.mem}" for l in lines)
+    text = f"""#!/bin/bash
+# Written by postproc/sweep_table.py from {table_path}. Submit: sbatch {shlex.quote(str(target))}
+#SBATCH --job-name={first.study}
+#SBATCH --array=0-{len(lines) - 1}
+#SBATCH --cpus-per-task={max(l.cpus for l in lines)}
+#SBATCH --time={first.time if uniform else max(lines, key=lambda l: l.steps).time}
+#SBATCH --mem={first.mem if uniform else max(lines, key=lambda l: l.steps).mem}
+#SBATCH --requeue
+#SBATCH --open-mode=append
+#SBATCH --output={shlex.quote(str(study_dir(table) / 'logs'))}/slurm_%A_%a.log
+set -euo pipefail
+cd {shlex.quote(str(paths.ROOT))}
+LINES=({numbers})
+# per-line resources (cpus:time:mem), for reference and for splitting the array by hand
+RESOURCES=({resources})
+LINE=${{LINES[$SLURM_ARRAY_TASK_ID]}}
+THREADS=${{SLURM_CPUS_PER_TASK:-1}}
+export OMP_NUM_THREADS=$THREADS
+exec yade -n -j "$THREADS" -x yade_scripts/sweep_run.py {table_path} "$LINE"
+"""
+    target.write_text(text)
+    target.chmod(0o755)
+    return target
+
+
+def run_status(line):
+    run_json = line.run_dir / "run.json"
+    if not run_json.exists():
+        return "failed" if line.log_file.exists() and line.log_file.stat().st_size else "missing"
+    status = json.loads(run_json.read_text()).get("status", "")
+    if status == "finished":
+        return "done"
+    return "failed" if status.startswith("failed") or line.log_file.exists() else "missing"
+
+
+def summary(table):
+    rows = [(line, run_status(line)) for line in parse_table(table)]
+    for line, status in rows:
+        where = f"  (log {relative(line.log_file)})" if status == "failed" and line.log_file.exists() else ""
+        print(f"{status:8s} {line.name}{where}")
+    counts = {s: sum(1 for _, st in rows if st == s) for s in ("done", "failed", "missing")}
+    print(f"{Path(table).name}: {counts['done']} done, {counts['failed']} failed, {counts['missing']} missing")
+    return counts["done"] == len(rows)
+
+
+# Disk use per run, from the formats of yade_scripts/shear_state.py: a snapshot
+# holds ~19 float64 per disk (compressed ~0.7), a checkpoint ~400 bytes per disk
+# (measured on the demo scene, gzip), a timeseries row ~300 bytes.
+SNAPSHOT_BYTES_PER_DISK = 19 * 8 * 0.7
+CHECKPOINT_BYTES_PER_DISK = 400
+ROW_BYTES = 300
+
+
+def plan(table, throughput):
+    """Print runs, steps, core-hours and disk of a table from a throughput in disk-steps/s."""
+    lines = parse_table(table)
+    defaults = run_defaults()
+    total_hours = total_bytes = 0.0
+    print(f"{'run':40s} {'disks':>6s} {'steps':>10s} {'core-h':>8s} {'disk MB':>8s}")
+    for line in lines:
+        disks = disks_of(line.preset)
+        hours = line.steps * disks / throughput / 3600
+        snapshots = sum(1 for g in defaults["snapshot_strains"] if g <= line.gamma_max)
+        rows = line.gamma_max / defaults["record_interval"]
+        size = disks * (snapshots * SNAPSHOT_BYTES_PER_DISK + CHECKPOINT_BYTES_PER_DISK) + rows * ROW_BYTES
+        total_hours += hours
+        total_bytes += size
+        print(f"{line.name:40s} {disks:6d} {line.steps:10d} {hours:8.2f} {size / 1e6:8.1f}")
+    print(f"{Path(table).name}: {len(lines)} runs, {total_hours:.1f} core-hours at {throughput:.3g} disk-steps/s "
+          f"(measured here), {total_bytes / 1e9:.2f} GB")
+    return total_hours, total_bytes
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    commands = ("makefile", "sbatch", "summary", "plan")
+    if len(argv) < 2 or argv[0] not in commands:
+        print(f"usage: python3 -m postproc.sweep_table {{{','.join(commands)}}} TABLE [disk-steps/s]", file=sys.stderr)
+        return 2
+    command, table = argv[0], argv[1]
+    try:
+        if command == "makefile":
+            print(write_makefile(table))
+        elif command == "sbatch":
+            print(write_sbatch(table))
+        elif command == "summary":
+            return 0 if summary(table) else 1
+        else:
+            plan(table, float(argv[2]))
+    except TableError as error:
+        print(f"sweep_table: {error}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

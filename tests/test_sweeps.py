@@ -1,0 +1,93 @@
+"""Sweep tables and their executors: the parser, the Make rules, failure reporting, SLURM."""
+import shutil
+import subprocess
+import uuid
+
+import pytest
+
+import slurm_cluster
+from postproc import paths, sweep_table
+
+HEADER = "preset  log_rate  seed  gamma_max\n"
+
+
+@pytest.fixture
+def study_table(tmp_path):
+    """A table whose study folder (runs/<stem>) is removed afterwards."""
+    made = []
+
+    def make(text):
+        table = tmp_path / f"test_{uuid.uuid4().hex[:8]}.table"
+        table.write_text(text)
+        made.append(sweep_table.study_dir(table))
+        return table
+    yield make
+    for folder in made:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+@pytest.mark.parametrize("text, message", [
+    (HEADER + "demo -2.5 0\n", ":2: 3 values for 4 columns"),
+    (HEADER + "demo fast 0 5\n", ":2: column 'log_rate' = 'fast' is not a number"),
+    (HEADER + "demo -2.5 0 5\nhuge -2.5 0 5\n", ":3: unknown preset 'huge'"),
+    (HEADER + "demo -2.5 0 5\ndemo -2.5 0 5\n", ":3: same run as line 2"),
+    ("preset log_rate seed gamma_max colour\ndemo -2.5 0 5 red\n", ":1: unknown column 'colour'"),
+    ("preset log_rate gamma_max\ndemo -2.5 5\n", ":1: missing column 'seed'"),
+    (HEADER + "= -2.5 0 5\n", ":2: '=' in column 'preset' but there is no line above"),
+    (HEADER + "demo -2.5 -1 5\n", ":2: seed must be >= 0"),
+])
+def test_bad_table_lines_are_named(tmp_path, text, message):
+    table = tmp_path / "bad.table"
+    table.write_text(text)
+    with pytest.raises(sweep_table.TableError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        sweep_table.parse_table(table)
+
+
+def test_table_lines_are_numbered_as_in_the_file(tmp_path):
+    table = tmp_path / "ok.table"
+    table.write_text("# a comment\n\n" + HEADER + "demo -2.5 0 5   # first\n= -3.0 = =\n")
+    first, second = sweep_table.parse_table(table)
+    assert (first.lineno, second.lineno) == (4, 5)
+    assert (second.preset, second.seed, second.gamma_max) == ("demo", 0, 5.0)
+    assert second.name == "demo_rate-3.0_seed00" and abs(second.shear_rate - 1e-3) < 1e-15
+
+
+def make_sweep(table, *extra):
+    return subprocess.run(["make", "--no-print-directory", "sweep", f"TABLE={table}", *extra], cwd=paths.ROOT,
+                          capture_output=True, text=True, timeout=600)
+
+
+def test_make_sweep_runs_what_is_missing_reports_failures_and_never_redoes(study_table):
+    """Two tiny runs and one bad one (a variant the run refuses): the good ones finish,
+    the bad one is reported failed with its log; a second make does nothing."""
+    table = study_table(HEADER.replace("gamma_max", "gamma_max  dt") +
+                        "tiny  -2.0  0  0.05  0.05\ntiny  -2.5  0  0.05  0.05\ntiny  -2.0  0  0.05  5.0\n")
+    first = make_sweep(table, "-j2")
+    assert "2 done, 1 failed, 0 missing" in first.stdout, first.stdout + first.stderr
+    assert "failed   tiny_rate-2.0_seed00_dt5  (log runs/" in first.stdout
+    lines = sweep_table.parse_table(table)
+    stamps = [line.done_stamp for line in lines[:2]]
+    assert all(stamp.exists() for stamp in stamps)
+    mtimes = [stamp.stat().st_mtime for stamp in stamps]
+    second = make_sweep(table)
+    assert [stamp.stat().st_mtime for stamp in stamps] == mtimes, "a finished run must not be redone"
+    # only the failed line is tried again
+    assert second.stdout.count("yade_scripts/sweep_run.py") == 1, second.stdout
+    assert f"sweep_run.py {table.relative_to(paths.ROOT) if table.is_relative_to(paths.ROOT) else table}" in second.stdout
+
+
+def test_slurm_array_runs_two_lines(study_table, tmp_path):
+    reason = slurm_cluster.ensure_installed()
+    if reason:
+        pytest.skip(reason)
+    table = study_table(HEADER + "tiny  -2.0  1  0.05\ntiny  -2.5  1  0.05\n")
+    script = sweep_table.write_sbatch(table)
+    cluster = slurm_cluster.LocalCluster(tmp_path / "slurm")
+    try:
+        cluster.start()
+        result = cluster.sbatch_wait(script, timeout=600)
+    finally:
+        cluster.stop()
+    assert result.returncode == 0, result.stdout + result.stderr
+    for line in sweep_table.parse_table(table):
+        assert sweep_table.run_status(line) == "done", (line.name, list(line.run_dir.iterdir()))

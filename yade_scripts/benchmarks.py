@@ -1,0 +1,76 @@
+"""Throughput of the shear run: the bare engine loop against the full run.
+
+Shared by measure_throughput.py (for `make plan`) and bench_run.py (`make bench-run`).
+"""
+import json
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+from yade import Omega
+
+from postproc import paths
+from yade_scripts import run_config
+from yade_scripts.shear_run import ShearRun
+
+O = Omega()
+BENCH_RATE = 10 ** -2.5
+
+
+def bench_config(scene, out, gamma_max, **keys):
+    """A run file in out/ for scene; checkpoints every sync point so that their cost is counted."""
+    lines = {"scene": str(scene), "shear_rate": BENCH_RATE, "gamma_max": gamma_max, "output": str(out / "run"),
+             "snapshot_strains": [0.0], "progress_interval_s": 1e9, "checkpoint_interval_s": 1e-6, **keys}
+    path = out / "bench.toml"
+    path.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in lines.items()))
+    return run_config.load_run_config(path)
+
+
+def engine_loop(config, with_bond_checks=True):
+    """Seconds for the run's steps with YADE's engines only (and the broken-bond check, part of the model)."""
+    run = ShearRun(config)
+    run.build()
+    start = time.perf_counter()
+    done = 0
+    while done < run.steps_total:
+        chunk = min(run.check_steps, run.steps_total - done)
+        O.run(chunk, True)
+        done += chunk
+        if with_bond_checks:
+            run.registry.update_if_sheared()
+    return time.perf_counter() - start, run.steps_total, len(O.bodies)
+
+
+def full_run(config):
+    """Seconds for the same steps with recording, fragment counting, snapshots and checkpoints."""
+    run = ShearRun(config)
+    run.out.mkdir(parents=True, exist_ok=True)
+    run.build()
+    start = time.perf_counter()
+    run.loop(time.time())
+    return time.perf_counter() - start, run.steps_total, len(O.bodies)
+
+
+def measure(scene, gamma_max, repeats=1):
+    """Best-of-repeats times of the three loops on one scene, side by side."""
+    results = {}
+    for label, function in (("engine_only", lambda c: engine_loop(c, False)), ("model", engine_loop),
+                            ("full_run", full_run)):
+        best = None
+        for _ in range(repeats):
+            folder = Path(tempfile.mkdtemp(prefix="bench_"))
+            try:
+                seconds, steps, disks = function(bench_config(scene, folder, gamma_max))
+            finally:
+                shutil.rmtree(folder, ignore_errors=True)
+            best = seconds if best is None else min(best, seconds)
+        results[label] = {"seconds": best, "steps": steps, "disks": disks, "disk_steps_per_s": steps * disks / best}
+    return results
+
+
+def write_json(name, data):
+    paths.RESULTS.mkdir(exist_ok=True)
+    target = paths.RESULTS / name
+    target.write_text(json.dumps(data, indent=1))
+    return target

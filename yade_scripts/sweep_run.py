@@ -1,0 +1,73 @@
+"""Run one line of a sweep table: yade -n -x yade_scripts/sweep_run.py TABLE LINE
+
+LINE is the line number in the table file (as yade-batch counts). Under
+yade-batch (`yade-batch TABLE yade_scripts/sweep_run.py`) both come from the
+YADE_BATCH variable instead. Writes the run's input file to
+runs/<study>/configs/, builds the scene if it is missing, shears (resuming
+if a checkpoint exists) and marks the run folder done. Exit codes as shear.py.
+"""
+import json
+import os
+import sys
+from pathlib import Path
+
+# yade -x runs this file in its own namespace, where __file__ is /usr/bin/yade
+sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
+
+from materials import params  # noqa: E402
+from postproc import paths, sweep_table  # noqa: E402
+from yade_scripts import run_config  # noqa: E402
+
+
+def table_and_line(argv):
+    if len(argv) == 2:
+        return argv[0], int(argv[1])
+    batch = os.environ.get("YADE_BATCH", "")
+    if ":" in batch:  # yade-batch sets TABLE:LINE (inside an HTML link in its web view)
+        table, line = batch.rsplit(":", 1)
+        return table, int(line)
+    raise sweep_table.TableError("usage: sweep_run.py TABLE LINE (or run under yade-batch)")
+
+
+def write_config(line):
+    line.config_file.parent.mkdir(parents=True, exist_ok=True)
+    text = "".join(f"{key} = {json.dumps(value)}\n" for key, value in line.run_config().items())
+    tmp = line.config_file.with_suffix(".tmp")
+    tmp.write_text(f"# {line.table}:{line.lineno}\n" + text)
+    tmp.replace(line.config_file)
+    return line.config_file
+
+
+def ensure_scene(line):
+    if line.scene.exists():
+        return
+    from yade_scripts import scene_builder
+    spec = scene_builder.load_spec(line.preset, line.seed)
+    scene = scene_builder.build_scene(spec, params.load_material(), params.read_toml(paths.MATERIALS / "packing.toml"),
+                                      progress=lambda m: print(m, file=sys.stderr, flush=True))
+    scene_builder.save_scene(scene, line.scene)
+
+
+def main():
+    try:
+        table, lineno = table_and_line(sys.argv[1:])
+        line = sweep_table.line_by_number(table, lineno)
+        ensure_scene(line)
+        config = run_config.load_run_config(write_config(line))
+        from yade_scripts.shear_run import RunError, ShearRun
+        run = ShearRun(config)
+        run.status()
+    except (sweep_table.TableError, params.ParameterError, RuntimeError, ValueError) as error:
+        print(f"sweep_run: {error}", file=sys.stderr)
+        sys.exit(2)
+    try:
+        run.execute()
+    except RunError as error:
+        print(f"sweep_run: {error}", file=sys.stderr)
+        sys.exit(3)
+    line.done_stamp.touch()
+    sys.exit(0)
+
+
+if __name__ == "__main__":
+    main()
