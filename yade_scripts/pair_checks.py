@@ -216,10 +216,10 @@ def contact_point_relative_velocity(scene):
     return reference_contact.contact_point_velocities(x1, x2, v1, v2, b1.angVel[2], b2.angVel[2], *scene.radii)
 
 
-def collide_in_yade(material, variant, cfg, tangential):
+def collide_in_yade(material, variant, cfg, tangential, dt=None):
     col = cfg["collision"]
     vn, vt = -col["approach_speed"], (col["tangential_speed"] if tangential else 0.0)
-    scene = PairScene(material, variant, SIZE_SMALL, SIZE_SMALL, _small(material), col["dt"], bonded=False)
+    scene = PairScene(material, variant, SIZE_SMALL, SIZE_SMALL, _small(material), dt or col["dt"], bonded=False)
     m1, m2 = (O.bodies[i].state.mass for i in (0, 1))
     O.bodies[0].state.vel = Vector3(-vn * m2 / (m1 + m2), -vt * m2 / (m1 + m2), 0.0)
     O.bodies[1].state.vel = Vector3(vn * m1 / (m1 + m2), vt * m1 / (m1 + m2), 0.0)
@@ -254,6 +254,13 @@ def check_restitution(material, variant, cfg):
             results.append(judge("oblique restitution et", et, paper_et, col["et_tolerance"], expected=own_et, kind="absolute",
                                  note=f"paper model with disk rotation gives {paper_et:.3f} (stated 0.043); "
                                       f"realisation {variant.unbonded_law}"))
+    run_dt = cfg["loading"]["dt"]
+    (en_run, _), _ = collide_in_yade(material, variant, cfg, False, dt=run_dt)
+    head_on = (m1, m2, r, r, -col["approach_speed"], 0.0, col["reference_dt"])
+    own_en = reference_contact.collide(own_model, *head_on)[0]
+    paper_en = reference_contact.collide(paper_model, *head_on)[0]
+    results.append(judge(f"head-on en at the runs' dt = {run_dt}", en_run, paper_en, col["en_tolerance_run_dt"],
+                         expected=own_en, note="the time step's own error"))
     return results
 
 
