@@ -1,0 +1,300 @@
+"""Reading a study: the run folders written by yade_scripts/shear_run.py.
+
+A study is a folder (runs/<study>/) whose sub-folders are runs; each run folder
+holds run.json (frozen configuration and status), timeseries.csv (one row per
+0.01 of strain) and snapshots/gamma_<g>.npz. Nothing here writes into a run
+folder: raw outputs are only read.
+
+Which runs a figure may use (see Run.usable):
+- status "finished": used;
+- status "running" with at least two rows: used and marked partial (a study
+  still in progress; figures and the report say how many were partial);
+- status "failed: ...": not used (a run is declared failed when its overlaps
+  or kinetic energy blew up, so its last rows are not trustworthy).
+"""
+import json
+import math
+import re
+import warnings
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+TIMESERIES_COLUMNS = (
+    "step", "gamma", "time", "Pxx", "Pyy", "Pxy", "Pxy_kinetic", "intact_bonds", "fragments",
+    "mean_fragment_size", "largest_fragment", "kinetic_energy", "contact_number", "bonds_broken",
+    "max_overlap",
+)
+SNAPSHOT_NAME = re.compile(r"^gamma_(?P<gamma>[0-9.eE+-]+)\.npz$")
+# a snapshot file is named after its target strain; a request matches it when
+# closer than this (the targets of one run are at least 0.1 apart)
+SNAPSHOT_TOLERANCE = 0.05
+# a partial run needs this many rows to give a strain range at all
+MIN_PARTIAL_ROWS = 2
+
+
+class RunFolderWarning(UserWarning):
+    """A folder of a study that is not a readable run (it is skipped)."""
+
+
+@dataclass(frozen=True)
+class SkippedFolder:
+    """A sub-folder of a study that load_study could not read, and why."""
+    path: Path
+    reason: str
+
+
+@dataclass
+class Run:
+    """One run folder: its configuration and status (run.json), time series and snapshots."""
+    name: str
+    path: Path
+    info: dict
+    timeseries: pd.DataFrame
+    timeseries_notes: list = field(default_factory=list)
+
+    @property
+    def config(self):
+        return self.info["config"]
+
+    @property
+    def status(self):
+        return str(self.info.get("status", "unknown"))
+
+    @property
+    def finished(self):
+        return self.status == "finished"
+
+    @property
+    def failed(self):
+        return self.status.startswith("failed")
+
+    @property
+    def partial(self):
+        """Used although not finished (a study in progress)."""
+        return self.usable and not self.finished
+
+    @property
+    def usable(self):
+        if self.finished:
+            return len(self.timeseries) > 0
+        return not self.failed and len(self.timeseries) >= MIN_PARTIAL_ROWS
+
+    @property
+    def rate(self):
+        """The reduced shear rate gamma_dot* of the run."""
+        return float(self.config["shear_rate"])
+
+    @property
+    def log_rate(self):
+        return round(math.log10(self.rate), 2)
+
+    @property
+    def seed(self):
+        return int(self.config.get("seed", self.info.get("seed", -1)))
+
+    @property
+    def scene(self):
+        return str(self.config.get("scene", ""))
+
+    @property
+    def preset(self):
+        """The scene preset, from the scene file name <preset>_seed<NN>.npz."""
+        return scene_preset(self.scene)
+
+    @property
+    def gamma_end(self):
+        """The last strain recorded in the time series (nan with no row)."""
+        return float(self.timeseries["gamma"].iloc[-1]) if len(self.timeseries) else float("nan")
+
+    @property
+    def gamma_reached(self):
+        return float(self.info.get("gamma_reached", self.gamma_end))
+
+    @property
+    def gamma_max(self):
+        return float(self.config.get("gamma_max", float("nan")))
+
+    @property
+    def wall_time_s(self):
+        return float(self.info.get("wall_time_s", float("nan")))
+
+    @property
+    def record_interval(self):
+        return float(self.config.get("record_interval", 0.01))
+
+    def column(self, name):
+        """A time-series column as a float array."""
+        return self.timeseries[name].to_numpy(dtype=float)
+
+    @cached_property
+    def cluster_id(self):
+        """Initial cluster of each disk (cluster_id.npy, else from the first snapshot)."""
+        path = self.path / "cluster_id.npy"
+        if path.exists():
+            return np.load(path)
+        strains = self.snapshot_strains()
+        if strains:
+            return self.snapshot(strains[0], keys=("cluster_id",))["cluster_id"]
+        return None
+
+    @property
+    def n_disks(self):
+        ids = self.cluster_id
+        return None if ids is None else int(len(ids))
+
+    @property
+    def n_clusters(self):
+        ids = self.cluster_id
+        return None if ids is None else int(np.unique(ids).size)
+
+    def snapshot_files(self):
+        """{target strain: path} of the complete snapshot files (temporary files ignored)."""
+        folder = self.path / "snapshots"
+        found = {}
+        if folder.is_dir():
+            for path in folder.iterdir():
+                match = SNAPSHOT_NAME.match(path.name)
+                if match:
+                    try:
+                        found[float(match["gamma"])] = path
+                    except ValueError:
+                        continue
+        return dict(sorted(found.items()))
+
+    def snapshot_strains(self):
+        """Target strains of the available snapshots, increasing."""
+        return list(self.snapshot_files())
+
+    def nearest_snapshot_strain(self, gamma, tolerance=SNAPSHOT_TOLERANCE):
+        """The available snapshot target nearest to gamma, or None if none is within tolerance."""
+        strains = self.snapshot_strains()
+        if not strains:
+            return None
+        best = min(strains, key=lambda g: abs(g - gamma))
+        return best if abs(best - gamma) <= tolerance else None
+
+    def snapshot(self, gamma, keys=None, tolerance=SNAPSHOT_TOLERANCE):
+        """The snapshot nearest to the target strain gamma as a dict of arrays, or None.
+
+        None when the run has no snapshot within `tolerance` of gamma (pass
+        math.inf for the nearest one whatever its strain). keys: load only
+        these arrays (all by default); 0-d arrays come back as floats.
+        """
+        target = self.nearest_snapshot_strain(gamma, tolerance)
+        if target is None:
+            return None
+        with np.load(self.snapshot_files()[target]) as npz:
+            names = npz.files if keys is None else list(keys)
+            missing = [k for k in names if k not in npz.files]
+            if missing:
+                raise KeyError(f"{self.path}: snapshot gamma={target:g} lacks {missing}")
+            data = {k: npz[k] for k in names}
+        data = {k: (float(v) if v.ndim == 0 and v.dtype.kind == "f" else v) for k, v in data.items()}
+        data.setdefault("target_gamma", target)
+        return data
+
+    def describe(self):
+        """One line for logs: name, rate, seed, status, rows, strain reached."""
+        return (f"{self.name}: rate 10^{self.log_rate:g}, seed {self.seed}, {self.status}, "
+                f"{len(self.timeseries)} rows, gamma {self.gamma_end:.3g}")
+
+
+def scene_preset(scene_path):
+    """'scenes/demo_seed00.npz' -> 'demo' (the stem without its _seed<NN> tail)."""
+    stem = Path(scene_path).stem
+    return re.sub(r"_seed\d+$", "", stem) if stem else "unknown"
+
+
+def read_timeseries(path):
+    """timeseries.csv as a DataFrame of complete rows with strictly increasing strain.
+
+    A run still being written may end in a half-written line, and a resumed
+    run rewrites its file; such rows are dropped here (in memory only, the
+    file is not touched). Returns (frame, notes) with a note per kind of
+    dropped row.
+    """
+    frame = pd.read_csv(path, on_bad_lines="skip")
+    missing = [c for c in TIMESERIES_COLUMNS if c not in frame.columns]
+    if missing:
+        raise ValueError(f"columns {missing} missing")
+    notes = []
+    numeric = frame[list(TIMESERIES_COLUMNS)].apply(pd.to_numeric, errors="coerce")
+    complete = numeric.notna().all(axis=1)
+    if not complete.all():
+        notes.append(f"{int((~complete).sum())} incomplete row(s) dropped")
+    numeric = numeric[complete]
+    # keep rows whose strain exceeds every earlier one
+    gamma = numeric["gamma"].to_numpy()
+    increasing = gamma > np.maximum.accumulate(np.concatenate([[-np.inf], gamma[:-1]]))
+    if not increasing.all():
+        notes.append(f"{int((~increasing).sum())} row(s) with non-increasing strain dropped")
+    numeric = numeric[increasing].reset_index(drop=True)
+    for name in ("step", "intact_bonds", "fragments", "largest_fragment", "bonds_broken"):
+        numeric[name] = numeric[name].astype(np.int64)
+    return numeric, notes
+
+
+def read_run(folder):
+    """A Run from a folder, or a SkippedFolder saying why it cannot be read."""
+    folder = Path(folder)
+    absent = [n for n in ("run.json", "timeseries.csv") if not (folder / n).is_file()]
+    if absent:
+        return SkippedFolder(folder, "no " + " and no ".join(absent))
+    try:
+        info = json.loads((folder / "run.json").read_text())
+        float(info["config"]["shear_rate"])
+    except (json.JSONDecodeError, KeyError, TypeError, ValueError) as error:
+        return SkippedFolder(folder, f"run.json unreadable ({type(error).__name__}: {error})")
+    try:
+        frame, notes = read_timeseries(folder / "timeseries.csv")
+    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
+        return SkippedFolder(folder, f"timeseries.csv unreadable ({error})")
+    return Run(folder.name, folder, info, frame, notes)
+
+
+def scan_study(study_dir):
+    """(runs, skipped): every sub-folder of the study read as a Run or set aside.
+
+    Files beside the run folders (run .toml files, logs) are not folders and
+    are ignored silently; sub-folders that are not runs are returned in
+    `skipped`. Runs are sorted by rate, then seed.
+    """
+    study_dir = Path(study_dir)
+    if not study_dir.is_dir():
+        raise FileNotFoundError(f"no study folder {study_dir}")
+    runs, skipped = [], []
+    for folder in sorted(p for p in study_dir.iterdir() if p.is_dir()):
+        result = read_run(folder)
+        (skipped if isinstance(result, SkippedFolder) else runs).append(result)
+    runs.sort(key=lambda r: (r.rate, r.seed, r.name))
+    return runs, skipped
+
+
+def load_study(study_dir):
+    """Every readable run of a study (sorted by rate and seed), warning about the rest.
+
+    One RunFolderWarning lists all the skipped folders and their reasons.
+    """
+    runs, skipped = scan_study(study_dir)
+    if skipped:
+        listing = "; ".join(f"{s.path.name}: {s.reason}" for s in skipped)
+        warnings.warn(f"{study_dir}: skipped {len(skipped)} folder(s) that are not runs: {listing}",
+                      RunFolderWarning, stacklevel=2)
+    return runs
+
+
+def usable_runs(runs, finished_only=False):
+    """The runs figures may use: finished ones, plus partial ones unless finished_only."""
+    return [r for r in runs if r.usable and (r.finished or not finished_only)]
+
+
+def group_by_rate(runs):
+    """{log_rate: [runs]} with rates increasing (slowest first) and runs sorted by seed."""
+    groups = {}
+    for run in sorted(runs, key=lambda r: (r.rate, r.seed, r.name)):
+        groups.setdefault(run.log_rate, []).append(run)
+    return dict(sorted(groups.items()))

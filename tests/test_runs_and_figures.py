@@ -1,0 +1,169 @@
+"""Run-folder reading, figure scripts and the report on tiny synthetic studies with known answers.
+
+The studies come from postproc.bench_figures.write_synthetic_study: <k> is
+constant to gamma = 0.5 and then exactly (n_disks / n_clusters) * c_seed *
+0.5 / gamma, so beta = 1 for every run and for their mean; -Pxy =
+1e-3 rate^0.5 c_seed (noise-free here) so its log-log slope against the rate
+is exactly 0.5 and it does not change with gamma.
+"""
+import json
+import os
+import tempfile
+
+os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from postproc import report  # noqa: E402
+from postproc.bench_figures import STRESS_RATE_EXPONENT, write_synthetic_study  # noqa: E402
+from postproc.figures import common, fig3_mean_fragment_size, fig6_shear_stress  # noqa: E402
+from postproc.runs import RunFolderWarning, group_by_rate, load_study  # noqa: E402
+
+RATES = (-3.0, -2.5)
+SEEDS = (0, 1)
+N_DISKS, N_CLUSTERS = 200, 4
+SMALL = dict(log_rates=RATES, seeds=SEEDS, n_disks=N_DISKS, n_clusters=N_CLUSTERS, n_rows=501,
+             gamma_max=5.0, snapshot_strains=(0.0, 0.5, 1.0, 5.0), stress_noise=0.0)
+# exact curves: only least-squares rounding separates beta from 1
+EXACT = 1e-9
+
+
+@pytest.fixture(scope="module")
+def study_dir(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("studies") / "tiny"
+    write_synthetic_study(folder, **SMALL)
+    return folder
+
+
+@pytest.fixture(scope="module")
+def study(study_dir):
+    return common.load(study_dir)
+
+
+def test_load_study_finds_every_run_with_its_parameters(study_dir):
+    runs = load_study(study_dir)
+    assert len(runs) == len(RATES) * len(SEEDS)
+    groups = group_by_rate(runs)
+    assert list(groups) == list(RATES)                    # slowest first
+    for log_rate, rs in groups.items():
+        assert [r.seed for r in rs] == list(SEEDS)
+        assert all(r.rate == pytest.approx(10.0 ** log_rate, rel=1e-12) for r in rs)
+    run = runs[0]
+    assert run.finished and run.usable and not run.partial
+    assert run.preset == "synthetic" and run.n_disks == N_DISKS and run.n_clusters == N_CLUSTERS
+    assert len(run.timeseries) == SMALL["n_rows"]
+    assert run.snapshot_strains() == [0.0, 0.5, 1.0, 5.0]
+
+
+def test_snapshot_is_the_nearest_within_tolerance_or_none(study_dir):
+    run = load_study(study_dir)[0]
+    snap = run.snapshot(0.98)                               # nearest target 1.0
+    assert snap["target_gamma"] == 1.0 and snap["positions"].shape == (N_DISKS, 2)
+    assert isinstance(snap["L"], float)
+    assert run.snapshot(3.0) is None                        # nothing within 0.05
+    assert run.snapshot(4.0, tolerance=np.inf)["target_gamma"] == 5.0
+    assert set(run.snapshot(0.0, keys=("bonds",))) == {"bonds", "target_gamma"}
+
+
+def test_malformed_folders_are_skipped_with_a_warning(tmp_path):
+    write_synthetic_study(tmp_path, **{**SMALL, "log_rates": (-3.0,), "seeds": (0,)})
+    (tmp_path / "no_timeseries").mkdir()
+    (tmp_path / "no_timeseries" / "run.json").write_text(json.dumps({"config": {"shear_rate": 1e-3}}))
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "notes.toml").write_text("files beside the runs are not runs\n")
+    with pytest.warns(RunFolderWarning) as caught:
+        runs = load_study(tmp_path)
+    assert len(runs) == 1
+    message = str(caught[0].message)
+    assert "no_timeseries" in message and "empty" in message and "notes.toml" not in message
+
+
+def test_partial_and_failed_runs(tmp_path):
+    """A running run with rows is used and marked partial; a failed run is not used."""
+    write_synthetic_study(tmp_path, **{**SMALL, "log_rates": (-3.0,), "seeds": (0, 1, 2)})
+    folders = sorted(p for p in tmp_path.iterdir() if p.is_dir())
+    for folder, status in zip(folders[1:], ("running", "failed: overlap 0.9")):
+        info = json.loads((folder / "run.json").read_text())
+        info["status"] = status
+        (folder / "run.json").write_text(json.dumps(info))
+    # a half-written last line, as in a run being written
+    with open(folders[1] / "timeseries.csv", "a") as handle:
+        handle.write("99999,5.01,12")
+    s = common.load(tmp_path)
+    assert [r.status.split(":")[0] for r in s.runs] == ["finished", "running", "failed"]
+    assert [r.name for r in s.used] == [f.name for f in folders[:2]]
+    assert s.used[1].partial and s.used[1].timeseries_notes == ["1 incomplete row(s) dropped"]
+    assert len(s.used[1].timeseries) == SMALL["n_rows"]
+    assert "(1 partial)" in common.runs_per_rate_text(s.by_rate)
+    assert [r.name for r in common.load(tmp_path, finished_only=True).used] == [folders[0].name]
+
+
+def test_block_and_window_averages():
+    gamma = np.arange(0, 101) * 0.01                        # 0 .. 1 every 0.01
+    values = gamma.copy()
+    centres, means = common.block_average(gamma, values, 0.1)
+    assert len(centres) == 10                              # the last block closes at 1.0
+    np.testing.assert_allclose(means, centres, atol=1e-12)  # a linear function: block mean = its centre
+    np.testing.assert_allclose(centres[:9], 0.045 + 0.1 * np.arange(9), atol=1e-12)
+
+
+def test_verdict_rule():
+    allowed = (0.0, 2.0)
+    assert report.verdict(1.0, (0.5, 1.5), allowed) == report.AGREES
+    assert report.verdict(3.0, (2.5, 3.5), allowed) == report.DISAGREES
+    assert report.verdict(1.9, (1.5, 2.5), allowed) == report.INCONCLUSIVE
+    assert report.verdict(1.0, (np.nan, np.nan), allowed).startswith(report.INCONCLUSIVE)
+    assert report.verdict(np.nan, (np.nan, np.nan), allowed) == report.NOT_MEASURED
+    assert report.verdict(2.0, (1.9, 2.1), (11 / 6, np.inf)) == report.AGREES
+
+
+def test_fig3_and_fig6_write_their_files(study_dir, tmp_path):
+    for module in (fig3_mean_fragment_size, fig6_shear_stress):
+        written = module.main([str(study_dir), "--figures", str(tmp_path)])
+        assert sorted(p.name for p in written) == [f"{module.STEM}.pdf", f"{module.STEM}.png"]
+        assert all(p.parent == tmp_path and p.stat().st_size > 1000 for p in written)
+
+
+def test_report_beta_and_verdicts(study_dir, study, tmp_path):
+    fig3_mean_fragment_size.main([str(study_dir), "--figures", str(tmp_path)])
+    output = tmp_path / "REPORT.md"
+    path, claims = report.main([str(study_dir), "--figures", str(tmp_path), "--output", str(output),
+                                "--n-boot", "50"])
+    text = output.read_text()
+    by_key = {}
+    for c in claims:
+        by_key.setdefault(c.key, []).append(c)
+    betas = by_key["beta"]
+    assert len(betas) == len(RATES)
+    for c in betas:
+        assert abs(c.value - 1.0) < EXACT
+        assert c.verdict == report.AGREES                   # [1, 1] inside the paper's [0, 2]
+    # <k>(0) = disks per cluster, not the paper's 2/3 of it: outside its +-10 %
+    assert by_key["initial_size"][0].verdict == report.DISAGREES
+    assert by_key["initial_size"][0].value == pytest.approx(N_DISKS / N_CLUSTERS * np.mean(
+        [1.0 + 0.02 * (s % 5 - 2) for s in SEEDS]), rel=1e-12)
+    slope_05 = by_key["stress_rate"][0]
+    assert abs(slope_05.value - STRESS_RATE_EXPONENT) < EXACT
+    assert slope_05.verdict == report.AGREES
+    for c in by_key["stress_strain"]:
+        assert abs(c.value) < EXACT                         # noise-free and constant in gamma
+    assert all(not c.verdict.startswith(report.NOT_MEASURED) for c in by_key["alpha"])
+    assert "| claim | paper (allowed range) | ours | runs | verdict |" in text
+    assert all(run.name in text for run in study.runs)
+    assert "![Fig. 3: mean fragment size against strain](fig3_mean_fragment_size.png)" in text
+    assert "not made yet" in text                           # fig2, 4, 5, 6 were not made here
+
+
+def test_report_on_a_study_short_of_gamma_5(tmp_path):
+    """No run reaches gamma = 5: P(k) and the gamma = 5 stress slope are 'not yet measured'."""
+    folder = tmp_path / "short"
+    write_synthetic_study(folder, **{**SMALL, "n_rows": 101, "gamma_max": 1.0,
+                                     "snapshot_strains": (0.0, 0.5, 1.0)})
+    _, claims = report.main([str(folder), "--figures", str(tmp_path), "--output", str(tmp_path / "R.md"),
+                             "--n-boot", "20"])
+    for c in claims:
+        if c.key == "alpha" or (c.key == "stress_rate" and "gamma = 5" in c.claim):
+            assert c.verdict.startswith(report.NOT_MEASURED), c
+    strain, note = common.distribution_strain(common.load(folder).used)
+    assert strain == 1.0 and "largest snapshot strain common" in note
