@@ -91,3 +91,13 @@ paper: deps ## the paper's full study (60 runs, ~2000 core-hours): prints the pl
 .PHONY: bench-run
 bench-run: deps ## cost of recording/fragments/checkpoints over the bare engine loop (demo, lite) -> results/bench_run.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_run.py $(PRESETS)
+
+.PHONY: bench-sweep bench-figures bench-pack
+bench-sweep: deps ## make -j2 sweep of four demo runs against the same one after another -> results/bench_sweep.json
+	cd $(ROOT) && $(PYTHON) -m postproc.bench_sweep
+
+bench-figures: deps ## all figures and the report for a synthetic study of 30 runs of 30 000 disks
+	cd $(ROOT) && $(PYTHON) -m postproc.bench_figures
+
+bench-pack: deps ## time packing a fresh 500- and 1000-disk cluster on one core -> results/bench_packing.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_packing.py

@@ -128,6 +128,8 @@ class ShearRun:
         self.registry = BondRegistry(bonds)
         self.cluster_id = scene.cluster_id
         self.L = L
+        self.scene_info = {"preset": scene.metadata["spec"]["preset"], "disks": len(scene.radii),
+                           "clusters": int(scene.cluster_id.max()) + 1, "L": L, "bonds_in_scene": len(scene.bonds)}
         self.start_shear(scene)
         self.state = {"iter_start": O.iter, "time_start": O.time, "rows": 0, "bonds_at_last_row": len(bonds),
                       "snapshots_done": []}
@@ -282,7 +284,8 @@ class ShearRun:
             np.save(self.out / "cluster_id.npy", self.cluster_id)
             self.write_run_json(config=self.config.as_dict(), seed=self.config.seed, status="running",
                                 yade_version=yade.config.version, project_commit=project_commit(),
-                                started=now(), threads=O.numThreads, steps_total=self.steps_total,
+                                started=now(), threads=O.numThreads, steps_total=self.steps_total, scene_info=self.scene_info,
+                                snapshot_strains_kept=list(self.config.kept_snapshot_strains),
                                 steps_per_record=self.steps_per_record, wall_time_s=0.0, resumes=[])
             self.timeseries.write_text(",".join(shear_state.TIMESERIES_COLUMNS) + "\n")
         else:

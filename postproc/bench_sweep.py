@@ -1,0 +1,52 @@
+"""Parallel sweep against serial: python3 -m postproc.bench_sweep (make bench-sweep)
+
+Writes two copies of a four-run demo table (gamma_dot* = 10^-2.5, gamma = 0.5,
+seeds 0-3), runs `make sweep` on one with -j1 and on the other with -j2, in
+one command, and prints the ratio of the wall times. Scenes are built first,
+so that both time the shear runs only. Study folders are removed afterwards.
+"""
+import json
+import shutil
+import subprocess
+import sys
+import time
+
+from postproc import paths, sweep_table
+
+LINES = "preset  log_rate  seed  gamma_max\n" + "".join(f"demo  -2.5  {seed}  0.5\n" for seed in range(4))
+
+
+def timed_sweep(table, jobs):
+    start = time.perf_counter()
+    subprocess.run(["make", "--no-print-directory", f"-j{jobs}", "sweep", f"TABLE={table}"], cwd=paths.ROOT,
+                   check=True, capture_output=True)
+    return time.perf_counter() - start
+
+
+def main():
+    tables = {}
+    for jobs in (1, 2):
+        table = paths.RESULTS / f"bench_sweep_j{jobs}.table"
+        paths.RESULTS.mkdir(exist_ok=True)
+        table.write_text(LINES)
+        tables[jobs] = table
+    try:
+        for line in sweep_table.parse_table(tables[1]):
+            if not line.scene.exists():
+                subprocess.run(["yade", "-n", "-x", "yade_scripts/build_scene.py", line.preset, str(line.seed)],
+                               cwd=paths.ROOT, check=True, capture_output=True)
+        serial = timed_sweep(tables[1], 1)
+        parallel = timed_sweep(tables[2], 2)
+    finally:
+        for table in tables.values():
+            shutil.rmtree(sweep_table.study_dir(table), ignore_errors=True)
+            table.unlink(missing_ok=True)
+    ratio = parallel / serial
+    result = {"serial_s": serial, "parallel_j2_s": parallel, "ratio": ratio, "runs": 4}
+    (paths.RESULTS / "bench_sweep.json").write_text(json.dumps(result, indent=1))
+    print(f"four demo runs: serial {serial:.1f} s, make -j2 {parallel:.1f} s, ratio {ratio:.2f} (target <= 0.55)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
