@@ -21,17 +21,11 @@ def main():
         sys.exit(2)
     try:
         config = run_config.load_run_config(sys.argv[1])
-        from yade_scripts.shear_run import RunError, ShearRun
-        run = ShearRun(config)
-        run.status()
-    except (params.ParameterError, RuntimeError) as error:
+    except params.ParameterError as error:
         print(f"shear: {error}", file=sys.stderr)
         sys.exit(2)
-    try:
-        run.execute()
-    except RunError as error:
-        print(f"shear: {error}", file=sys.stderr)
-        sys.exit(3)
+    from yade_scripts import shear_run
+    shear_run.execute_or_exit(shear_run.prepare(config, "shear"), "shear")
     sys.exit(0)
 
 

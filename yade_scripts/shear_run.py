@@ -339,3 +339,23 @@ class ShearRun:
               f"{rate * len(O.bodies):.2e} disk-steps/s, {len(self.registry.bonds)} bonds, "
               f"about {left / 60:.1f} min left", file=self.log, flush=True)
 
+
+def prepare(config, program):
+    """A ShearRun whose output folder has been checked; exit 2 with one line if it cannot run."""
+    try:
+        run = ShearRun(config)
+        run.status()
+    except (params.ParameterError, RuntimeError) as error:
+        print(f"{program}: {error}", file=sys.stderr)
+        sys.exit(2)
+    return run
+
+
+def execute_or_exit(run, program):
+    """Shear a prepared run; exit 3 with its message on a numerical failure."""
+    try:
+        run.execute()
+    except RunError as error:
+        print(f"{program}: {error}", file=sys.stderr)
+        sys.exit(3)
+

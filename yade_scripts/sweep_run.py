@@ -54,17 +54,11 @@ def main():
         line = sweep_table.line_by_number(table, lineno)
         ensure_scene(line)
         config = run_config.load_run_config(write_config(line))
-        from yade_scripts.shear_run import RunError, ShearRun
-        run = ShearRun(config)
-        run.status()
     except (sweep_table.TableError, params.ParameterError, RuntimeError, ValueError) as error:
         print(f"sweep_run: {error}", file=sys.stderr)
         sys.exit(2)
-    try:
-        run.execute()
-    except RunError as error:
-        print(f"sweep_run: {error}", file=sys.stderr)
-        sys.exit(3)
+    from yade_scripts import shear_run
+    shear_run.execute_or_exit(shear_run.prepare(config, "sweep_run"), "sweep_run")
     line.done_stamp.touch()
     sys.exit(0)
 
