@@ -120,6 +120,36 @@ def test_bonds_are_exactly_the_pairs_with_gap_below_u_dij(material, cluster):
     assert got == expected
 
 
+def test_finishing_keeps_a_bond_just_below_u():
+    """The dilation that removes overlaps must not break a disk's only bond (YADE-free).
+
+    Disks 0 and 1 overlap by 1e-4 d; disk 2's only bond is to disk 1 at a gap
+    just below u d_ij. Dilating after attaching loose groups (generator version 1)
+    widened that gap past u d_ij and left disk 2 isolated; finish_cluster dilates
+    first and then attaches.
+    """
+    u = 5e-3
+    radii = np.full(3, 0.5)
+    x1 = 1 - 1e-4
+    positions = np.array([[-x1 / 2, 0.0], [x1 / 2, 0.0], [x1 / 2 + 1 + 0.999 * u, 0.0]])
+    assert len(cluster_packing.bonded_pairs(positions, radii, u)) == 2
+    old_order = cluster_packing.remove_overlaps(cluster_packing.attach_loose_groups(positions, radii, u), radii)
+    assert len(cluster_packing.bonded_pairs(old_order, radii, u)) == 1  # the defect this guards against
+    finished = cluster_packing.finish_cluster(positions, radii, u)
+    bonds = cluster_packing.bonded_pairs(finished, radii, u)
+    assert fragment_stats(3, bonds).n_fragments == 1
+    _, _, gaps, _ = all_pair_gaps(finished, radii)
+    assert gaps.min() >= 0
+
+
+def test_seed_that_left_an_isolated_disk(material, packing):
+    """N = 500, seed 46: generator version 1 left one disk isolated (found by scene_survey, paper seed 2)."""
+    cluster = cluster_packing.pack_cluster(500, 46, material, packing)
+    report = cluster_packing.cluster_report(cluster, material.u)
+    assert (report.isolated, report.largest_component) == (0, 500), report
+    assert report.max_overlap < packing["cluster"]["max_overlap"]
+
+
 # --- determinism ---------------------------------------------------------------------
 
 def test_same_seed_is_bit_for_bit_identical(cluster, cluster_again):

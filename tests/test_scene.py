@@ -204,6 +204,19 @@ def test_one_cluster_preset_refused(tmp_path, material, packing, counts):
         scene_builder.build_scene(spec, material, packing, progress=lambda message: None)
 
 
+def test_two_equal_clusters_cannot_reach_the_fraction(tmp_path, material, packing):
+    """Two circles of D in a periodic square are at most L/sqrt(2) apart: fraction <= pi/4 < 0.80.
+
+    load_spec accepts the fraction (it is below the bidisperse limit); the
+    placement must then refuse it rather than return overlapping clusters.
+    """
+    path = write_presets(tmp_path, "cluster_fraction = 0.80\n[two]\n"
+                                   "n_small = 2\nN_small = 250\nn_large = 0\nN_large = 500\n")
+    spec = scene_builder.load_spec("two", 0, path=path)
+    with pytest.raises(params.ParameterError, match="cluster fraction cannot be reached"):
+        scene_builder.build_scene(spec, material, packing, progress=lambda message: None)
+
+
 def test_no_cluster_and_negative_seed_refused():
     with pytest.raises(params.ParameterError, match="has no cluster"):
         scene_builder.load_spec("demo", 0, {"n_small": 0, "n_large": 0})

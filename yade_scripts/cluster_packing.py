@@ -2,8 +2,8 @@
 
 YADE does the packing (frictionless disks grown inside a rigid ring, then
 pressed by a central gravity stepped down); numpy finishes it geometrically:
-rattlers are moved onto their nearest neighbour, so that none is left without
-a bond, and a dilation far below u removes the residual overlaps.
+a dilation far below u removes the residual overlaps, then rattlers are moved
+onto their nearest neighbour, so that none is left without a bond.
 Clusters are cached in library/clusters/ and rebuilt when the generator's
 parameters change.
 """
@@ -174,6 +174,18 @@ def remove_overlaps(positions, radii):
     return positions * factor
 
 
+def finish_cluster(packed, radii, u):
+    """Remove the compaction's residual overlaps, then bond every loose group to the cluster.
+
+    The dilation comes first: it widens every gap by up to (factor - 1) * distance
+    (a few 1e-6 d), which would break a bond sitting just below u d_ij (and leave
+    a disk isolated) if the loose groups had already been attached. Attaching
+    afterwards keeps every gap >= 0 (see attach_loose_groups) and checks the
+    bonds on the final positions.
+    """
+    return attach_loose_groups(remove_overlaps(packed, radii), radii, u)
+
+
 def pack_cluster(n_disks, seed, material, packing):
     """Pack one cluster of n_disks; deterministic in (n_disks, seed, parameters).
 
@@ -193,7 +205,7 @@ def pack_cluster(n_disks, seed, material, packing):
         _, gaps = neighbour_gaps(packed, radii, 2 * radii.max())
         overlap = -gaps.min()
         if overlap <= cl["max_overlap_after_compaction"]:
-            packed = remove_overlaps(attach_loose_groups(packed, radii, material.u), radii)
+            packed = finish_cluster(packed, radii, material.u)
             return Cluster(packed, radii, diameter, seed)
         worst = max(worst, overlap)
     raise ValueError(
@@ -234,7 +246,9 @@ def generator_signature(n_disks, seed, material, packing):
     return {
         "n_disks": n_disks, "seed": seed,
         "diameter_small": material.diameter_small, "diameter_ratio": material.diameter_ratio, "u": material.u,
-        "packing": packing, "generator_version": 1,
+        "packing": packing,
+        # 2: overlaps removed before loose groups are attached (version 1 could leave a disk isolated)
+        "generator_version": 2,
     }
 
 
