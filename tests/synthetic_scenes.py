@@ -35,11 +35,12 @@ def gas_scene(path, material, n_disks, L, seed=0):
     return scene
 
 
-def lattice_cluster_scene(path, material, clusters_per_side, cluster_radius, spacing, seed=0):
+def lattice_cluster_scene(path, material, clusters_per_side, cluster_radius, spacing, seed=0, y_shift=0.0):
     """Round clusters of small disks on a triangular lattice at contact (every neighbour pair bonded).
 
     Clusters sit on a square grid of pitch `spacing` (in d); the cell is
-    clusters_per_side * spacing wide.
+    clusters_per_side * spacing wide. y_shift = spacing / 2 puts a row of
+    clusters across the periodic boundary y = 0.
     """
     d = material.diameter_small
     L = clusters_per_side * spacing
@@ -53,7 +54,8 @@ def lattice_cluster_scene(path, material, clusters_per_side, cluster_radius, spa
     local = np.array(local)
     positions, cluster_id, bonds, centres = [], [], [], []
     for k in range(clusters_per_side ** 2):
-        centre = (np.array([k % clusters_per_side, k // clusters_per_side]) + 0.5) * spacing
+        centre = np.mod((np.array([k % clusters_per_side, k // clusters_per_side]) + 0.5) * spacing
+                        + np.array([0.0, y_shift]), L)
         offset = len(local) * k
         delta = local[:, None, :] - local[None, :, :]
         i, j = np.nonzero(np.triu(np.hypot(delta[..., 0], delta[..., 1]) < d * (1 + 0.5 * material.u), 1))

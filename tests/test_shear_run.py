@@ -130,6 +130,38 @@ def test_cell_flips_lose_no_interaction_and_keep_stress_continuous(tmp_path, sce
     assert jumps[near_flip].max() <= 3 * jumps[~near_flip].max() + 1e-12, (jumps[near_flip].max(), jumps[~near_flip].max())
 
 
+def bonds_across_the_boundary(scene):
+    dy = scene.positions[scene.bonds[:, 0], 1] - scene.positions[scene.bonds[:, 1], 1]
+    return int(np.sum(np.abs(dy) > 0.5 * scene.L))
+
+
+@pytest.mark.parametrize("start", ["rigid_clusters", "rest", "affine"])
+def test_contacts_across_the_boundary_see_its_velocity(tmp_path, material, start):
+    """Clusters straddling y = 0, sheared to gamma = 0.01 at gamma_dot* = 1e-3.
+
+    rigid_clusters moves each cluster as a rigid body across the boundary: no bond
+    may break. rest leaves the disks still, so the two halves of a straddling
+    cluster meet their images at gamma_dot L = 0.028 d/t0 and every bond across
+    the boundary must break (their gaps open by ~0.28 d >> u d). affine strains
+    every cluster internally (gamma_dot d per unit time): some bonds break
+    everywhere, but the run stays finite.
+    """
+    scene_path = tmp_path / "straddling.npz"
+    scene = synthetic_scenes.lattice_cluster_scene(scene_path, material, 2, 6.0, 14.0, y_shift=7.0)
+    crossing = bonds_across_the_boundary(scene)
+    assert crossing > 10
+    out = run_in_process(write_run(tmp_path, start, scene_path, shear_rate=1e-3, gamma_max=0.01, start=start,
+                                   snapshot_strains=[0.0]))
+    rows = timeseries(out)
+    broken = len(scene.bonds) - int(rows.intact_bonds.iloc[-1])
+    if start == "rigid_clusters":
+        assert broken == 0, broken
+    elif start == "rest":
+        assert broken >= crossing, (broken, crossing)
+    else:
+        assert broken < crossing, (broken, crossing)
+
+
 def yade_run(path, **kwargs):
     return subprocess.Popen(["yade", "-n", "-x", str(paths.YADE_SCRIPTS / "shear.py"), str(path)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=paths.ROOT,
