@@ -238,6 +238,27 @@ def bond_is_intact(interaction):
     return isinstance(phys, CohFrictPhys) and not phys.cohesionBroken
 
 
+def scan_bonds(bond_slope):
+    """One pass over the interactions: intact bonds, and broken bonds still in contact.
+
+    A broken bond is a CohFrictPhys flagged cohesionBroken that still has the
+    bond's friction slope; in the cohfrict variant ordinary contacts are
+    CohFrictPhys too, but with the slope mu.
+    """
+    intact, broken = [], []
+    for inter in O.interactions:
+        if not inter.isReal:
+            continue
+        phys = inter.phys
+        if isinstance(phys, CohFrictPhys):
+            pair = (min(inter.id1, inter.id2), max(inter.id1, inter.id2))
+            if not phys.cohesionBroken:
+                intact.append(pair)
+            elif abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
+                broken.append(pair)
+    return np.array(sorted(intact), dtype=np.int64).reshape(-1, 2), broken
+
+
 def intact_bonds():
     """Every intact bond in YADE's interactions, as an (n, 2) array with id1 < id2."""
     pairs = [(min(i.id1, i.id2), max(i.id1, i.id2)) for i in O.interactions if i.isReal and bond_is_intact(i)]
@@ -262,9 +283,10 @@ class BondRegistry:
     collider gives the pair the unbonded law at the next step.
     """
 
-    def __init__(self, bonds):
+    def __init__(self, bonds, bond_slope):
         self.bonds = np.asarray(bonds, dtype=np.int64).reshape(-1, 2)
         self.initial_count = len(self.bonds)
+        self.bond_slope = bond_slope
         self._dissipation_seen = None
 
     def update_if_sheared(self):
@@ -279,15 +301,11 @@ class BondRegistry:
         return self.update()
 
     def update(self):
-        """Drop broken bonds; return how many broke since the last call."""
-        intact = []
-        for id1, id2 in self.bonds.tolist():
-            inter = O.interactions[id1, id2] if O.interactions.has(id1, id2) else None
-            if inter is not None and inter.isReal and bond_is_intact(inter):
-                intact.append((id1, id2))
-            elif inter is not None:
-                O.interactions.erase(id1, id2)
+        """Drop broken bonds, erase those still in contact; return how many broke since the last call."""
+        intact, broken_in_contact = scan_bonds(self.bond_slope)
+        for id1, id2 in broken_in_contact:
+            O.interactions.erase(id1, id2)
         broken = len(self.bonds) - len(intact)
-        self.bonds = np.array(intact, dtype=np.int64).reshape(-1, 2)
+        self.bonds = intact
         self._dissipation_seen = cohesive_law().plasticDissipation()
         return broken

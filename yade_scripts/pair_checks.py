@@ -58,7 +58,7 @@ class PairScene:
         O.bodies.append(self.model.disk((distance, 0.0), r2))
         self.registry = None
         if bonded:
-            self.registry = BondRegistry(self.model.form_bonds())
+            self.registry = BondRegistry(self.model.form_bonds(), material.Ft0 / material.Fn0)
         else:
             self.model.use_unbonded_materials()
 

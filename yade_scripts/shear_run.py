@@ -125,7 +125,7 @@ class ShearRun:
                 raise RunError(f"scene mass {mass} differs from the material's disk mass {body.state.mass}")
             O.bodies.append(body)
         bonds = model.form_bonds(allowed_pairs=scene.bonds)
-        self.registry = BondRegistry(bonds)
+        self.registry = BondRegistry(bonds, self.material.Ft0 / self.material.Fn0)
         self.cluster_id = scene.cluster_id
         self.L = L
         self.scene_info = {"preset": scene.metadata["spec"]["preset"], "disks": len(scene.radii),
@@ -201,7 +201,7 @@ class ShearRun:
         self.state = {k: state[k] for k in ("iter_start", "time_start", "rows", "bonds_at_last_row", "snapshots_done")}
         self.cluster_id = np.load(self.out / state["cluster_id_file"])
         self.L = O.cell.hSize[0, 0]
-        self.registry = BondRegistry(intact_bonds())
+        self.registry = BondRegistry(intact_bonds(), self.material.Ft0 / self.material.Fn0)
         self.truncate_timeseries(self.state["rows"])
 
     def truncate_timeseries(self, rows):

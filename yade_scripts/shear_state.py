@@ -62,6 +62,12 @@ def kinetic_stress(mass, fluct):
     return np.einsum("i,ia,ib->ab", mass, fluct, fluct) / cell_area()
 
 
+def kinetic_stress_from_yade():
+    """sum m v' v' / S by YADE (getTotalDynamicStress divides by the 3D volume); equals kinetic_stress."""
+    sigma = utils.getTotalDynamicStress()
+    return np.array([[sigma[0, 0], sigma[0, 1]], [sigma[1, 0], sigma[1, 1]]]) * cell_depth()
+
+
 def contact_number():
     """2 N_c / N, N_c the real interactions (touching contacts and intact bonds)."""
     return 2.0 * O.interactions.countReal() / len(O.bodies)
@@ -110,17 +116,16 @@ class Measurement:
     """One timeseries row from the current state."""
 
     def __init__(self, registry, gamma, time, step, bonds_broken, diameter_small):
-        pos, vel, _, mass, _ = body_arrays()
-        fluct = fluctuation_velocities(pos, vel)
-        kinetic = kinetic_stress(mass, fluct)
+        # Only YADE's C++ helpers here: a row costs no loop over the bodies in Python.
+        kinetic = kinetic_stress_from_yade()
         total = contact_stress() + kinetic
-        stats = fragment_stats(len(mass), registry.bonds)
+        stats = fragment_stats(len(O.bodies), registry.bonds)
         self.values = {
             "step": step, "gamma": gamma, "time": time,
             "Pxx": total[0, 0], "Pyy": total[1, 1], "Pxy": total[0, 1], "Pxy_kinetic": kinetic[0, 1],
             "intact_bonds": len(registry.bonds), "fragments": stats.n_fragments,
             "mean_fragment_size": stats.mean_size, "largest_fragment": stats.largest,
-            "kinetic_energy": 0.5 * float(np.sum(mass[:, None] * fluct ** 2)),
+            "kinetic_energy": utils.kineticEnergy(),
             "contact_number": contact_number(), "bonds_broken": bonds_broken,
             "max_overlap": max_overlap_of_smaller_diameter(diameter_small),
         }
