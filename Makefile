@@ -101,3 +101,13 @@ bench-figures: deps ## all figures and the report for a synthetic study of 30 ru
 
 bench-pack: deps ## time packing a fresh 500- and 1000-disk cluster on one core -> results/bench_packing.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_packing.py
+
+.PHONY: stability study-accuracy
+stability: deps ## pair-level dt scan and critical time steps against theory -> results/stability.json, figures/stability.png
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/stability_scan.py
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.stability
+
+study-accuracy: deps ## speed against accuracy: stability scan, dt sweep of the demo scene (resumable), charts
+	$(MAKE) --no-print-directory stability
+	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/accuracy_dt.table
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_dt runs/accuracy_dt
