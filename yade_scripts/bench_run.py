@@ -24,7 +24,7 @@ def main():
     for preset in presets:
         line = type("Line", (), {"preset": preset, "seed": 0, "scene": paths.scene_file(preset, 0)})
         sweep_run.ensure_scene(line)
-        results = benchmarks.measure(line.scene, GAMMA.get(preset, 0.1), repeats=2)
+        results = benchmarks.measure(line.scene, GAMMA.get(preset, 0.1), repeats=3)
         engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
         results["overhead_vs_model"] = full / model - 1
         results["overhead_vs_engine_only"] = full / engine - 1

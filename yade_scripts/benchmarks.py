@@ -53,19 +53,23 @@ def full_run(config):
 
 
 def measure(scene, gamma_max, repeats=1):
-    """Best-of-repeats times of the three loops on one scene, side by side."""
+    """Best-of-repeats times of the three loops on one scene, side by side.
+
+    The repeats are interleaved (engine, model, full, engine, ...), so that a
+    change in the machine's load hits the three alike.
+    """
+    loops = (("engine_only", lambda c: engine_loop(c, False)), ("model", engine_loop), ("full_run", full_run))
     results = {}
-    for label, function in (("engine_only", lambda c: engine_loop(c, False)), ("model", engine_loop),
-                            ("full_run", full_run)):
-        best = None
-        for _ in range(repeats):
+    for _ in range(repeats):
+        for label, function in loops:
             folder = Path(tempfile.mkdtemp(prefix="bench_"))
             try:
                 seconds, steps, disks = function(bench_config(scene, folder, gamma_max))
             finally:
                 shutil.rmtree(folder, ignore_errors=True)
-            best = seconds if best is None else min(best, seconds)
-        results[label] = {"seconds": best, "steps": steps, "disks": disks, "disk_steps_per_s": steps * disks / best}
+            if label not in results or seconds < results[label]["seconds"]:
+                results[label] = {"seconds": seconds, "steps": steps, "disks": disks,
+                                  "disk_steps_per_s": steps * disks / seconds}
     return results
 
 
