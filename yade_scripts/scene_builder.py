@@ -125,9 +125,15 @@ def place_circles(diameters, L, rng):
                               options={"maxiter": 5000, "ftol": 1e-30, "gtol": 1e-14})
             x = result.x.reshape(-1, 2)
         if min_circle_gap(x, radii, L) >= 0:
-            return np.mod(x, L)
+            return wrap(x, L)
     raise params.ParameterError(f"cluster fraction cannot be reached: no overlap-free placement of "
                                 f"{len(radii)} clusters in {PLACEMENT_ATTEMPTS} attempts")
+
+
+def wrap(x, L):
+    """Into [0, L): np.mod alone returns L itself for tiny negative x (-1e-17 -> L)."""
+    x = np.mod(x, L)
+    return np.where(x >= L, x - L, x)
 
 
 def rotate(points, angle):
@@ -170,7 +176,7 @@ def build_scene(spec, material, packing, progress=print):
                  f"{' (cached)' if cached else ' (packed)'}")
         reports.append(asdict(cluster_packing.cluster_report(cluster, material.u)))
         local = rotate(cluster.positions, rng.uniform(0, 2 * math.pi))
-        positions.append(np.mod(local + centres[index], L))
+        positions.append(wrap(local + centres[index], L))
         radii.append(cluster.radii)
         cluster_id.append(np.full(n_disks, index))
         bonds.append(cluster_packing.bonded_pairs(local, cluster.radii, material.u) + offset)
