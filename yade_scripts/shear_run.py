@@ -224,11 +224,11 @@ class ShearRun:
         broken = self.state["bonds_at_last_row"] - len(self.registry.bonds)
         row = shear_state.Measurement(self.registry, self.gamma(), O.time - self.state["time_start"],
                                       self.steps_done(), broken, self.material.diameter_small)
+        self.check_health(row.values["gamma"], row.finite(), row.values["max_overlap"], row.values["kinetic_energy"])
         handle.write(row.csv_line() + "\n")
         handle.flush()
         self.state["rows"] += 1
         self.state["bonds_at_last_row"] = len(self.registry.bonds)
-        self.check_health(row)
         self.take_due_snapshots()
         return row
 
@@ -250,19 +250,24 @@ class ShearRun:
                     velocity="b.state.vel", cluster="b.id"))
             self.state["snapshots_done"].append(target)
 
-    def check_health(self, row):
-        if not row.finite():
-            raise RunError(f"numerical failure at gamma = {row.values['gamma']:.4f}: non-finite stress or energy "
+    def check_health(self, gamma, finite, overlap, kinetic_energy):
+        """Stop on a numerical failure; the failing state is not written as a row."""
+        if not finite or not math.isfinite(kinetic_energy):
+            raise RunError(f"numerical failure at gamma = {gamma:.4f}: non-finite stress or energy "
                            f"(positions or forces are NaN/inf)")
-        overlap = row.values["max_overlap"]
         if overlap > self.config.max_overlap:
-            raise RunError(f"numerical failure at gamma = {row.values['gamma']:.4f}: overlap {overlap:.3g} d "
+            raise RunError(f"numerical failure at gamma = {gamma:.4f}: overlap {overlap:.3g} d "
                            f"exceeds max_overlap = {self.config.max_overlap} d (time step too large?)")
-        per_disk = row.values["kinetic_energy"] / len(O.bodies)
+        per_disk = kinetic_energy / len(O.bodies)
         if per_disk > self.config.max_kinetic_energy_per_disk:
-            raise RunError(f"numerical failure at gamma = {row.values['gamma']:.4f}: fluctuation kinetic energy "
+            raise RunError(f"numerical failure at gamma = {gamma:.4f}: fluctuation kinetic energy "
                            f"{per_disk:.3g} kn d^2 per disk exceeds {self.config.max_kinetic_energy_per_disk} "
                            f"(energy growing without bound)")
+
+    def quick_health_check(self):
+        """Between records too (a blow-up can take a run far in a few steps): two C++ reductions."""
+        self.check_health(self.gamma(), True, shear_state.max_overlap_of_smaller_diameter(self.material.diameter_small),
+                          shear_state.utils.kineticEnergy())
 
     # -- running ----------------------------------------------------------------
     def write_run_json(self, **fields):
@@ -320,6 +325,7 @@ class ShearRun:
                 done = self.steps_done()
                 if done % self.check_steps == 0:
                     self.registry.update_if_sheared()
+                    self.quick_health_check()
                 if done % self.steps_per_record == 0 or done == self.steps_total:
                     self.record(handle)
                     now_s = time.time()
