@@ -11,7 +11,7 @@ from pathlib import Path
 from yade import Omega
 
 from postproc import paths
-from yade_scripts import run_config
+from yade_scripts import run_config, shear_run
 from yade_scripts.shear_run import ShearRun
 
 O = Omega()
@@ -28,16 +28,19 @@ def bench_config(scene, out, gamma_max, **keys):
 
 
 def engine_loop(config, with_bond_checks=True):
-    """Seconds for the run's steps with YADE's engines only (and the broken-bond check, part of the model)."""
+    """Seconds for the run's steps with YADE's engines only: one O.run, or, with the
+    broken-bond check (part of the contact model), steps in chunks between checks."""
     run = ShearRun(config)
     run.build()
     start = time.perf_counter()
-    done = 0
-    while done < run.steps_total:
-        chunk = min(run.check_steps, run.steps_total - done)
-        O.run(chunk, True)
-        done += chunk
-        if with_bond_checks:
+    if not with_bond_checks:
+        O.run(run.steps_total, True)
+    else:
+        done = 0
+        while done < run.steps_total:
+            chunk = min(run.check_steps, run.steps_total - done)
+            shear_run.steps(chunk)
+            done += chunk
             run.registry.update_if_sheared()
     return time.perf_counter() - start, run.steps_total, len(O.bodies)
 

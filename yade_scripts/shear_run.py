@@ -32,6 +32,13 @@ KICK_STEP_FRACTION = 1e-9  # length of the step that switches the shear on, rela
 SYNC_SLOT = "shear_run_sync"
 
 
+def steps(n):
+    """n time steps. O.step() in a loop: each O.run(n, True) costs ~25 ms of thread
+    hand-over here (measured: 100 x O.run(20) 4.0 s, 2000 x O.step() 1.05 s)."""
+    for _ in range(n):
+        O.step()
+
+
 class RunError(RuntimeError):
     """The run cannot start, or stopped on a numerical failure."""
 
@@ -321,7 +328,7 @@ class ShearRun:
                 next_record = (done // self.steps_per_record + 1) * self.steps_per_record
                 next_check = (done // self.check_steps + 1) * self.check_steps
                 target = min(next_record, next_check, self.steps_total)
-                O.run(target - done, True)
+                steps(target - done)
                 done = self.steps_done()
                 if done % self.check_steps == 0:
                     self.registry.update_if_sheared()

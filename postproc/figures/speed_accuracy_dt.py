@@ -33,7 +33,7 @@ def transient_mean(run, values, gamma_from=GAMMA_FROM):
 
 
 def alpha_at_last_snapshot(runs):
-    strain = min(max(r.snapshot_strains) for r in runs)
+    strain = min(max(r.snapshot_strains()) for r in runs)
     sizes = []
     for run in runs:
         snap = run.snapshot(strain, keys=("radii", "bonds"))
