@@ -51,7 +51,7 @@ def full_run(config):
     run.out.mkdir(parents=True, exist_ok=True)
     run.build()
     start = time.perf_counter()
-    run.loop(time.time())
+    run.loop()
     return time.perf_counter() - start, run.steps_total, len(O.bodies)
 
 

@@ -77,6 +77,7 @@ class ShearRun:
         # Sync points: records where the scene is reloaded from its own serialization
         # (see sync), the only steps where a checkpoint may be taken.
         self.sync_steps = self.steps_per_record * max(1, round(config.sync_steps / self.steps_per_record))
+        self.wall_time = lambda: 0.0  # seconds of wall time of the run so far; set by execute
         self.registry = None
         self.cluster_id = None
         self.L = None
@@ -307,17 +308,18 @@ class ShearRun:
                                 project_commit_on_resume=project_commit())
             print(f"{self.out}: resuming at gamma = {self.gamma():.4f}", file=self.log)
         previous_wall = json.loads(self.run_json.read_text()).get("wall_time_s", 0.0)
+        self.wall_time = lambda: previous_wall + time.time() - wall_start
         try:
-            self.loop(wall_start)
+            self.loop()
         except RunError as error:
-            self.write_run_json(status=f"failed: {error}", wall_time_s=previous_wall + time.time() - wall_start)
+            self.write_run_json(status=f"failed: {error}", wall_time_s=self.wall_time())
             raise
         self.save_checkpoint()
-        self.write_run_json(status="finished", finished=now(), wall_time_s=previous_wall + time.time() - wall_start,
+        self.write_run_json(status="finished", finished=now(), wall_time_s=self.wall_time(),
                             steps_done=self.steps_done(), gamma_reached=self.gamma())
         return "finished"
 
-    def loop(self, wall_start):
+    def loop(self):
         last_checkpoint = last_progress = time.time()
         progress_steps = self.steps_done()
         with open(self.timeseries, "a") as handle:
@@ -339,7 +341,11 @@ class ShearRun:
                     if done % self.sync_steps == 0 and done < self.steps_total:
                         due = now_s - last_checkpoint >= self.config.checkpoint_interval_s
                         self.sync(checkpoint=due)
-                        last_checkpoint = now_s if due else last_checkpoint
+                        if due:
+                            # a killed run keeps its wall time, and shows when it last made progress
+                            self.write_run_json(wall_time_s=self.wall_time(), last_checkpoint=now(),
+                                                steps_done=self.steps_done(), gamma_reached=self.gamma())
+                            last_checkpoint = now_s
                     if now_s - last_progress >= self.config.progress_interval_s:
                         self.progress(done, progress_steps, now_s - last_progress)
                         last_progress, progress_steps = now_s, done
