@@ -91,3 +91,13 @@ def test_slurm_array_runs_two_lines(study_table, tmp_path):
     assert result.returncode == 0, result.stdout + result.stderr
     for line in sweep_table.parse_table(table):
         assert sweep_table.run_status(line) == "done", (line.name, list(line.run_dir.iterdir()))
+
+
+def test_yade_batch_runs_the_same_table(study_table, tmp_path):
+    """yade-batch passes TABLE:LINE in YADE_BATCH (inside an HTML link); sweep_run reads it."""
+    table = study_table(HEADER + "tiny  -2.0  0  0.02\n")
+    result = subprocess.run(["yade-batch", "-j", "1", "--log", str(tmp_path / "batch.%.log"), str(table),
+                             "yade_scripts/sweep_run.py"], cwd=paths.ROOT, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stdout + result.stderr
+    (line,) = sweep_table.parse_table(table)
+    assert sweep_table.run_status(line) == "done", result.stdout

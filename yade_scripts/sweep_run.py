@@ -8,6 +8,7 @@ if a checkpoint exists) and marks the run folder done. Exit codes as shear.py.
 """
 import json
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -22,8 +23,9 @@ from yade_scripts import run_config  # noqa: E402
 def table_and_line(argv):
     if len(argv) == 2:
         return argv[0], int(argv[1])
-    batch = os.environ.get("YADE_BATCH", "")
-    if ":" in batch:  # yade-batch sets TABLE:LINE (inside an HTML link in its web view)
+    # yade-batch sets YADE_BATCH to TABLE:LINE wrapped in an HTML link: <a href="jobs/N/table">TABLE:LINE</a>
+    batch = re.sub(r"<[^>]*>", "", os.environ.get("YADE_BATCH", ""))
+    if ":" in batch:
         table, line = batch.rsplit(":", 1)
         return table, int(line)
     raise sweep_table.TableError("usage: sweep_run.py TABLE LINE (or run under yade-batch)")
