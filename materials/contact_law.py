@@ -259,12 +259,6 @@ def scan_bonds(bond_slope):
     return np.array(sorted(intact), dtype=np.int64).reshape(-1, 2), broken
 
 
-def intact_bonds():
-    """Every intact bond in YADE's interactions, as an (n, 2) array with id1 < id2."""
-    pairs = [(min(i.id1, i.id2), max(i.id1, i.id2)) for i in O.interactions if i.isReal and bond_is_intact(i)]
-    return np.array(sorted(pairs), dtype=np.int64).reshape(-1, 2)
-
-
 def cohesive_law():
     """The CohFrictPhys law functor of the running scene's InteractionLoop."""
     for engine in O.engines:

@@ -22,9 +22,8 @@ def main():
     presets = sys.argv[1:] or ["demo", "lite"]
     report = {}
     for preset in presets:
-        line = type("Line", (), {"preset": preset, "seed": 0, "scene": paths.scene_file(preset, 0)})
-        sweep_run.ensure_scene(line)
-        results = benchmarks.measure(line.scene, GAMMA.get(preset, 0.1), repeats=3)
+        scene = sweep_run.ensure_scene(preset, 0)
+        results = benchmarks.measure(scene, GAMMA.get(preset, 0.1), repeats=3)
         engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
         results["overhead_vs_model"] = full / model - 1
         results["overhead_vs_engine_only"] = full / engine - 1

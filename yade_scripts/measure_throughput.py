@@ -4,6 +4,7 @@ Shears the demo scene (seed 0, built if missing) for gamma = 0.2 with the
 bare engine loop and writes results/throughput.json, which `make plan` uses.
 """
 import sys
+import tempfile
 from pathlib import Path
 
 # yade -x runs this file in its own namespace, where __file__ is /usr/bin/yade
@@ -15,17 +16,12 @@ from yade_scripts import benchmarks, sweep_run  # noqa: E402
 PRESET, SEED, GAMMA = "demo", 0, 0.2
 
 
-class _Line:  # what sweep_run.ensure_scene needs
-    preset, seed, scene = PRESET, SEED, paths.scene_file(PRESET, SEED)
-
-
 def main():
-    sweep_run.ensure_scene(_Line)
-    import tempfile
+    scene = sweep_run.ensure_scene(PRESET, SEED)
     folder = Path(tempfile.mkdtemp(prefix="throughput_"))
-    seconds, steps, disks = benchmarks.engine_loop(benchmarks.bench_config(_Line.scene, folder, GAMMA))
+    seconds, steps, disks = benchmarks.engine_loop(benchmarks.bench_config(scene, folder, GAMMA))
     rate = steps * disks / seconds
-    target = benchmarks.write_json("throughput.json", {"disk_steps_per_s": rate, "scene": str(_Line.scene.name),
+    target = benchmarks.write_json("throughput.json", {"disk_steps_per_s": rate, "scene": str(scene.name),
                                                         "steps": steps, "disks": disks, "seconds": seconds})
     print(f"{rate:.3g} disk-steps/s on one core ({disks} disks, {steps} steps) -> {target.relative_to(paths.ROOT)}")
     sys.exit(0)

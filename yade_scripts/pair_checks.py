@@ -11,9 +11,8 @@ import numpy as np
 
 from yade import Omega
 from yade.minieigenHP import Vector3
-from yade.wrapper import CohFrictPhys
 
-from materials.contact_law import BondRegistry, ContactModel, SIZE_LARGE, SIZE_SMALL
+from materials.contact_law import BondRegistry, ContactModel, SIZE_LARGE, SIZE_SMALL, bond_is_intact
 from postproc import reference_contact
 
 O = Omega()
@@ -85,7 +84,7 @@ class PairScene:
 
     def bonded(self):
         inter = self.interaction()
-        return inter is not None and isinstance(inter.phys, CohFrictPhys) and not inter.phys.cohesionBroken
+        return inter is not None and bond_is_intact(inter)
 
     def step(self):
         O.step()

@@ -21,7 +21,7 @@ from yade import Omega
 from yade.minieigenHP import Matrix3, Vector3
 
 from materials import params
-from materials.contact_law import BondRegistry, ContactModel, intact_bonds
+from materials.contact_law import BondRegistry, ContactModel, scan_bonds
 from postproc import paths
 from yade_scripts import scene_builder, shear_state
 from yade_scripts.run_config import resolve
@@ -209,7 +209,8 @@ class ShearRun:
         self.state = {k: state[k] for k in ("iter_start", "time_start", "rows", "bonds_at_last_row", "snapshots_done")}
         self.cluster_id = np.load(self.out / state["cluster_id_file"])
         self.L = O.cell.hSize[0, 0]
-        self.registry = BondRegistry(intact_bonds(), self.material.Ft0 / self.material.Fn0)
+        slope = self.material.Ft0 / self.material.Fn0
+        self.registry = BondRegistry(scan_bonds(slope)[0], slope)
         self.truncate_timeseries(self.state["rows"])
 
     def truncate_timeseries(self, rows):

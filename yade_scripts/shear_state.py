@@ -19,11 +19,6 @@ TIMESERIES_COLUMNS = (
 )
 
 
-def cell_area():
-    h = O.cell.hSize
-    return abs(h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0])
-
-
 def cell_depth():
     return O.cell.hSize[2, 2]
 
@@ -58,12 +53,11 @@ def contact_stress():
     return np.array([[sigma[0, 0], sigma[1, 0]], [sigma[0, 1], sigma[1, 1]]]) * scale
 
 
-def kinetic_stress(mass, fluct):
-    return np.einsum("i,ia,ib->ab", mass, fluct, fluct) / cell_area()
-
-
 def kinetic_stress_from_yade():
-    """sum m v' v' / S by YADE (getTotalDynamicStress divides by the 3D volume); equals kinetic_stress."""
+    """sum m v' v' / S by YADE (getTotalDynamicStress divides by the 3D volume).
+
+    tests/test_shear_run.py checks the total against per_disk_stress, which sums m v' v' in numpy.
+    """
     sigma = utils.getTotalDynamicStress()
     return np.array([[sigma[0, 0], sigma[0, 1]], [sigma[1, 0], sigma[1, 1]]]) * cell_depth()
 

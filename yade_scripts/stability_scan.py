@@ -14,7 +14,6 @@ about 3 minutes here with two other runs sharing the two cores.
 import json
 import sys
 import time
-import types
 from pathlib import Path
 
 # yade -x runs this file in its own namespace, where __file__ is /usr/bin/yade
@@ -41,10 +40,7 @@ def lattice_scene(material, lattice):
 
 
 def demo_scene(sc):
-    line = types.SimpleNamespace(preset=sc["demo_preset"], seed=sc["demo_seed"],
-                                 scene=paths.scene_file(sc["demo_preset"], sc["demo_seed"]))
-    sweep_run.ensure_scene(line)
-    return line.scene
+    return sweep_run.ensure_scene(sc["demo_preset"], sc["demo_seed"])
 
 
 def write_json(path, data):

@@ -40,21 +40,24 @@ def write_config(line):
     return line.config_file
 
 
-def ensure_scene(line):
-    if line.scene.exists():
-        return
+def ensure_scene(preset, seed):
+    """The scene file of (preset, seed), built first if it is missing."""
+    path = paths.scene_file(preset, seed)
+    if path.exists():
+        return path
     from yade_scripts import scene_builder
-    spec = scene_builder.load_spec(line.preset, line.seed)
+    spec = scene_builder.load_spec(preset, seed)
     scene = scene_builder.build_scene(spec, params.load_material(), params.read_toml(paths.MATERIALS / "packing.toml"),
                                       progress=lambda m: print(m, file=sys.stderr, flush=True))
-    scene_builder.save_scene(scene, line.scene)
+    scene_builder.save_scene(scene, path)
+    return path
 
 
 def main():
     try:
         table, lineno = table_and_line(sys.argv[1:])
         line = sweep_table.line_by_number(table, lineno)
-        ensure_scene(line)
+        ensure_scene(line.preset, line.seed)
         config = run_config.load_run_config(write_config(line))
     except (sweep_table.TableError, params.ParameterError, RuntimeError, ValueError) as error:
         print(f"sweep_run: {error}", file=sys.stderr)
