@@ -23,7 +23,7 @@ import yade  # noqa: E402
 
 from materials import params  # noqa: E402
 from postproc import paths  # noqa: E402
-from postproc.figures.stability import PAIR_TIME_STEP_RESULTS, STABILITY_RESULTS  # noqa: E402
+from postproc.paths import PAIR_TIME_STEP_RESULTS, STABILITY_RESULTS  # noqa: E402
 from yade_scripts import run_config, stability, sweep_run  # noqa: E402
 from yade_scripts.shear_run import project_commit  # noqa: E402
 

@@ -20,8 +20,8 @@ from postproc import paths
 from postproc.plotting import save
 
 # Written by yade_scripts/stability_scan.py (which imports these: this module needs no YADE).
-STABILITY_RESULTS = paths.RESULTS / "stability.json"
-PAIR_TIME_STEP_RESULTS = paths.RESULTS / "pair_time_step.json"
+STABILITY_RESULTS = paths.STABILITY_RESULTS
+PAIR_TIME_STEP_RESULTS = paths.PAIR_TIME_STEP_RESULTS
 STEM = "stability"
 # breaking-force errors are rounding-small when a load step lands on the threshold
 ERROR_FLOOR = 1e-6
