@@ -10,6 +10,7 @@ PAPER, and the tolerances that turn its words ("approximately", "near",
 report (VERDICT_RULE).
 """
 import argparse
+import json
 import math
 import os
 from dataclasses import dataclass
@@ -396,6 +397,44 @@ def figure_section(study, figures, output):
     return "\n".join(lines)
 
 
+ACCURACY_STUDY = "accuracy_dt"
+
+
+def speed_accuracy_section(output):
+    """Critical time steps (make stability) and the dt study (make study-accuracy), from their output files."""
+    lines = ["## Speed and accuracy", ""]
+    if paths.STABILITY_RESULTS.exists():
+        data = json.loads(paths.STABILITY_RESULTS.read_text())
+        rows = [[c["label"], fmt(c["measured_critical_dt"], 4), fmt(c["theory_critical_dt"], 4),
+                 fmt(c["relative_difference"], 2), c["criterion"]] for c in data["cases"]]
+        lines += [f"Critical time steps ({paths.STABILITY_RESULTS.relative_to(paths.ROOT)}); the runs use "
+                  f"dt = {fmt(data['run_default_dt'])} and refuse dt > {fmt(data['run_refusal_dt'], 3)}.", "",
+                  table(["case", "measured dt_c / t0", "theory", "relative difference", "criterion"], rows), ""]
+    else:
+        lines += ["Critical time steps: not measured yet (`make stability`).", ""]
+    accuracy = paths.FIGURES / ACCURACY_STUDY / "speed_accuracy_dt.json"
+    if accuracy.exists():
+        data = json.loads(accuracy.read_text())
+        rows = []
+        for log_rate, comparison in data.items():
+            for r in comparison["rows"]:
+                rows.append([f"10^{log_rate}", fmt(r["dt"]), r["runs"], fmt(r["wall_s_per_strain"]),
+                             *(f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
+                               for k in ("ln_k", "shear_stress", "alpha")),
+                             "yes" if r["adequate"] else "no"])
+        chosen = ", ".join(f"10^{k}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
+        png = accuracy.with_suffix(".png")
+        lines += [f"Time step against accuracy ({accuracy.relative_to(paths.ROOT)}): errors against the smallest "
+                  f"dt of each rate, with twice the combined seed-to-seed standard error; largest dt whose "
+                  f"errors all stay within it (and all smaller dts too): {chosen}.", "",
+                  table(["gamma_dot*", "dt", "runs", "wall s per unit strain", "error of ln<k>", "error of -Pxy",
+                         "error of alpha", "adequate"], rows), "",
+                  f"![speed against accuracy]({os.path.relpath(png, output.parent)})", ""]
+    else:
+        lines += ["Time step against accuracy: not measured yet (`make study-accuracy`).", ""]
+    return "\n".join(lines)
+
+
 def build(study, figures, output, n_boot=common.N_BOOTSTRAP):
     """The report's text and its claims."""
     claims, notes = compute_claims(study, n_boot)
@@ -447,6 +486,7 @@ def build(study, figures, output, n_boot=common.N_BOOTSTRAP):
         "## Figures",
         "",
         figure_section(study, figures, output),
+        speed_accuracy_section(output),
         "## Every run",
         "",
         table(["run", "gamma_dot*", "seed", "scene", "status", "rows", "gamma reached", "gamma_max",
