@@ -83,7 +83,7 @@ lite: deps ## the longer study (lite preset, 4 rates x 3 seeds), resumable: run 
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/lite.table
 	$(MAKE) --no-print-directory figures report STUDY=lite
 
-paper: deps ## the paper's full study (60 runs, ~2000 core-hours): prints the plan and writes the SLURM array
+paper: deps ## the paper's full study (60 runs, ~1200 core-hours here): prints the plan and writes the SLURM array
 	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/paper.table
 	$(MAKE) --no-print-directory slurm TABLE=materials/sweeps/paper.table
 	@echo "paper: submit runs/paper/sweep.sbatch with sbatch on a cluster, or run 'make -j N sweep TABLE=materials/sweeps/paper.table' here"
