@@ -74,7 +74,7 @@ report: deps ## REPORT.md for a study (figures embedded, every number computed):
 STUDY ?= demo
 
 demo: deps ## the default study on all cores: demo scenes, 3 rates x 2 seeds to gamma 5, figures, REPORT.md
-	@echo "demo: 6 runs of the demo preset on $(NPROC) cores (about 12 min here); progress below, logs in runs/demo/logs/"
+	@echo "demo: 6 runs of the demo preset on $(NPROC) cores (about 6 min here); progress below, logs in runs/demo/logs/"
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/demo.table
 	$(MAKE) --no-print-directory figures report STUDY=demo
 
