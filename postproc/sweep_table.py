@@ -102,7 +102,7 @@ class SweepLine:
 
 
 def run_defaults():
-    with open(paths.MATERIALS / "run_defaults.toml", "rb") as handle:
+    with open(paths.RUN_DEFAULTS, "rb") as handle:
         return tomllib.load(handle)
 
 

@@ -12,4 +12,4 @@ def material():
 
 @pytest.fixture(scope="session")
 def checks_config():
-    return params.read_toml(paths.MATERIALS / "contact_checks.toml")
+    return params.read_toml(paths.CONTACT_CHECKS)

@@ -21,7 +21,7 @@ N_TEST = 250
 
 @pytest.fixture(scope="module")
 def packing():
-    return params.read_toml(paths.MATERIALS / "packing.toml")
+    return params.read_toml(paths.PACKING)
 
 
 @pytest.fixture(scope="module")

@@ -25,7 +25,7 @@ SMALL_SCENE = dict(n_small=2, N_small=250, n_large=2, N_large=500)
 
 @pytest.fixture(scope="module")
 def packing():
-    return params.read_toml(paths.MATERIALS / "packing.toml")
+    return params.read_toml(paths.PACKING)
 
 
 @pytest.fixture(scope="module")

@@ -80,7 +80,7 @@ def main():
     try:
         sizes, seed = parse(sys.argv[1:])
         material = params.load_material()
-        packing = params.read_toml(paths.MATERIALS / "packing.toml")
+        packing = params.read_toml(paths.PACKING)
         n_threads = threads()
         print(f"bench_packing: {n_threads} thread(s), N = {' '.join(map(str, sizes))}, seed {seed}", flush=True)
         rows = []

@@ -45,9 +45,7 @@ def main():
     try:
         preset, seed, overrides = parse(sys.argv[1:])
         spec = scene_builder.load_spec(preset, seed, overrides)
-        material = params.load_material()
-        packing = params.read_toml(paths.MATERIALS / "packing.toml")
-        scene = scene_builder.build_scene(spec, material, packing, progress=lambda m: print(m, file=sys.stderr, flush=True))
+        scene = scene_builder.build_preset_scene(spec, progress=lambda m: print(m, file=sys.stderr, flush=True))
     except (params.ParameterError, ValueError) as error:
         print(f"build_scene: {error}", file=sys.stderr)
         sys.exit(2)

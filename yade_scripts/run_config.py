@@ -11,7 +11,7 @@ from postproc import paths
 
 STARTS = ("affine", "rest", "rigid_clusters")
 REQUIRED = ("scene", "shear_rate", "gamma_max", "output")
-DEFAULTS_FILE = paths.MATERIALS / "run_defaults.toml"
+DEFAULTS_FILE = paths.RUN_DEFAULTS
 
 
 @dataclass(frozen=True)

@@ -192,6 +192,11 @@ def build_scene(spec, material, packing, progress=print):
                  np.concatenate(cluster_id), bonds[np.lexsort((bonds[:, 1], bonds[:, 0]))], L, metadata)
 
 
+def build_preset_scene(spec, progress=print):
+    """build_scene with the project's material (paper.toml) and packing (packing.toml)."""
+    return build_scene(spec, params.load_material(), params.read_toml(paths.PACKING), progress=progress)
+
+
 def scene_summary(scene):
     stats = fragment_stats(len(scene.radii), scene.bonds)
     degree = np.bincount(scene.bonds.ravel(), minlength=len(scene.radii))

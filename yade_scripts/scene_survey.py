@@ -110,7 +110,7 @@ def main():
         preset, seeds = parse(sys.argv[1:])
         specs = [scene_builder.load_spec(preset, seed) for seed in seeds]  # every seed checked before any build
         material = params.load_material()
-        packing = params.read_toml(paths.MATERIALS / "packing.toml")
+        packing = params.read_toml(paths.PACKING)
         rows = []
         for spec in specs:
             print(f"scene_survey: {preset} seed {spec.seed}", file=sys.stderr, flush=True)

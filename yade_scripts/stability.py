@@ -47,8 +47,8 @@ from yade_scripts.pair_checks import PairScene
 from yade_scripts.shear_run import RunError, ShearRun
 
 O = Omega()
-STABILITY_CONFIG = paths.MATERIALS / "stability.toml"
-CONTACT_CHECKS = paths.MATERIALS / "contact_checks.toml"
+STABILITY_CONFIG = paths.STABILITY_CONFIG
+CONTACT_CHECKS = paths.CONTACT_CHECKS
 
 
 class StabilityError(RuntimeError):

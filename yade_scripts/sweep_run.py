@@ -47,8 +47,7 @@ def ensure_scene(preset, seed):
         return path
     from yade_scripts import scene_builder
     spec = scene_builder.load_spec(preset, seed)
-    scene = scene_builder.build_scene(spec, params.load_material(), params.read_toml(paths.MATERIALS / "packing.toml"),
-                                      progress=lambda m: print(m, file=sys.stderr, flush=True))
+    scene = scene_builder.build_preset_scene(spec, progress=lambda m: print(m, file=sys.stderr, flush=True))
     scene_builder.save_scene(scene, path)
     return path
 

@@ -19,7 +19,7 @@ from yade_scripts import pair_checks  # noqa: E402
 def run_checks(variant_names):
     material = params.load_material()
     variants = [params.load_variant(name) for name in variant_names]
-    checks_config = params.read_toml(paths.MATERIALS / "contact_checks.toml")
+    checks_config = params.read_toml(paths.CONTACT_CHECKS)
     rows = []
     for variant in variants:
         for check in pair_checks.ALL_CHECKS.values():
