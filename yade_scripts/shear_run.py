@@ -333,10 +333,11 @@ class ShearRun:
                 target = min(next_record, next_check, self.steps_total)
                 steps(target - done)
                 done = self.steps_done()
-                if done % self.check_steps == 0:
+                record_due = done % self.steps_per_record == 0 or done == self.steps_total
+                if done % self.check_steps == 0 and not record_due:  # a record scans and checks anyway
                     self.registry.update_if_sheared()
                     self.quick_health_check()
-                if done % self.steps_per_record == 0 or done == self.steps_total:
+                if record_due:
                     self.record(handle)
                     now_s = time.time()
                     if done % self.sync_steps == 0 and done < self.steps_total:
