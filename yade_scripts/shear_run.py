@@ -23,6 +23,7 @@ from yade.minieigenHP import Matrix3, Vector3
 from materials import params
 from materials.contact_law import BondRegistry, ContactModel, scan_bonds
 from postproc import paths
+from postproc.files import write_text_atomic
 from yade_scripts import scene_builder, shear_state
 from yade_scripts.run_config import resolve
 
@@ -57,11 +58,6 @@ def project_commit():
 def now():
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
 
-
-def write_atomic(path, text):
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 class ShearRun:
@@ -197,7 +193,7 @@ class ShearRun:
         O.load(str(target))
         previous = json.loads(self.checkpoint_json.read_text())["file"] if self.checkpoint_json.exists() else None
         state = dict(self.state, file=name, iter=O.iter, cluster_id_file="cluster_id.npy")
-        write_atomic(self.checkpoint_json, json.dumps(state, indent=1))  # the commit point
+        write_text_atomic(self.checkpoint_json, json.dumps(state, indent=1))  # the commit point
         if previous and previous != name:
             (self.out / previous).unlink(missing_ok=True)
 
@@ -219,7 +215,7 @@ class ShearRun:
         kept = lines[:1 + rows]
         if len(kept) != 1 + rows or not kept[-1].endswith("\n"):
             raise RunError(f"{self.timeseries} has fewer rows than its checkpoint recorded ({rows})")
-        write_atomic(self.timeseries, "".join(kept))
+        write_text_atomic(self.timeseries, "".join(kept))
 
     # -- recording -------------------------------------------------------------
     def gamma(self):
@@ -282,7 +278,7 @@ class ShearRun:
     def write_run_json(self, **fields):
         data = json.loads(self.run_json.read_text()) if self.run_json.exists() else {}
         data.update(fields)
-        write_atomic(self.run_json, json.dumps(data, indent=1))
+        write_text_atomic(self.run_json, json.dumps(data, indent=1))
 
     def execute(self):
         status = self.status()

@@ -17,6 +17,7 @@ sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
 from materials import params  # noqa: E402
 from postproc import paths, sweep_table  # noqa: E402
+from postproc.files import write_text_atomic  # noqa: E402
 from yade_scripts import run_config  # noqa: E402
 
 
@@ -34,10 +35,7 @@ def table_and_line(argv):
 def write_config(line):
     line.config_file.parent.mkdir(parents=True, exist_ok=True)
     text = "".join(f"{key} = {json.dumps(value)}\n" for key, value in line.run_config().items())
-    tmp = line.config_file.with_suffix(".tmp")
-    tmp.write_text(f"# {line.table}:{line.lineno}\n" + text)
-    tmp.replace(line.config_file)
-    return line.config_file
+    return write_text_atomic(line.config_file, f"# {line.table}:{line.lineno}\n" + text)
 
 
 def ensure_scene(preset, seed):

@@ -13,6 +13,7 @@ sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
 from materials import params  # noqa: E402
 from postproc import paths  # noqa: E402
+from postproc.files import write_text_atomic  # noqa: E402
 from yade_scripts import pair_checks  # noqa: E402
 
 
@@ -47,9 +48,7 @@ def main():
         print(f"verify_contact: {error}", file=sys.stderr)
         sys.exit(2)
     paths.RESULTS.mkdir(exist_ok=True)
-    tmp = paths.CONTACT_LAW_RESULTS.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(rows, indent=1))
-    tmp.replace(paths.CONTACT_LAW_RESULTS)
+    write_text_atomic(paths.CONTACT_LAW_RESULTS, json.dumps(rows, indent=1))
     failed = print_table(rows)
     print(f"wrote {paths.CONTACT_LAW_RESULTS.relative_to(paths.ROOT)}")
     sys.exit(1 if failed else 0)
