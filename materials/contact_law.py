@@ -239,24 +239,42 @@ def bond_is_intact(interaction):
 
 
 def scan_bonds(bond_slope):
-    """One pass over the interactions: intact bonds, and broken bonds still in contact.
+    """One pass over the interactions: intact bonds (sorted (n, 2) array, id1 < id2),
+    and broken bonds still in contact (list of pairs).
 
     A broken bond is a CohFrictPhys flagged cohesionBroken that still has the
     bond's friction slope; in the cohfrict variant ordinary contacts are
     CohFrictPhys too, but with the slope mu.
     """
-    intact, broken = [], []
+    ids, broken = [], []
     for inter in O.interactions:
         if not inter.isReal:
             continue
         phys = inter.phys
-        if isinstance(phys, CohFrictPhys):
-            pair = (min(inter.id1, inter.id2), max(inter.id1, inter.id2))
+        if type(phys) is CohFrictPhys:
             if not phys.cohesionBroken:
-                intact.append(pair)
+                ids.append(inter.id1)
+                ids.append(inter.id2)
             elif abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
-                broken.append(pair)
-    return np.array(sorted(intact), dtype=np.int64).reshape(-1, 2), broken
+                broken.append((min(inter.id1, inter.id2), max(inter.id1, inter.id2)))
+    return _sorted_pairs(np.array(ids, dtype=np.int64).reshape(-1, 2)), broken
+
+
+def _sorted_pairs(pairs):
+    pairs = np.sort(pairs, axis=1)
+    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+
+
+def _rows_in(pairs, wanted):
+    """Boolean mask of the rows of pairs that are rows of wanted (both (n, 2) int arrays)."""
+    key = pairs[:, 0] * (1 << 32) + pairs[:, 1]
+    return np.isin(key, wanted[:, 0] * (1 << 32) + wanted[:, 1])
+
+
+def missing_bonds(pairs):
+    """Boolean mask of the pairs (a list of (id1, id2) ints) that have no real interaction."""
+    has = O.interactions.has
+    return np.array([not has(a, b, True) for a, b in pairs], dtype=bool)
 
 
 def cohesive_law():
@@ -267,6 +285,26 @@ def cohesive_law():
                 if isinstance(functor, Law2_ScGeom6D_CohFrictPhys_CohesionMoment):
                     return functor
     raise RuntimeError("the scene has no Law2_ScGeom6D_CohFrictPhys_CohesionMoment")
+
+
+def bond_census(bond_slope):
+    """One lean pass (~1.3 ms for 4000 interactions, against ~3 ms for scan_bonds, which
+    lists every bond): the number of intact bonds, and the broken bonds still in contact.
+
+    Only bonds are CohFrictPhys with intact cohesion: new contacts get the
+    unbonded law, or in the cohfrict variant a CohFrictPhys without cohesion
+    and with the slope mu instead of the bond's.
+    """
+    count, broken = 0, []
+    for inter in O.interactions:
+        if inter.isReal:
+            phys = inter.phys
+            if type(phys) is CohFrictPhys:
+                if not phys.cohesionBroken:
+                    count += 1
+                elif abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
+                    broken.append((min(inter.id1, inter.id2), max(inter.id1, inter.id2)))
+    return count, broken
 
 
 class BondRegistry:
@@ -282,24 +320,55 @@ class BondRegistry:
         self.initial_count = len(self.bonds)
         self.bond_slope = bond_slope
         self._dissipation_seen = None
+        self.version = 0  # grows whenever the bond list changes (callers cache on it)
+        self.scans = 0  # full passes over the interactions so far
 
     def update_if_sheared(self):
-        """Scan only if a bond broke in shear since the last scan (cheap test, every few steps).
+        """Update only if a bond broke in shear since the last update (cheap test, every few steps).
 
         A bond that breaks in shear stays a CohFrictPhys contact sliding on the
-        bond's slope; the law's plastic dissipation grows from that moment on.
+        bond's slope; the law's plastic dissipation grows while it slides.
         Bonds broken in tension are erased by the law itself and need no hurry.
         """
         if cohesive_law().plasticDissipation() == self._dissipation_seen:
             return 0
-        return self.update()
+        return self.refresh()
+
+    def refresh(self):
+        """Make the bond list exact at this step; return how many broke since the last call.
+
+        The intact bonds in YADE are a subset of the listed ones, so the list is
+        exact when its length equals their count. Otherwise the broken ones are
+        those whose interaction is gone (tension) plus those flagged broken that
+        still touch (shear), which are erased so that the pair gets the unbonded
+        law; if these do not account for the whole drop, a full scan decides.
+        """
+        intact, broken_in_contact = bond_census(self.bond_slope)
+        self._dissipation_seen = cohesive_law().plasticDissipation()
+        broken = len(self.bonds) - intact
+        if broken == 0 and not broken_in_contact:
+            return 0
+        gone = missing_bonds(self.bonds.tolist())
+        touching = np.zeros(len(self.bonds), dtype=bool)
+        if broken_in_contact:
+            touching = _rows_in(self.bonds, _sorted_pairs(np.array(broken_in_contact, dtype=np.int64)))
+        if np.count_nonzero(gone | touching) != broken:
+            return self.update()
+        for id1, id2 in broken_in_contact:
+            O.interactions.erase(id1, id2)
+        self.bonds = self.bonds[~(gone | touching)]
+        self.version += 1
+        return broken
 
     def update(self):
-        """Drop broken bonds, erase those still in contact; return how many broke since the last call."""
+        """Full scan: drop broken bonds, erase those still in contact; return how many broke."""
         intact, broken_in_contact = scan_bonds(self.bond_slope)
+        self.scans += 1
         for id1, id2 in broken_in_contact:
             O.interactions.erase(id1, id2)
         broken = len(self.bonds) - len(intact)
+        if broken or not np.array_equal(intact, self.bonds):
+            self.version += 1
         self.bonds = intact
         self._dissipation_seen = cohesive_law().plasticDissipation()
         return broken

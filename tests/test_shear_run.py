@@ -247,3 +247,36 @@ def test_an_unstable_time_step_stops_the_run_with_a_clear_message(tmp_path, scen
     out = tmp_path / "unstable"
     assert json.loads((out / "run.json").read_text())["status"].startswith("failed: numerical failure")
     assert len(timeseries(out)) >= 1
+
+
+def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, scenes):
+    """The record's cheap bond refresh must give the bond list of a full scan of the same state.
+
+    Lattice clusters under the affine start at gamma_dot* = 0.01 break bonds in
+    tension and in shear; the registry is refreshed every 3 steps (odd, so that
+    it also meets states between the 20-step shear checks) and compared with an
+    independent scan. Both kinds of break and both outcomes (unchanged, changed
+    without a full scan) must have been met.
+    """
+    from materials.contact_law import scan_bonds
+    from yade_scripts import shear_run
+
+    config = run_config.load_run_config(write_run(tmp_path, "refresh", scenes["lattice"][0], shear_rate=0.01,
+                                                  gamma_max=0.3, start="affine", snapshot_strains=[0.0]))
+    run = ShearRun(config)
+    run.build()
+    registry = run.registry
+    met = {"unchanged": 0, "changed": 0, "broken in shear, touching": 0, "broken in tension": 0}
+    for step in range(run.steps_total // 3):
+        shear_run.steps(3)
+        if step % 7 == 0:
+            registry.update_if_sheared()
+        intact, touching = scan_bonds(registry.bond_slope)
+        before, version = len(registry.bonds), registry.version
+        registry.refresh()
+        met["unchanged" if registry.version == version else "changed"] += 1
+        met["broken in shear, touching"] += len(touching)
+        met["broken in tension"] += before - len(intact) - len(touching)
+        assert np.array_equal(registry.bonds, intact), step
+    assert registry.scans == 0, "the census must account for every break here"
+    assert min(met.values()) >= 3, met

@@ -3,6 +3,7 @@
 Shared by measure_throughput.py (for `make plan`) and bench_run.py (`make bench-run`).
 """
 import json
+import math
 import shutil
 import tempfile
 import time
@@ -19,9 +20,10 @@ BENCH_RATE = 10 ** -2.5
 
 
 def bench_config(scene, out, gamma_max, **keys):
-    """A run file in out/ for scene; checkpoints every sync point so that their cost is counted."""
+    """A run file in out/ for scene, without snapshots or progress lines: the loop then
+    times rows and fragments; snapshots, syncs and checkpoints are timed apart (events)."""
     lines = {"scene": str(scene), "shear_rate": BENCH_RATE, "gamma_max": gamma_max, "output": str(out / "run"),
-             "snapshot_strains": [0.0], "progress_interval_s": 1e9, "checkpoint_interval_s": 1e-6, **keys}
+             "snapshot_strains": [], "progress_interval_s": 1e9, **keys}
     path = out / "bench.toml"
     path.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in lines.items()))
     return run_config.load_run_config(path)
@@ -46,13 +48,44 @@ def engine_loop(config, with_bond_checks=True):
 
 
 def full_run(config):
-    """Seconds for the same steps with recording, fragment counting, snapshots and checkpoints."""
+    """Seconds for the same steps with a row every record interval (bond refresh,
+    fragments, stress, health check) and the run's loop bookkeeping."""
     run = ShearRun(config)
     run.out.mkdir(parents=True, exist_ok=True)
     run.build()
     start = time.perf_counter()
     run.loop()
     return time.perf_counter() - start, run.steps_total, len(O.bodies)
+
+
+def event_costs(config, repeats=3):
+    """Seconds of one snapshot, one sync reload and one checkpoint of the sheared scene
+    (best of repeats); the run pays them on a schedule, not at every row."""
+    run = ShearRun(config)
+    run.out.mkdir(parents=True, exist_ok=True)
+    run.build()
+    run.loop()
+    costs = {"snapshot": math.inf, "sync": math.inf, "checkpoint": math.inf}
+    actions = {"snapshot": lambda: run.write_snapshot(run.config.gamma_max, run.gamma()),
+               "sync": lambda: run.sync(checkpoint=False), "checkpoint": lambda: run.sync(checkpoint=True)}
+    for _ in range(repeats):
+        for label, action in actions.items():
+            start = time.perf_counter()
+            action()
+            costs[label] = min(costs[label], time.perf_counter() - start)
+    return costs
+
+
+def amortized_overhead(seconds_per_step, events, defaults):
+    """Each event's cost as a fraction of the stepping time between two of its occurrences
+    in a run with the default schedule (run_defaults.toml)."""
+    snapshot_strains = defaults["snapshot_strains"]
+    steps_per_run = max(snapshot_strains) / (BENCH_RATE * defaults["dt"])
+    return {
+        "snapshot": events["snapshot"] * len(snapshot_strains) / (steps_per_run * seconds_per_step),
+        "sync": events["sync"] / (defaults["sync_steps"] * seconds_per_step),
+        "checkpoint": events["checkpoint"] / defaults["checkpoint_interval_s"],
+    }
 
 
 def measure(scene, gamma_max, repeats=1):

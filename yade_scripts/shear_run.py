@@ -24,11 +24,16 @@ from materials import params
 from materials.contact_law import BondRegistry, ContactModel, scan_bonds
 from postproc import paths
 from postproc.files import write_text_atomic
+from postproc.fragments import fragment_stats
 from yade_scripts import scene_builder, shear_state
 from yade_scripts.run_config import resolve
 
 O = Omega()
 CELL_DEPTH = 10.0  # in d: the periodic cell must be deeper than twice the largest Aabb
+# Between records the blow-up check runs at every this many broken-bond checks:
+# a record checks anyway and writes nothing non-finite, so this only stops a
+# failing run early, before it wastes the time to the next record.
+HEALTH_CHECK_EVERY = 10
 KICK_STEP_FRACTION = 1e-9  # length of the step that switches the shear on, relative to dt
 SYNC_SLOT = "shear_run_sync"
 
@@ -75,6 +80,7 @@ class ShearRun:
         self.sync_steps = self.steps_per_record * max(1, round(config.sync_steps / self.steps_per_record))
         self.wall_time = lambda: 0.0  # seconds of wall time of the run so far; set by execute
         self.registry = None
+        self._fragments = None  # (registry.version, FragmentStats)
         self.cluster_id = None
         self.L = None
         self.state = None
@@ -129,7 +135,7 @@ class ShearRun:
                 raise RunError(f"scene mass {mass} differs from the material's disk mass {body.state.mass}")
             O.bodies.append(body)
         bonds = model.form_bonds(allowed_pairs=scene.bonds)
-        self.registry = BondRegistry(bonds, self.material.Ft0 / self.material.Fn0)
+        self.registry = self.bond_registry(bonds)
         self.cluster_id = scene.cluster_id
         self.L = L
         self.scene_info = {"preset": scene.metadata["spec"]["preset"], "disks": len(scene.radii),
@@ -137,6 +143,9 @@ class ShearRun:
         self.start_shear(scene)
         self.state = {"iter_start": O.iter, "time_start": O.time, "rows": 0, "bonds_at_last_row": len(bonds),
                       "snapshots_done": []}
+
+    def bond_registry(self, bonds):
+        return BondRegistry(bonds, self.material.Ft0 / self.material.Fn0)
 
     def start_shear(self, scene):
         """Switch the shear on; the start option sets the velocities it begins with.
@@ -205,8 +214,7 @@ class ShearRun:
         self.state = {k: state[k] for k in ("iter_start", "time_start", "rows", "bonds_at_last_row", "snapshots_done")}
         self.cluster_id = np.load(self.out / state["cluster_id_file"])
         self.L = O.cell.hSize[0, 0]
-        slope = self.material.Ft0 / self.material.Fn0
-        self.registry = BondRegistry(scan_bonds(slope)[0], slope)
+        self.registry = self.bond_registry(scan_bonds(self.material.Ft0 / self.material.Fn0)[0])
         self.truncate_timeseries(self.state["rows"])
 
     def truncate_timeseries(self, rows):
@@ -224,11 +232,18 @@ class ShearRun:
     def steps_done(self):
         return O.iter - self.state["iter_start"]
 
+    def fragment_stats(self):
+        """Fragments of the intact bonds, recomputed only when the bond list changed."""
+        if self._fragments is None or self._fragments[0] != self.registry.version:
+            self._fragments = (self.registry.version, fragment_stats(len(O.bodies), self.registry.bonds))
+        return self._fragments[1]
+
     def record(self, handle):
-        self.registry.update()
+        self.registry.refresh()
         broken = self.state["bonds_at_last_row"] - len(self.registry.bonds)
-        row = shear_state.Measurement(self.registry, self.gamma(), O.time - self.state["time_start"],
-                                      self.steps_done(), broken, self.material.diameter_small)
+        row = shear_state.Measurement(self.registry.bonds, self.fragment_stats(), self.gamma(),
+                                      O.time - self.state["time_start"], self.steps_done(), broken,
+                                      self.material.diameter_small)
         self.check_health(row.values["gamma"], row.finite(), row.values["max_overlap"], row.values["kinetic_energy"])
         handle.write(row.csv_line() + "\n")
         handle.flush()
@@ -243,17 +258,20 @@ class ShearRun:
         for target in self.config.kept_snapshot_strains:
             if target in self.state["snapshots_done"] or gamma < target - half_record:
                 continue
-            path = self.snapshot_path(target)
-            path.parent.mkdir(exist_ok=True)
-            arrays = shear_state.snapshot_arrays(self.registry, self.cluster_id, gamma, self.L)
-            tmp = path.with_name(path.stem + ".tmp.npz")
-            np.savez_compressed(tmp, target_gamma=target, **arrays)
-            os.replace(tmp, path)
-            if self.config.vtk:
-                from yade.export import VTKExporter
-                VTKExporter(str(self.out / "vtk" / f"gamma_{target:g}")).exportSpheres(what=dict(
-                    velocity="b.state.vel", cluster="b.id"))
+            self.write_snapshot(target, gamma)
             self.state["snapshots_done"].append(target)
+
+    def write_snapshot(self, target, gamma):
+        path = self.snapshot_path(target)
+        path.parent.mkdir(exist_ok=True)
+        arrays = shear_state.snapshot_arrays(self.registry, self.cluster_id, gamma, self.L)
+        tmp = path.with_name(path.stem + ".tmp.npz")
+        np.savez_compressed(tmp, target_gamma=target, **arrays)
+        os.replace(tmp, path)
+        if self.config.vtk:
+            from yade.export import VTKExporter
+            VTKExporter(str(self.out / "vtk" / f"gamma_{target:g}")).exportSpheres(what=dict(
+                velocity="b.state.vel", cluster="b.id"))
 
     def check_health(self, gamma, finite, overlap, kinetic_energy):
         """Stop on a numerical failure; the failing state is not written as a row."""
@@ -270,7 +288,7 @@ class ShearRun:
                            f"(energy growing without bound)")
 
     def quick_health_check(self):
-        """Between records too (a blow-up can take a run far in a few steps): two C++ reductions."""
+        """Between records too (every HEALTH_CHECK_EVERY bond checks): two C++ reductions."""
         self.check_health(self.gamma(), True, shear_state.max_overlap_of_smaller_diameter(self.material.diameter_small),
                           shear_state.utils.kineticEnergy())
 
@@ -332,7 +350,8 @@ class ShearRun:
                 record_due = done % self.steps_per_record == 0 or done == self.steps_total
                 if done % self.check_steps == 0 and not record_due:  # a record scans and checks anyway
                     self.registry.update_if_sheared()
-                    self.quick_health_check()
+                    if done % (HEALTH_CHECK_EVERY * self.check_steps) == 0:
+                        self.quick_health_check()
                 if record_due:
                     self.record(handle)
                     now_s = time.time()

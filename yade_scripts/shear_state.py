@@ -9,7 +9,7 @@ import math
 import numpy as np
 from yade import Omega, utils
 
-from postproc.fragments import fragment_labels, fragment_stats
+from postproc.fragments import fragment_labels
 
 O = Omega()
 
@@ -107,17 +107,16 @@ def lees_edwards_square(pos, vel, L):
 
 
 class Measurement:
-    """One timeseries row from the current state."""
+    """One timeseries row from the current state; stats are fragment_stats of the intact bonds."""
 
-    def __init__(self, registry, gamma, time, step, bonds_broken, diameter_small):
+    def __init__(self, bonds, stats, gamma, time, step, bonds_broken, diameter_small):
         # Only YADE's C++ helpers here: a row costs no loop over the bodies in Python.
         kinetic = kinetic_stress_from_yade()
         total = contact_stress() + kinetic
-        stats = fragment_stats(len(O.bodies), registry.bonds)
         self.values = {
             "step": step, "gamma": gamma, "time": time,
             "Pxx": total[0, 0], "Pyy": total[1, 1], "Pxy": total[0, 1], "Pxy_kinetic": kinetic[0, 1],
-            "intact_bonds": len(registry.bonds), "fragments": stats.n_fragments,
+            "intact_bonds": len(bonds), "fragments": stats.n_fragments,
             "mean_fragment_size": stats.mean_size, "largest_fragment": stats.largest,
             "kinetic_energy": utils.kineticEnergy(),
             "contact_number": contact_number(), "bonds_broken": bonds_broken,
