@@ -1,0 +1,63 @@
+"""Accuracy of a study's configurations against a reference one, told apart from seed noise.
+
+Each configuration (a time step, a scene size, a model variant) is an
+ensemble of runs. Three observables, averaged over the transient
+gamma in [GAMMA_FROM, gamma_max]: ln <k>, the shear stress -Pxy, and the
+exponent alpha of P(k) at the last snapshot. Error = |value - reference|;
+its statistical uncertainty is the SE of the two ensembles combined
+(sqrt(SE^2 + SE_ref^2); for alpha, the bootstrap half-widths). A
+configuration is adequate when every error is at most ADEQUATE_SIGMAS times
+its uncertainty: its effect cannot be told from seed-to-seed noise.
+"""
+import math
+
+import numpy as np
+
+from postproc.figures import common
+from postproc.fragments import fragment_stats
+from postproc.powerlaw import bootstrap_exponent
+
+GAMMA_FROM = 0.5
+ADEQUATE_SIGMAS = 2.0
+OBSERVABLES = ("ln_k", "shear_stress", "alpha")
+
+
+def transient_mean(run, values, gamma_from=GAMMA_FROM):
+    gamma = run.column("gamma")
+    inside = gamma >= gamma_from - 1e-9
+    return float(np.mean(values[inside])) if inside.any() else math.nan
+
+
+def alpha_at_last_snapshot(runs):
+    strain = min(max(r.snapshot_strains()) for r in runs)
+    sizes = []
+    for run in runs:
+        snap = run.snapshot(strain, keys=("radii", "bonds"))
+        sizes.append(fragment_stats(len(snap["radii"]), snap["bonds"]).sizes())
+    fit = bootstrap_exponent(sizes, common.K_MIN, common.K_MAX, n_boot=common.N_BOOTSTRAP)
+    return fit.alpha, 0.5 * (fit.high - fit.low) / 1.96, strain
+
+
+def observables(runs):
+    """Per observable: (mean, SE) over the runs of one configuration; its wall time per strain."""
+    log_k = common.estimate_over_runs([transient_mean(r, np.log(common.mean_fragment_size(r))) for r in runs])
+    stress = common.estimate_over_runs([transient_mean(r, common.shear_stress(r)) for r in runs])
+    alpha, alpha_se, strain = alpha_at_last_snapshot(runs)
+    wall = float(np.mean([r.wall_time_s / r.gamma_reached for r in runs]))
+    return {"ln_k": (log_k.value, log_k.stderr), "shear_stress": (stress.value, stress.stderr),
+            "alpha": (alpha, alpha_se), "wall_s_per_strain": wall, "runs": len(runs), "alpha_strain": strain}
+
+
+def compare_row(obs, ref, is_reference=False):
+    """One configuration's errors against the reference, with their uncertainties and verdict."""
+    row = {"wall_s_per_strain": obs["wall_s_per_strain"], "runs": obs["runs"]}
+    ok = True
+    for key in OBSERVABLES:
+        (value, se), (ref_value, ref_se) = obs[key], ref[key]
+        error = abs(value - ref_value)
+        sigma = math.hypot(se, ref_se)
+        row[key] = {"value": value, "reference": ref_value, "error": error, "uncertainty": sigma}
+        if not is_reference and not error <= ADEQUATE_SIGMAS * sigma:
+            ok = False
+    row["adequate"] = ok
+    return row
