@@ -1,0 +1,260 @@
+"""Scene size against accuracy: python3 -m postproc.figures.speed_accuracy_scene runs/accuracy_scene
+
+Reads a study whose runs differ in scene preset (materials/sweeps/
+accuracy_scene.table: demo, lite, paper) and, per rate, compares each
+preset's ensemble with that of the largest scene (the paper's, when present:
+the reference) on the observables of postproc/accuracy.py: ln <k> and -Pxy
+averaged over the transient, alpha of P(k) at the last snapshot. Cost is the
+wall time per unit strain on one core, next to the disk count.
+
+What the comparison can resolve. The uncertainty of an error is the combined
+seed-to-seed SE of the two ensembles. A scene of n clusters averages over n
+of them, so its SE shrinks roughly as 1 / sqrt(n x seeds): the paper scene
+(40 clusters) is ~3x less noisy than demo (4) and ~1.8x less than lite (12).
+The combined SE is therefore set by the small scene, and an error below
+twice that SE is "not resolved", not "absent". With three seeds the SE itself
+is uncertain by ~50 %, so a verdict near the 2-SE line is borderline.
+
+<k> and cluster size. ln <k> is compared as in every accuracy study, but the
+presets do not start at the same <k>: it starts at the mean cluster size,
+(N_small + N_large) / 2 for equal numbers of both, i.e. 750 for lite and paper
+and 375 for demo (250/500-disk clusters). The demo's ln <k> error thus holds
+ln 2 of cluster size besides any scene-size effect; the figure and json also
+give ln(<k> / <k>_0) (the transient mean of the log of <k> over its initial
+value), which removes that offset, with the same 2-SE test (reported beside
+the verdict of the three standard observables, not in it).
+
+Writes figures/<study>/speed_accuracy_scene.png|pdf and .json (the numbers).
+report_section(output) turns the json into a Markdown section for REPORT.md.
+"""
+import json
+import math
+import os
+
+import numpy as np
+
+from postproc import paths, plotting
+from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, observables, transient_mean
+from postproc.figures import common
+
+STEM = "speed_accuracy_scene"
+STUDY = "accuracy_scene"
+NORMALISED = "ln_k_over_k0"
+LABELS = {"ln_k": r"$\ln\langle k\rangle$", NORMALISED: r"$\ln(\langle k\rangle/\langle k\rangle_0)$",
+          "shear_stress": r"$-P^*_{xy}$", "alpha": r"$\alpha$ of $P(k)$"}
+
+
+def result_file(figures_dir=None):
+    """figures/accuracy_scene/speed_accuracy_scene.json (or in the given figures folder)."""
+    return (paths.FIGURES / STUDY if figures_dir is None else figures_dir) / f"{STEM}.json"
+
+
+# ---------------------------------------------------------------- measurements
+
+def by_preset(runs):
+    """{preset: [runs]} of one rate."""
+    groups = {}
+    for run in runs:
+        groups.setdefault(run.preset, []).append(run)
+    return groups
+
+
+def normalised_log_size(runs):
+    """(mean, SE) over runs of the transient mean of ln(<k> / <k> at gamma = 0)."""
+    per_run = []
+    for run in runs:
+        size = common.mean_fragment_size(run)
+        per_run.append(transient_mean(run, np.log(size / size[0])))
+    estimate = common.estimate_over_runs(per_run)
+    return estimate.value, estimate.stderr
+
+
+def disk_steps_per_s(run):
+    """The run's throughput: disks x steps done / wall time."""
+    steps_per_strain = 1.0 / (run.rate * run.config["dt"])
+    return run.n_disks * run.gamma_reached * steps_per_strain / run.wall_time_s
+
+
+def scene_measurements(runs):
+    """Observables of one preset's ensemble plus its scene size and throughput."""
+    obs = observables(runs)
+    initial = common.estimate_over_runs([common.mean_fragment_size(r)[0] for r in runs])
+    obs.update(
+        disks=int(np.median([r.n_disks for r in runs])),
+        clusters=int(np.median([r.n_clusters for r in runs])),
+        initial_mean_k=(initial.value, initial.stderr),
+        disk_steps_per_s=float(np.mean([disk_steps_per_s(r) for r in runs])),
+        seeds=sorted(r.seed for r in runs), partial=sum(r.partial for r in runs),
+        gamma_reached=float(min(r.gamma_reached for r in runs)),
+    )
+    obs[NORMALISED] = normalised_log_size(runs)
+    return obs
+
+
+# ---------------------------------------------------------------- comparison
+
+def reference_preset(measured):
+    """The preset with the most disks: the scene closest to the paper's (the paper's, when present)."""
+    return max(measured, key=lambda p: measured[p]["disks"])
+
+
+def normalised_comparison(obs, ref):
+    """The ln(<k>/<k>_0) error with its uncertainty and whether it is within ADEQUATE_SIGMAS of it."""
+    (value, se), (ref_value, ref_se) = obs[NORMALISED], ref[NORMALISED]
+    error, sigma = abs(value - ref_value), math.hypot(se, ref_se)
+    return {"value": value, "reference": ref_value, "error": error, "uncertainty": sigma,
+            "within": bool(error <= ADEQUATE_SIGMAS * sigma)}
+
+
+def relative_errors(row):
+    """Each observable's error over |reference| (nan for a zero reference)."""
+    return {k: (row[k]["error"] / abs(row[k]["reference"]) if row[k]["reference"] else math.nan)
+            for k in OBSERVABLES}
+
+
+def compare(measured):
+    """Per preset (fewest disks first): errors against the largest scene, its uncertainty, cost."""
+    reference = reference_preset(measured)
+    ref = measured[reference]
+    rows = []
+    for preset in sorted(measured, key=lambda p: measured[p]["disks"]):
+        obs = measured[preset]
+        row = dict(preset=preset, **compare_row(obs, ref, preset == reference))
+        row.update({k: obs[k] for k in ("disks", "clusters", "initial_mean_k", "disk_steps_per_s", "seeds",
+                                        "partial", "gamma_reached", "alpha_strain")})
+        row["relative_error"] = relative_errors(row)
+        row[NORMALISED] = normalised_comparison(obs, ref)
+        row["alpha_strain_matches"] = obs["alpha_strain"] == ref["alpha_strain"]
+        row["cost_vs_reference"] = obs["wall_s_per_strain"] / ref["wall_s_per_strain"]
+        rows.append(row)
+    return {"reference_preset": reference, "rows": rows}
+
+
+# ---------------------------------------------------------------- figure
+
+def plot_errors(ax, result, key):
+    """One panel: each non-reference preset's error against wall time per unit strain, per rate."""
+    errors = []
+    for log_rate, comparison in result.items():
+        rows = [r for r in comparison["rows"] if r["preset"] != comparison["reference_preset"]]
+        errors += [r[key]["error"] for r in rows]
+        reference = next(r for r in comparison["rows"] if r["preset"] == comparison["reference_preset"])
+        wall = [r["wall_s_per_strain"] for r in rows]
+        line, = ax.plot(wall, [r[key]["error"] for r in rows], "o-", label=common.rate_label(log_rate))
+        ax.plot(wall, [ADEQUATE_SIGMAS * r[key]["uncertainty"] for r in rows], ":", color=line.get_color())
+        ax.axvline(reference["wall_s_per_strain"], ls="--", lw=0.8, color=line.get_color())
+        for r in rows:
+            ax.annotate(f"{r['preset']} ({r['disks']})", (r["wall_s_per_strain"], r[key]["error"]), fontsize=7)
+    ax.set_xscale("log")
+    ax.set_yscale("log" if any(e > 0 for e in errors) else "linear")   # an exact match has no log
+    ax.set_xlabel("wall time per unit strain / s (one core)")
+    ax.set_ylabel(f"|error| of {LABELS[key]} vs largest scene")
+    ax.legend(fontsize=7)
+
+
+def plot_cost(ax, result):
+    """Wall time per unit strain against disks, every preset."""
+    for log_rate, comparison in result.items():
+        rows = comparison["rows"]
+        ax.plot([r["disks"] for r in rows], [r["wall_s_per_strain"] for r in rows], "s-",
+                label=common.rate_label(log_rate))
+        for r in rows:
+            ax.annotate(f"{r['preset']}\n{r['disk_steps_per_s']:.2g} disk-steps/s",
+                        (r["disks"], r["wall_s_per_strain"]), fontsize=7)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("disks in the scene")
+    ax.set_ylabel("wall time per unit strain / s (one core)")
+    ax.legend(fontsize=7)
+
+
+def verdict_text(result):
+    return "; ".join(f"{common.rate_text(k)}: " + ", ".join(
+        f"{r['preset']} {'adequate' if r['adequate'] else 'not adequate'}"
+        for r in v["rows"] if r["preset"] != v["reference_preset"]) for k, v in result.items())
+
+
+def draw(study, result, args):
+    fig, axes = plotting.plt.subplots(2, 3, figsize=(13, 8))
+    flat = axes.ravel()
+    for ax, key in zip(flat, LABELS):
+        plot_errors(ax, result, key)
+    plot_cost(flat[len(LABELS)], result)
+    for ax in flat[len(LABELS) + 1:]:
+        ax.remove()
+    reference = ", ".join(sorted({v["reference_preset"] for v in result.values()}))
+    common.add_caption(fig, common.caption(
+        study, f"transient gamma >= {GAMMA_FROM}; alpha at the last snapshot", study.by_rate,
+        extra=f"reference: the largest scene ({reference}), dashed: its wall time; dotted: {ADEQUATE_SIGMAS:g} x "
+              f"the combined seed-to-seed uncertainty; {verdict_text(result)}"))
+    return common.save(fig, args.study, STEM, args.figures)
+
+
+def main(argv=None):
+    args, study = common.start(argv, __doc__.splitlines()[0])
+    result = {log_rate: compare({p: scene_measurements(rs) for p, rs in by_preset(runs).items()})
+              for log_rate, runs in sorted(study.by_rate.items())}
+    written = draw(study, result, args)
+    target = written[0].with_suffix(".json")
+    target.write_text(json.dumps({str(k): v for k, v in result.items()}, indent=1))
+    for path in written + [target]:
+        print(f"wrote {path}")
+    for log_rate, comparison in result.items():
+        print(f"{common.rate_text(log_rate)}: reference {comparison['reference_preset']}; {verdict_text({log_rate: comparison})}")
+    return written
+
+
+# ---------------------------------------------------------------- report
+
+def _report_helpers():
+    """report.py's fmt and table (imported here: report.py may import this module)."""
+    from postproc.report import fmt, table
+    return fmt, table
+
+
+def report_rows(data, fmt):
+    rows = []
+    for log_rate, comparison in data.items():
+        for r in comparison["rows"]:
+            is_reference = r["preset"] == comparison["reference_preset"]
+            errors = ["reference" if is_reference else
+                      f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
+                      for k in ("ln_k", NORMALISED, "shear_stress", "alpha")]
+            rows.append([f"10^{float(log_rate):g}", r["preset"], r["disks"], r["runs"],
+                         fmt(r["wall_s_per_strain"]), fmt(r["ln_k"]["value"]), fmt(r["shear_stress"]["value"]),
+                         fmt(r["alpha"]["value"]), *errors,
+                         "-" if is_reference else ("yes" if r["adequate"] else "no")])
+    return rows
+
+
+def initial_size_text(data, fmt):
+    """'initial <k>: demo 375, lite 750, paper 750' (means over the runs of the first rate)."""
+    rows = next(iter(data.values()))["rows"]
+    return "initial <k>: " + ", ".join(f"{r['preset']} {fmt(r['initial_mean_k'][0])}" for r in rows)
+
+
+def report_section(output, source=None):
+    """The scene-size study as Markdown for REPORT.md (written at output), from its json (default result_file())."""
+    source = result_file() if source is None else source
+    if not source.exists():
+        return "Scene size against accuracy: not measured yet (`make study-accuracy`).\n"
+    fmt, table = _report_helpers()
+    data = json.loads(source.read_text())
+    references = ", ".join(sorted({v["reference_preset"] for v in data.values()}))
+    png = source.with_suffix(".png")
+    where = source.relative_to(paths.ROOT) if source.is_relative_to(paths.ROOT) else source
+    text = [f"Scene size against accuracy ({where}): each preset's transient means "
+            f"(gamma >= {GAMMA_FROM}) and alpha at the last snapshot against the largest scene ({references}), "
+            f"with twice the combined seed-to-seed standard error; a preset is adequate when ln<k>, -Pxy and "
+            f"alpha all stay within it. The small scenes are the noisier ones (fewer clusters), so they set "
+            f"that uncertainty. The presets' clusters differ in size ({initial_size_text(data, fmt)}), an "
+            f"offset in ln<k> that ln(<k>/<k>_0) removes.", "",
+            table(["gamma_dot*", "preset", "disks", "runs", "wall s per unit strain", "ln<k>", "-Pxy", "alpha",
+                   "error of ln<k>", "error of ln(<k>/<k>_0)", "error of -Pxy", "error of alpha", "adequate"],
+                  report_rows(data, fmt)), "",
+            f"![scene size against accuracy]({os.path.relpath(png, output.parent)})", ""]
+    return "\n".join(text)
+
+
+if __name__ == "__main__":
+    main()
