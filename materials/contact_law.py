@@ -288,23 +288,28 @@ def cohesive_law():
 
 
 def bond_census(bond_slope):
-    """One lean pass (~1.3 ms for 4000 interactions, against ~3 ms for scan_bonds, which
-    lists every bond): the number of intact bonds, and the broken bonds still in contact.
+    """One lean pass (~1.3 ms for 4000 interactions, against ~2 ms for scan_bonds, which
+    lists every bond): the number of intact bonds, the broken bonds still in contact
+    (CohFrictPhys with the bond's slope), and every other real pair (ordinary contacts,
+    among them bonds broken in tension that touch again).
 
     Only bonds are CohFrictPhys with intact cohesion: new contacts get the
     unbonded law, or in the cohfrict variant a CohFrictPhys without cohesion
     and with the slope mu instead of the bond's.
     """
-    count, broken = 0, []
+    count, broken, other = 0, [], []
     for inter in O.interactions:
         if inter.isReal:
             phys = inter.phys
             if type(phys) is CohFrictPhys:
                 if not phys.cohesionBroken:
                     count += 1
-                elif abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
+                    continue
+                if abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
                     broken.append((min(inter.id1, inter.id2), max(inter.id1, inter.id2)))
-    return count, broken
+                    continue
+            other.append((inter.id1, inter.id2))
+    return count, broken, other
 
 
 class BondRegistry:
@@ -338,25 +343,26 @@ class BondRegistry:
         """Make the bond list exact at this step; return how many broke since the last call.
 
         The intact bonds in YADE are a subset of the listed ones, so the list is
-        exact when its length equals their count. Otherwise the broken ones are
-        those whose interaction is gone (tension) plus those flagged broken that
-        still touch (shear), which are erased so that the pair gets the unbonded
-        law; if these do not account for the whole drop, a full scan decides.
+        exact when its length equals their count. Otherwise a listed bond is
+        broken if its interaction is gone (tension), flagged broken and still
+        touching (shear; erased here so that the pair gets the unbonded law), or
+        an ordinary contact again; if these do not account for the whole drop,
+        a full scan decides.
         """
-        intact, broken_in_contact = bond_census(self.bond_slope)
+        intact, broken_in_contact, other = bond_census(self.bond_slope)
         self._dissipation_seen = cohesive_law().plasticDissipation()
         broken = len(self.bonds) - intact
         if broken == 0 and not broken_in_contact:
             return 0
-        gone = missing_bonds(self.bonds.tolist())
-        touching = np.zeros(len(self.bonds), dtype=bool)
-        if broken_in_contact:
-            touching = _rows_in(self.bonds, _sorted_pairs(np.array(broken_in_contact, dtype=np.int64)))
-        if np.count_nonzero(gone | touching) != broken:
+        lost = missing_bonds(self.bonds.tolist())
+        for pairs in (broken_in_contact, other):
+            if pairs:
+                lost |= _rows_in(self.bonds, _sorted_pairs(np.array(pairs, dtype=np.int64)))
+        if np.count_nonzero(lost) != broken:
             return self.update()
         for id1, id2 in broken_in_contact:
             O.interactions.erase(id1, id2)
-        self.bonds = self.bonds[~(gone | touching)]
+        self.bonds = self.bonds[~lost]
         self.version += 1
         return broken
 

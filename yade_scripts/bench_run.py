@@ -1,13 +1,14 @@
 """Cost of recording, fragment counting and checkpointing: yade -n -x yade_scripts/bench_run.py [PRESET ...]
 
-For each preset (default: demo lite; scene seed 0, built if missing), at
-gamma_dot* = 10^-2.5 (the most rows per step), times side by side the bare
-YADE engine loop, the loop with the broken-bond check (part of the contact
-model) and the run's loop (a row every 0.01 in gamma: bond refresh, fragments,
-stress, health checks). Snapshots, sync reloads and checkpoints happen on a
-schedule (6 snapshots per run to gamma 10, a sync every ~5000 steps, a
-checkpoint every 600 s): each is timed on the sheared scene and added as its
-share of the stepping time between two of them. Writes results/bench_run.json.
+For each preset (default: demo lite; scene seed 0, built if missing) and each
+rate of the default study (materials/sweeps/demo.table), times side by side,
+interleaved, over the same number of steps: the bare YADE engine loop, the
+loop with the broken-bond check (part of the contact model) and the run's loop
+(a row every 0.01 in gamma: bond refresh, fragments, stress, health checks).
+Snapshots, sync reloads and checkpoints happen on a schedule (6 snapshots per
+run to gamma 10, a sync every ~5000 steps, a checkpoint every 600 s): each is
+timed on the sheared scene and added as its share of the stepping time
+between two of them. Writes results/bench_run.json.
 """
 import sys
 from pathlib import Path
@@ -18,33 +19,50 @@ sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 import tempfile  # noqa: E402
 
 from materials import params  # noqa: E402
-from postproc import paths  # noqa: E402
+from postproc import paths, sweep_table  # noqa: E402
 from yade_scripts import benchmarks, sweep_run  # noqa: E402
 
-GAMMA = {"demo": 0.5, "lite": 0.2}
+STEPS = {"demo": 3162, "lite": 1264}  # per loop: a few seconds, 0.5 resp. 0.2 in gamma at 10^-2.5
+RATES_FROM = paths.MATERIALS / "sweeps" / "demo.table"
+
+
+def measure_at(scene, steps, log_rate, defaults):
+    """Loop times and the scheduled events' shares at one rate."""
+    rate = 10.0 ** log_rate
+    results = benchmarks.measure(scene, steps * rate * defaults["dt"], repeats=3, rate=rate)
+    engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
+    events = benchmarks.event_costs(benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_")), 0.02))
+    shares = benchmarks.amortized_overhead(model / results["model"]["steps"], events, defaults, rate)
+    # The rows' share from the seconds spent inside them (the difference of two loop
+    # times is noisier than the rows cost itself on a shared machine).
+    inside = results["full_run"]["seconds_in_rows"]
+    rows = inside / (full - inside)
+    results.update(log_rate=log_rate, event_seconds=events, event_overhead=shares, rows_overhead_vs_model=rows,
+                   loops_difference_vs_model=full / model - 1, overhead_vs_model=rows + sum(shares.values()),
+                   overhead_vs_engine_only=(full + model * sum(shares.values())) / engine - 1)
+    return results
 
 
 def main():
     presets = sys.argv[1:] or ["demo", "lite"]
+    defaults = params.read_toml(paths.RUN_DEFAULTS)
+    log_rates = sorted({line.log_rate for line in sweep_table.parse_table(RATES_FROM)}, reverse=True)
     report = {}
     for preset in presets:
         scene = sweep_run.ensure_scene(preset, 0)
-        results = benchmarks.measure(scene, GAMMA.get(preset, 0.1), repeats=3)
-        engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
-        events = benchmarks.event_costs(benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_")), 0.02))
-        seconds_per_step = model / results["model"]["steps"]
-        shares = benchmarks.amortized_overhead(seconds_per_step, events, params.read_toml(paths.RUN_DEFAULTS))
-        rows = full / model - 1
-        results.update(event_seconds=events, event_overhead=shares, rows_overhead_vs_model=rows,
-                       overhead_vs_model=rows + sum(shares.values()),
-                       overhead_vs_engine_only=(full + model * sum(shares.values())) / engine - 1)
-        report[preset] = results
-        print(f"{preset}: engine {engine:.2f} s, with bond checks {model:.2f} s, with rows {full:.2f} s "
-              f"({100 * rows:+.1f} %); snapshot {events['snapshot']:.3f} s ({100 * shares['snapshot']:+.2f} %), "
-              f"sync {events['sync']:.3f} s ({100 * shares['sync']:+.2f} %), checkpoint {events['checkpoint']:.3f} s "
-              f"({100 * shares['checkpoint']:+.3f} %): recording+fragments+checkpoints cost "
-              f"{100 * results['overhead_vs_model']:+.1f} % ({100 * results['overhead_vs_engine_only']:+.1f} % over "
-              f"the bare engine loop)", flush=True)
+        report[preset] = {}
+        for log_rate in log_rates:
+            r = measure_at(scene, STEPS.get(preset, STEPS["lite"]), log_rate, defaults)
+            report[preset][f"{log_rate:g}"] = r
+            engine, model, full = (r[k]["seconds"] for k in ("engine_only", "model", "full_run"))
+            shares, events = r["event_overhead"], r["event_seconds"]
+            print(f"{preset} at 10^{log_rate:g}: engine {engine:.2f} s, with bond checks {model:.2f} s, with rows "
+                  f"{full:.2f} s ({100 * r['loops_difference_vs_model']:+.1f} %; inside the rows "
+                  f"{r['full_run']['seconds_in_rows']:.3f} s: {100 * r['rows_overhead_vs_model']:+.1f} %); snapshot {events['snapshot']:.3f} s "
+                  f"({100 * shares['snapshot']:+.2f} %), sync {events['sync']:.3f} s ({100 * shares['sync']:+.2f} %), "
+                  f"checkpoint {events['checkpoint']:.3f} s ({100 * shares['checkpoint']:+.3f} %): recording, "
+                  f"fragments and checkpoints cost {100 * r['overhead_vs_model']:+.1f} % "
+                  f"({100 * r['overhead_vs_engine_only']:+.1f} % over the bare engine loop)", flush=True)
     target = benchmarks.write_json("bench_run.json", report)
     print(f"wrote {target.relative_to(paths.ROOT)}")
     sys.exit(0)

@@ -19,10 +19,10 @@ O = Omega()
 BENCH_RATE = 10 ** -2.5
 
 
-def bench_config(scene, out, gamma_max, **keys):
+def bench_config(scene, out, gamma_max, rate=BENCH_RATE, **keys):
     """A run file in out/ for scene, without snapshots or progress lines: the loop then
     times rows and fragments; snapshots, syncs and checkpoints are timed apart (events)."""
-    lines = {"scene": str(scene), "shear_rate": BENCH_RATE, "gamma_max": gamma_max, "output": str(out / "run"),
+    lines = {"scene": str(scene), "shear_rate": rate, "gamma_max": gamma_max, "output": str(out / "run"),
              "snapshot_strains": [], "progress_interval_s": 1e9, **keys}
     path = out / "bench.toml"
     path.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in lines.items()))
@@ -44,18 +44,40 @@ def engine_loop(config, with_bond_checks=True):
             shear_run.steps(chunk)
             done += chunk
             run.registry.update_if_sheared()
-    return time.perf_counter() - start, run.steps_total, len(O.bodies)
+    return time.perf_counter() - start, run.steps_total, len(O.bodies), 0.0
+
+
+class TimedShearRun(ShearRun):
+    """A ShearRun that adds up the seconds spent in rows and health checks: a direct
+    account of the overhead, free of the machine's load changes between loops."""
+
+    bookkeeping_s = 0.0
+
+    def record(self, handle):
+        start = time.perf_counter()
+        try:
+            return super().record(handle)
+        finally:
+            self.bookkeeping_s += time.perf_counter() - start
+
+    def quick_health_check(self):
+        start = time.perf_counter()
+        try:
+            return super().quick_health_check()
+        finally:
+            self.bookkeeping_s += time.perf_counter() - start
 
 
 def full_run(config):
     """Seconds for the same steps with a row every record interval (bond refresh,
-    fragments, stress, health check) and the run's loop bookkeeping."""
-    run = ShearRun(config)
+    fragments, stress, health check) and the run's loop bookkeeping; also the
+    seconds spent inside the rows and health checks."""
+    run = TimedShearRun(config)
     run.out.mkdir(parents=True, exist_ok=True)
     run.build()
     start = time.perf_counter()
     run.loop()
-    return time.perf_counter() - start, run.steps_total, len(O.bodies)
+    return time.perf_counter() - start, run.steps_total, len(O.bodies), run.bookkeeping_s
 
 
 def event_costs(config, repeats=3):
@@ -76,11 +98,11 @@ def event_costs(config, repeats=3):
     return costs
 
 
-def amortized_overhead(seconds_per_step, events, defaults):
+def amortized_overhead(seconds_per_step, events, defaults, rate):
     """Each event's cost as a fraction of the stepping time between two of its occurrences
-    in a run with the default schedule (run_defaults.toml)."""
+    in a run at this rate with the default schedule (run_defaults.toml)."""
     snapshot_strains = defaults["snapshot_strains"]
-    steps_per_run = max(snapshot_strains) / (BENCH_RATE * defaults["dt"])
+    steps_per_run = max(snapshot_strains) / (rate * defaults["dt"])
     return {
         "snapshot": events["snapshot"] * len(snapshot_strains) / (steps_per_run * seconds_per_step),
         "sync": events["sync"] / (defaults["sync_steps"] * seconds_per_step),
@@ -88,7 +110,7 @@ def amortized_overhead(seconds_per_step, events, defaults):
     }
 
 
-def measure(scene, gamma_max, repeats=1):
+def measure(scene, gamma_max, repeats=1, rate=BENCH_RATE):
     """Best-of-repeats times of the three loops on one scene, side by side.
 
     The repeats are interleaved (engine, model, full, engine, ...), so that a
@@ -100,12 +122,12 @@ def measure(scene, gamma_max, repeats=1):
         for label, function in loops:
             folder = Path(tempfile.mkdtemp(prefix="bench_"))
             try:
-                seconds, steps, disks = function(bench_config(scene, folder, gamma_max))
+                seconds, steps, disks, inside = function(bench_config(scene, folder, gamma_max, rate))
             finally:
                 shutil.rmtree(folder, ignore_errors=True)
             if label not in results or seconds < results[label]["seconds"]:
                 results[label] = {"seconds": seconds, "steps": steps, "disks": disks,
-                                  "disk_steps_per_s": steps * disks / seconds}
+                                  "disk_steps_per_s": steps * disks / seconds, "seconds_in_rows": inside}
     return results
 
 

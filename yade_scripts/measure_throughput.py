@@ -19,7 +19,7 @@ PRESET, SEED, GAMMA = "demo", 0, 0.2
 def main():
     scene = sweep_run.ensure_scene(PRESET, SEED)
     folder = Path(tempfile.mkdtemp(prefix="throughput_"))
-    seconds, steps, disks = benchmarks.engine_loop(benchmarks.bench_config(scene, folder, GAMMA))
+    seconds, steps, disks, _ = benchmarks.engine_loop(benchmarks.bench_config(scene, folder, GAMMA))
     rate = steps * disks / seconds
     target = benchmarks.write_json("throughput.json", {"disk_steps_per_s": rate, "scene": str(scene.name),
                                                         "steps": steps, "disks": disks, "seconds": seconds})
