@@ -41,7 +41,6 @@ _UNBREAKABLE_DURING_BONDING = 1e30
 # Length of the one bonding step relative to dt: the bonding step must not
 # move the disks (forces then act for dt * this factor only).
 _BONDING_STEP_FRACTION = 1e-9
-COLLIDER_VERLET_DIST = 0.1  # in d; YADE's collider skin, not physics
 
 SIZE_SMALL, SIZE_LARGE = 0, 1
 
@@ -51,7 +50,12 @@ class ContactModel:
 
     Materials are created per disk size, so that every size pair gets the same
     kn, kt and eta whatever rule YADE uses to combine the two materials.
+    The variant also decides whether disks may spin and the collider's skin.
     """
+
+    # 2D disks: no motion out of the plane, no spin about x or y; the spin about z
+    # is blocked too when the variant has rotations = false.
+    PLANAR_DOFS, SPIN_DOF = "zXY", "Z"
 
     def __init__(self, material, variant):
         self.material = material
@@ -147,15 +151,30 @@ class ContactModel:
 
     # -- bodies ------------------------------------------------------------
     def disk(self, center, radius):
-        """A 2D disk: in-plane motion and spin only, mass and inertia of a disk."""
+        """A 2D disk: in-plane motion and spin (unless the variant blocks it), mass and inertia of a disk."""
         size = self.size_of(radius)
         body = utils.sphere(Vector3(center[0], center[1], 0.0), radius, material=self.bonding_materials[size])
         mass = self.material.disk_mass(2 * radius)
         inertia = self.material.disk_inertia(mass, radius)
         body.state.mass = mass
         body.state.inertia = Vector3(inertia, inertia, inertia)
-        body.state.blockedDOFs = "zXY"
+        body.state.blockedDOFs = self.PLANAR_DOFS + ('' if self.variant.rotations else self.SPIN_DOF)
         return body
+
+    @classmethod
+    def set_spin(cls, state, spin):
+        """Give a disk a spin about z, unless its spin is blocked: YADE keeps a blocked
+        velocity as it was set, so a spin set on a disk that cannot spin would last forever."""
+        if cls.SPIN_DOF not in state.blockedDOFs:
+            state.angVel = Vector3(0, 0, spin)
+
+    @classmethod
+    def stop_blocked_spins(cls, bodies):
+        """Zero the spin of the disks that cannot spin. The step that switches velGrad on gives
+        every body the flow's spin (measured: -gamma_dot/2), blocked DOF or not."""
+        for body in bodies:
+            if cls.SPIN_DOF in body.state.blockedDOFs:
+                body.state.angVel = Vector3(0, 0, 0)
 
     def use_unbonded_materials(self):
         """After bonding, new contacts must get the unbonded law."""
@@ -179,7 +198,7 @@ class ContactModel:
         self.newton = NewtonIntegrator(damping=self.variant.newton_damping, gravity=Vector3(0, 0, 0))
         return [
             ForceResetter(),
-            InsertionSortCollider([self.bo1], verletDist=COLLIDER_VERLET_DIST * m.diameter_small),
+            InsertionSortCollider([self.bo1], verletDist=self.variant.collider_verlet_dist * m.diameter_small),
             InteractionLoop([self.ig2], ip2, law2),
             self.newton,
             *extra,

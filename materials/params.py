@@ -31,6 +31,10 @@ def _above_one(x):
     return x > 1
 
 
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 # section -> key -> (check, description of the allowed range)
 MATERIAL_SCHEMA = {
     "particles": {
@@ -57,7 +61,22 @@ UNBONDED_LAWS = ("frictvisco", "viscel", "cohfrict")
 VARIANT_SCHEMA = {
     "unbonded_law": (lambda x: x in UNBONDED_LAWS, "one of " + ", ".join(UNBONDED_LAWS)),
     "newton_damping": (_unit_interval, "in [0, 1)"),
-    "broken_bond_check_steps": (lambda x: isinstance(x, int) and x >= 1, "an integer >= 1"),
+    "broken_bond_check_steps": (lambda x: isinstance(x, int) and not isinstance(x, bool) and x >= 1,
+                                "an integer >= 1"),
+    "rotations": (lambda x: True, "true or false"),
+    "collider_verlet_dist": (lambda x: math.isfinite(x) and x > 0, "> 0, in d"),
+}
+# Keys a variant may leave out, and what it then gets: the behaviour of the runs
+# made before the keys existed (their run.json records only the variant's name).
+VARIANT_DEFAULTS = {
+    "rotations": True,              # disks spin (blockedDOFs 'zXY'); false blocks the spin too
+    "collider_verlet_dist": 0.1,    # in d; YADE's collider skin, not physics
+}
+# Keys whose value must have a type before its range can be checked: key -> (type test, what it must be)
+VARIANT_TYPES = {
+    "newton_damping": (_is_number, "a number"),
+    "collider_verlet_dist": (_is_number, "a number"),
+    "rotations": (lambda x: isinstance(x, bool), "a boolean"),
 }
 
 
@@ -112,6 +131,8 @@ class Variant:
     unbonded_law: str
     newton_damping: float
     broken_bond_check_steps: int
+    rotations: bool
+    collider_verlet_dist: float
 
     def as_dict(self):
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -126,10 +147,6 @@ def read_toml(path):
         raise ParameterError(f"{path}: file not found") from None
     except tomllib.TOMLDecodeError as error:
         raise ParameterError(f"{path}: not valid TOML ({error})") from None
-
-
-def _is_number(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 def check_table(path, where, table, schema, numeric=True):
@@ -173,10 +190,12 @@ def load_variant(name=None, path=paths.VARIANTS):
     name = default if name is None else name
     if name not in tables:
         raise ParameterError(f"{path}: unknown variant '{name}' (known: {', '.join(tables)})")
-    table = tables[name]
+    table = dict(VARIANT_DEFAULTS, **tables[name])
+    for key, (is_of_type, kind) in VARIANT_TYPES.items():
+        if key in table and not is_of_type(table[key]):
+            allowed = VARIANT_SCHEMA[key][1]
+            raise ParameterError(f"{path}: key '{name}.{key}' = {table[key]!r} is not {kind} (must be {allowed})")
     check_table(path, f"{name}.", table, VARIANT_SCHEMA, numeric=False)
-    if not _is_number(table["newton_damping"]):
-        raise ParameterError(f"{path}: key '{name}.newton_damping' is not a number (must be in [0, 1))")
     return Variant(name=name, **table)
 
 

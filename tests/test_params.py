@@ -64,3 +64,50 @@ def test_every_shipped_variant_loads():
     assert params.load_variant().name in names
     for name in names:
         assert params.load_variant(name).unbonded_law in params.UNBONDED_LAWS
+
+
+VARIANT_HEAD = 'default = "a"\n[a]\nunbonded_law = "frictvisco"\nnewton_damping = 0.0\nbroken_bond_check_steps = 20\n'
+
+
+def test_a_variant_without_the_optional_keys_behaves_as_before():
+    """frictvisco leaves rotations and collider_verlet_dist out: it gets the behaviour of the
+    runs made before the keys existed (spinning disks, skin 0.1 d)."""
+    variant = params.load_variant("frictvisco")
+    assert variant.rotations is True and variant.collider_verlet_dist == 0.1
+    assert (variant.newton_damping, variant.broken_bond_check_steps) == (0.0, 20)
+
+
+def test_optional_keys_are_read(tmp_path):
+    path = write(tmp_path, VARIANT_HEAD + "rotations = false\ncollider_verlet_dist = 0.3\n", "v.toml")
+    variant = params.load_variant(path=path)
+    assert variant.rotations is False and variant.collider_verlet_dist == 0.3
+
+
+@pytest.mark.parametrize("line, key, allowed", [
+    ("rotations = 1", "a.rotations", "true or false"),
+    ('rotations = "no"', "a.rotations", "true or false"),
+    ("collider_verlet_dist = 0", "a.collider_verlet_dist", "> 0"),
+    ("collider_verlet_dist = -0.1", "a.collider_verlet_dist", "> 0"),
+    ("collider_verlet_dist = inf", "a.collider_verlet_dist", "> 0"),
+    ('collider_verlet_dist = "0.1"', "a.collider_verlet_dist", "> 0"),
+    ("collider_verlet_dist = true", "a.collider_verlet_dist", "> 0"),
+    ("verlet_dist = 0.1", "a.verlet_dist", "unknown"),
+])
+def test_bad_optional_variant_key_is_refused(tmp_path, line, key, allowed):
+    path = write(tmp_path, VARIANT_HEAD + line + "\n", "v.toml")
+    with pytest.raises(params.ParameterError) as error:
+        params.load_variant(path=path)
+    message = str(error.value)
+    assert str(path) in message and key in message and allowed in message, message
+    assert "\n" not in message, "one line per bad value"
+
+
+@pytest.mark.parametrize("old, new, key", [
+    ("newton_damping = 0.0", 'newton_damping = "none"', "a.newton_damping"),
+    ("broken_bond_check_steps = 20", "broken_bond_check_steps = true", "a.broken_bond_check_steps"),
+])
+def test_bad_type_of_an_existing_variant_key_is_refused(tmp_path, old, new, key):
+    """Before, a string damping raised a TypeError and a boolean check interval passed as 1."""
+    path = write(tmp_path, VARIANT_HEAD.replace(old, new), "v.toml")
+    with pytest.raises(params.ParameterError, match=key):
+        params.load_variant(path=path)

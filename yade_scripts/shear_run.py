@@ -161,6 +161,7 @@ class ShearRun:
         O.dt = dt * KICK_STEP_FRACTION
         O.step()
         O.dt = dt
+        ContactModel.stop_blocked_spins(O.bodies)
         start = self.config.start
         if start == "affine":
             return
@@ -175,7 +176,7 @@ class ShearRun:
         offset -= self.L * np.round(offset / self.L)
         for body, (x, y), (dx, dy) in zip(O.bodies, pos, offset):
             body.state.vel = Vector3(rate * y - 0.5 * rate * dy, -0.5 * rate * dx, 0)
-            body.state.angVel = Vector3(0, 0, -0.5 * rate)
+            ContactModel.set_spin(body.state, -0.5 * rate)
 
     # -- checkpoints ------------------------------------------------------------
     def sync(self, checkpoint):
