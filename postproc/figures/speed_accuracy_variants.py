@@ -1,0 +1,178 @@
+"""Model variants against cost: python3 -m postproc.figures.speed_accuracy_variants runs/accuracy_variants
+
+Reads a study whose runs differ in the model variant (materials/sweeps/accuracy_variants.table)
+and, per rate, compares each variant's ensemble with that of the reference variant (the most
+faithful one) on the observables of postproc/accuracy.py. Cost is the wall time per unit
+strain on one core. The choice is the cheapest variant (cost summed over the rates) that is
+adequate at every rate. Writes figures/<study>/speed_accuracy_variants.png|pdf and .json;
+report_section() turns the json into REPORT.md's Markdown.
+"""
+import json
+import math
+import os
+
+import numpy as np
+
+from postproc import paths
+from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, observables
+from postproc.figures import common
+
+STUDY = "accuracy_variants"
+STEM = "speed_accuracy_variants"
+# The most faithful variant: a bond broken in shear becomes an ordinary contact (mu, the
+# dashpot) at the next step, as in the paper (materials/variants.toml).
+REFERENCE_VARIANT = "frictvisco_check1"
+LABELS = {"ln_k": r"$\ln\langle k\rangle$", "shear_stress": r"$-P^*_{xy}$", "alpha": r"$\alpha$ of $P(k)$"}
+TEXT_LABELS = {"ln_k": "ln<k>", "shear_stress": "-Pxy", "alpha": "alpha"}
+
+
+def default_variant():
+    from materials import params  # deferred: only the figure needs it, not report_section
+    return params.load_variant().name
+
+
+def runs_by_variant(runs):
+    by_variant = {}
+    for run in runs:
+        by_variant.setdefault(run.config["variant"], []).append(run)
+    return by_variant
+
+
+def wall_per_strain_se(runs):
+    """Seed-to-seed standard error of the wall time per unit strain (nan for one run)."""
+    values = np.array([r.wall_time_s / r.gamma_reached for r in runs])
+    return float(np.std(values, ddof=1) / math.sqrt(len(values))) if len(values) > 1 else math.nan
+
+
+def variant_observables(runs):
+    """postproc.accuracy.observables plus the SE of the cost."""
+    return dict(observables(runs), wall_s_per_strain_se=wall_per_strain_se(runs))
+
+
+def compare(by_variant, reference):
+    """One rate: each variant's errors against the reference variant, with their verdicts."""
+    if reference not in by_variant:
+        raise SystemExit(f"the reference variant {reference} has no runs at this rate "
+                         f"(variants: {', '.join(sorted(by_variant))})")
+    rows = []
+    for name in sorted(by_variant, key=lambda v: by_variant[v]["wall_s_per_strain"]):
+        obs = by_variant[name]
+        row = compare_row(obs, by_variant[reference], name == reference)
+        rows.append(dict(variant=name, wall_s_per_strain_se=obs.get("wall_s_per_strain_se", math.nan), **row))
+    return {"rows": rows}
+
+
+def cheapest_adequate(by_rate):
+    """The variant adequate at every rate with the least wall time per unit strain summed over the rates.
+
+    Only variants measured at every rate compete; the reference is adequate by definition.
+    """
+    per_rate = [{r["variant"]: r for r in comparison["rows"]} for comparison in by_rate.values()]
+    everywhere = set.intersection(*(set(rows) for rows in per_rate))
+    adequate = [v for v in everywhere if all(rows[v]["adequate"] for rows in per_rate)]
+    return min(adequate, key=lambda v: sum(rows[v]["wall_s_per_strain"] for rows in per_rate))
+
+
+def summarise(by_rate, reference, default):
+    """The json's content: per rate the rows, the reference, the default and the choice."""
+    chosen = cheapest_adequate(by_rate)
+    cost = {v: sum({r["variant"]: r for r in c["rows"]}[v]["wall_s_per_strain"] for c in by_rate.values())
+            for v in (chosen, default, reference)}
+    return {"reference": reference, "default": default, "cheapest_adequate": chosen,
+            "wall_s_per_strain_summed_over_rates": cost, "adequate_sigmas": ADEQUATE_SIGMAS,
+            "gamma_from": GAMMA_FROM, "rates": {str(k): v for k, v in by_rate.items()}}
+
+
+def short_name(variant, reference):
+    """'frictvisco_check200' -> 'check200' beside the reference's family name, to keep labels small."""
+    family = reference.split("_")[0] + "_"
+    return variant[len(family):] if variant.startswith(family) else variant
+
+
+def plot(study, result, figures):
+    """Per observable: each variant's error against its wall time per unit strain, per rate."""
+    from postproc import plotting
+    fig, axes = plotting.plt.subplots(1, 3, figsize=(13, 4.5))
+    reference, default = result["reference"], result["default"]
+    for ax, key in zip(axes, OBSERVABLES):
+        for index, (log_rate, comparison) in enumerate(result["rates"].items()):
+            colour = f"C{index}"
+            for row in comparison["rows"]:
+                x = row["wall_s_per_strain"]
+                if row["variant"] == reference:  # error 0: its cost as a dashed line
+                    ax.axvline(x, ls="--", lw=0.8, color=colour)
+                    continue
+                error, sigma = row[key]["error"], row[key]["uncertainty"]
+                marker = "*" if row["variant"] == default else ("o" if row["adequate"] else "x")
+                ax.plot(x, error, marker, ms=13 if marker == "*" else 6, color=colour,
+                        mfc=colour if row["adequate"] else "none")
+                ax.plot(x, ADEQUATE_SIGMAS * sigma, "_", ms=12, color=colour)
+                ax.annotate(short_name(row["variant"], reference), (x, error), fontsize=6,
+                            xytext=(3, 2), textcoords="offset points")
+            ax.plot([], [], "o", color=colour, label=common.rate_label(float(log_rate)))
+        ax.plot([], [], "--", color="grey", label=f"cost of the reference {reference}")
+        ax.set_yscale("log")  # costs lie within a factor of a few: a linear axis reads better
+        ax.set_xlabel("wall time per unit strain / s (one core)")
+        ax.set_ylabel(f"|error| of {LABELS[key]} vs {reference}")
+        ax.legend(fontsize=6)
+    common.add_caption(fig, common.caption(
+        study, f"transient gamma >= {GAMMA_FROM}", study.by_rate,
+        extra=f"filled: adequate at that rate (every error within {ADEQUATE_SIGMAS:g} x the combined seed-to-seed "
+              f"SE, the '_' tick of the same colour); open or x: not; star: the default {default}; cheapest "
+              f"variant adequate at every rate: {result['cheapest_adequate']}"))
+    return common.save(fig, study.path, STEM, figures)
+
+
+def main(argv=None):
+    args, study = common.start(argv, __doc__.splitlines()[0])
+    by_rate = {}
+    for log_rate, runs in sorted(study.by_rate.items()):
+        groups = runs_by_variant(runs)
+        by_rate[log_rate] = compare({v: variant_observables(rs) for v, rs in groups.items()}, REFERENCE_VARIANT)
+    result = summarise(by_rate, REFERENCE_VARIANT, default_variant())
+    written = plot(study, result, args.figures)
+    target = written[0].with_suffix(".json")
+    target.write_text(json.dumps(result, indent=1))
+    for path in written + [target]:
+        print(f"wrote {path}")
+    for log_rate, comparison in result["rates"].items():
+        print(f"{common.rate_text(float(log_rate))}: adequate: "
+              + ", ".join(r["variant"] for r in comparison["rows"] if r["adequate"]))
+    print(f"cheapest variant adequate at every rate: {result['cheapest_adequate']} (default {result['default']})")
+    return 0
+
+
+def report_section(output):
+    """REPORT.md's section on the model variants, from the json main() writes."""
+    from postproc.report import fmt, table
+    lines = ["## Model variants against cost", ""]
+    source = paths.FIGURES / STUDY / f"{STEM}.json"
+    if not source.exists():
+        return "\n".join(lines + ["Model variants against cost: not measured yet (`make study-accuracy`).", ""])
+    data = json.loads(source.read_text())
+    rows = []
+    for log_rate, comparison in data["rates"].items():
+        for r in comparison["rows"]:
+            reference = r["variant"] == data["reference"]
+            rows.append([f"10^{float(log_rate):g}", r["variant"] + (" (reference)" if reference else "")
+                         + (" (default)" if r["variant"] == data["default"] else ""), r["runs"],
+                         f"{fmt(r['wall_s_per_strain'])} +- {fmt(r['wall_s_per_strain_se'], 2)}",
+                         *(("-" if reference else f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})")
+                           for k in OBSERVABLES),
+                         "-" if reference else ("yes" if r["adequate"] else "no")])
+    png = source.with_suffix(".png")
+    lines += [f"Each variant of `materials/variants.toml` in the ablation ({os.path.relpath(source, paths.ROOT)}) "
+              f"against the most faithful one, `{data['reference']}`, per rate: errors of ln<k> and -Pxy "
+              f"(averaged over gamma >= {fmt(data['gamma_from'])}) and of the P(k) exponent at the last "
+              f"snapshot, with {fmt(data['adequate_sigmas'])} combined seed-to-seed standard errors; a variant "
+              f"is adequate where every error stays within them. Cost: wall time per unit strain on one core "
+              f"(mean +- SE over the runs). The cheapest variant adequate at every rate is "
+              f"`{data['cheapest_adequate']}`; the default is `{data['default']}`.", "",
+              table(["gamma_dot*", "variant", "runs", "wall s per unit strain",
+                     *(f"error of {TEXT_LABELS[k]}" for k in OBSERVABLES), "adequate"], rows), "",
+              f"![model variants against cost]({os.path.relpath(png, output.parent)})", ""]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

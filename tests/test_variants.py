@@ -1,0 +1,163 @@
+"""The variant options of the ablation (rotations, collider skin) in real YADE runs, and the
+comparison logic of postproc/figures/speed_accuracy_variants.py on exact inputs."""
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+from yade import Omega
+from yade.minieigenHP import Vector3
+from yade.wrapper import InsertionSortCollider
+
+import synthetic_scenes
+from materials import params
+from materials.contact_law import SIZE_SMALL, ContactModel
+from postproc.accuracy import ADEQUATE_SIGMAS
+from postproc.figures import speed_accuracy_variants as figure
+from yade_scripts import run_config
+from yade_scripts.pair_checks import PairScene
+from yade_scripts.shear_run import ShearRun
+from yade_scripts.shear_run import steps as run_steps
+
+O = Omega()
+
+
+def sheared_lattice_spins(tmp_path, material, rotations, steps=200, samples=3):
+    """Four bonded lattice clusters built and started as a run does (rigid-cluster start: every disk
+    given the flow's spin), then sheared at gamma_dot* = 0.01 for samples x steps steps (gamma 0.3),
+    with the default variant or the same without rotations: the spins at the start and after each
+    stretch, and the largest bond or contact shear force at the end."""
+    scene_path = tmp_path / "lattice.npz"
+    synthetic_scenes.lattice_cluster_scene(scene_path, material, 2, 6.0, 14.0)
+    run_file = tmp_path / "run.toml"
+    run_file.write_text(f'scene = "{scene_path}"\noutput = "{tmp_path / "out"}"\nshear_rate = 0.01\n'
+                        f'gamma_max = 0.3\nstart = "rigid_clusters"\n')
+    run = ShearRun(run_config.load_run_config(run_file))
+    run.variant = dataclasses.replace(run.variant, rotations=rotations)
+    run.build()
+    spins = [np.array([b.state.angVel[2] for b in O.bodies])]
+    for _ in range(samples):
+        run_steps(steps)
+        spins.append(np.array([b.state.angVel[2] for b in O.bodies]))
+    shear = max(i.phys.shearForce.norm() for i in O.interactions if i.isReal)
+    return spins, shear
+
+
+def test_without_rotations_no_disk_ever_spins(tmp_path, material):
+    """rotations = false: every disk's spin is exactly 0 at the start and through the run, although
+    the step that switches the shear on gives every body the flow's spin, the rigid-cluster start
+    spins disks at -gamma_dot/2, and bond shear forces load the disks with torques (exact: YADE must
+    not integrate a blocked DOF). The default: -gamma_dot/2 at the start within 1e-9 relative (set
+    by the start), then spins that differ from disk to disk."""
+    spins, shear = sheared_lattice_spins(tmp_path / "norot", material, rotations=False)
+    assert all(np.all(s == 0.0) for s in spins), [np.abs(s).max() for s in spins]
+    assert shear > 0.0, "the bonds must carry shear forces, hence torques"
+    spins, _ = sheared_lattice_spins(tmp_path / "rot", material, rotations=True)
+    assert np.allclose(spins[0], -0.5 * 0.01, rtol=1e-9, atol=0.0), spins[0][:5]
+    assert np.std(spins[-1]) > 0.0, "with rotations the disks must spin freely"
+
+
+def free_bonded_pair_sheared(material, rotations, speed=1e-4, steps=20):
+    """A bonded pair of free small disks, the second given a tangential velocity: the bond's shear
+    force, and what a spring of stiffness kt over the centres' tangential displacement gives."""
+    variant = dataclasses.replace(params.load_variant(), rotations=rotations)
+    scene = PairScene(material, variant, SIZE_SMALL, SIZE_SMALL, material.diameter_small, 0.05, bonded=True)
+    O.bodies[1].state.vel = Vector3(0.0, speed, 0.0)
+
+    def relative():
+        first, second = O.bodies[0].state, O.bodies[1].state
+        return np.array(second.pos - first.pos)[:2], np.array(second.vel - first.vel)[:2]
+
+    pos0, vel0 = relative()
+    for _ in range(steps):
+        scene.step()
+    pos, vel = relative()
+    tangent = np.array([0.0, 1.0])
+    # the force of step k uses the velocity that moved the disks in step k - 1
+    translation_only = material.kt * ((pos - pos0) @ tangent + (vel0 - vel) @ tangent * O.dt)
+    assert scene.bonded(), "the bond must hold (its shear force stays far below Ft0)"
+    return O.interactions[0, 1].phys.shearForce.norm(), translation_only, [b.state.angVel[2] for b in O.bodies]
+
+
+def test_a_bond_without_rotations_sees_only_translation(material):
+    """rotations = false: a bonded pair keeps its bond, does not spin, and the bond's shear spring is
+    kt times the centres' tangential displacement, within 1e-6 relative (the normal turns by ~1e-4 rad,
+    a second-order 1e-8 effect; overlap 0, so YADE's 1 + overlap/d_ij factor is 1). With rotations the
+    torques spin the disks and the spring sees far less than the translation (measured -65 %)."""
+    force, translation_only, spins = free_bonded_pair_sheared(material, rotations=False)
+    assert spins == [0.0, 0.0]
+    assert abs(force - translation_only) <= 1e-6 * translation_only, (force, translation_only)
+    force, translation_only, spins = free_bonded_pair_sheared(material, rotations=True)
+    assert min(abs(s) for s in spins) > 0.0
+    assert force < 0.5 * translation_only, (force, translation_only)
+
+
+@pytest.mark.parametrize("skin", [0.03, 0.1, 0.3])
+def test_the_collider_skin_is_the_variants(material, skin):
+    """verletDist = collider_verlet_dist * d exactly (a product, no rounding beyond one multiplication)."""
+    O.reset()
+    model = ContactModel(material, dataclasses.replace(params.load_variant(), collider_verlet_dist=skin))
+    (collider,) = [e for e in model.engines() if isinstance(e, InsertionSortCollider)]
+    assert collider.verletDist == skin * material.diameter_small
+
+
+def test_the_shipped_skin_variants_and_default():
+    assert params.load_variant().collider_verlet_dist == 0.1
+    assert params.load_variant("frictvisco_verlet0p3").collider_verlet_dist == 0.3
+    assert params.load_variant("frictvisco_verlet0p03").collider_verlet_dist == 0.03
+
+
+# -- the comparison of the figure script, on hand-made ensembles -----------------------------
+
+def ensemble(shift_in_se=0.0, wall=10.0, se=0.01):
+    """The observables of one variant: every value shifted by shift_in_se combined SEs of two such
+    ensembles (sqrt(2) se) from (1, 2, 3)."""
+    offset = shift_in_se * np.hypot(se, se)
+    return {"ln_k": (1.0 + offset, se), "shear_stress": (2.0 + offset, se), "alpha": (3.0 + offset, se),
+            "wall_s_per_strain": wall, "wall_s_per_strain_se": 0.1, "runs": 5}
+
+
+def test_identical_ensembles_are_adequate_and_a_shift_beyond_two_se_is_not():
+    """Exact inputs: errors equal the shifts; the verdict flips between 0.9 and 1.1 times the
+    2-SE bound (the test's inputs are exact, the margin only avoids rounding at the bound)."""
+    by_variant = {"ref": ensemble(), "same": ensemble(0.0), "inside": ensemble(0.9 * ADEQUATE_SIGMAS),
+                  "outside": ensemble(1.1 * ADEQUATE_SIGMAS)}
+    rows = {r["variant"]: r for r in figure.compare(by_variant, "ref")["rows"]}
+    assert rows["ref"]["adequate"] and rows["same"]["adequate"] and rows["inside"]["adequate"]
+    assert not rows["outside"]["adequate"]
+    assert rows["same"]["ln_k"]["error"] == 0.0
+    assert rows["outside"]["alpha"]["error"] == pytest.approx(1.1 * ADEQUATE_SIGMAS * np.hypot(0.01, 0.01), rel=1e-12)
+
+
+def test_one_observable_beyond_two_se_makes_a_variant_inadequate():
+    shifted = ensemble()
+    shifted["shear_stress"] = (2.0 + 3 * np.hypot(0.01, 0.01), 0.01)
+    rows = {r["variant"]: r for r in figure.compare({"ref": ensemble(), "s": shifted}, "ref")["rows"]}
+    assert not rows["s"]["adequate"]
+
+
+def test_the_choice_is_the_cheapest_variant_adequate_at_every_rate():
+    """'cheap' is adequate at one rate only, 'mid' at both: 'mid' is chosen over the dearer reference."""
+    fast = {"ref": ensemble(wall=20.0), "cheap": ensemble(wall=5.0), "mid": ensemble(0.5, wall=8.0)}
+    slow = {"ref": ensemble(wall=60.0), "cheap": ensemble(5.0, wall=15.0), "mid": ensemble(0.5, wall=24.0)}
+    by_rate = {-2.5: figure.compare(fast, "ref"), -3.0: figure.compare(slow, "ref")}
+    assert figure.cheapest_adequate(by_rate) == "mid"
+    summary = figure.summarise(by_rate, "ref", "mid")
+    assert summary["wall_s_per_strain_summed_over_rates"]["mid"] == 32.0
+    json.dumps(summary)  # the json the report reads
+
+
+def test_a_missing_reference_is_refused():
+    with pytest.raises(SystemExit, match="reference variant ref"):
+        figure.compare({"other": ensemble()}, "ref")
+
+
+def test_report_section_before_and_after_the_study(tmp_path, monkeypatch):
+    monkeypatch.setattr(figure.paths, "FIGURES", tmp_path)
+    assert "not measured yet (`make study-accuracy`)" in figure.report_section(tmp_path / "REPORT.md")
+    by_rate = {-2.5: figure.compare({"ref": ensemble(wall=20.0), "b": ensemble(3.0, wall=5.0)}, "ref")}
+    target = tmp_path / figure.STUDY / f"{figure.STEM}.json"
+    target.parent.mkdir()
+    target.write_text(json.dumps(figure.summarise(by_rate, "ref", "b")))
+    text = figure.report_section(tmp_path / "REPORT.md")
+    assert "`ref`" in text and "| 10^-2.5 | b (default) |" in text and "| no |" in text, text
