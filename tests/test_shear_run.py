@@ -204,6 +204,9 @@ def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, 
     ("gamma_max", -1.0, "'gamma_max' = -1.0 must be a positive number"),
     ("dt", 0.0, "'dt' = 0.0 must be a positive number"),
     ("dt", 0.5, "'dt' = 0.5 is above the stability limit"),
+    # the lattice clusters' bond network (0.412 t0) sets the limit below the one contact's 0.732
+    ("dt", 0.25, "and of the scene's bond network, 0.41"),
+    ("dt", 0.25, "of the scene's bond network, 0.41"),
     ("variant", "nope", "'variant' = 'nope' is not a variant of materials/variants.toml"),
     ("start", "sideways", "'start' = 'sideways' must be one of"),
     ("snapshot_strains", [0.0, 9.0], "'snapshot_strains' = [0.0, 9.0] has strains beyond gamma_max"),
@@ -280,3 +283,39 @@ def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, sce
         assert np.array_equal(registry.bonds, intact), step
     assert registry.scans == 0, "the census must account for every break here"
     assert min(met.values()) >= 3, met
+
+
+def test_elastic_energy_by_yade_equals_a_sum_over_every_real_interaction(tmp_path, scenes):
+    """shear_state.elastic_energy uses the cohesive law's energy sums, which read the
+    NormShearPhys fields of every real interaction, bonds and FrictVisco contacts alike.
+    Lattice clusters under the affine start at 0.01 (bonds and contacts loaded); the
+    sums differ only in order: relative tolerance 1e-12."""
+    from yade import Omega
+
+    from yade_scripts import shear_run, shear_state
+
+    config = run_config.load_run_config(write_run(tmp_path, "energy", scenes["lattice"][0], shear_rate=0.01,
+                                                  gamma_max=0.3, start="affine", snapshot_strains=[0.0]))
+    run = ShearRun(config)
+    run.build()
+    shear_run.steps(300)
+    kinds, expected = set(), 0.0
+    for inter in Omega().interactions:
+        if inter.isReal:
+            phys = inter.phys
+            kinds.add(type(phys).__name__)
+            expected += 0.5 * (phys.normalForce.squaredNorm() / phys.kn + phys.shearForce.squaredNorm() / phys.ks)
+    assert kinds == {"CohFrictPhys", "FrictViscoPhys"}, kinds
+    assert expected > 0
+    assert abs(shear_state.elastic_energy() - expected) <= 1e-12 * expected
+
+
+def test_a_run_folder_that_predates_a_key_is_the_same_run_at_the_keys_default():
+    """Keys added later (e.g. max_energy_gain) must not make older run folders 'different'
+    while they are at their default; any other difference still counts."""
+    defaults = params.read_toml(paths.RUN_DEFAULTS)
+    current = {"dt": 0.05, "max_energy_gain": defaults["max_energy_gain"]}
+    assert run_config.same_run({"dt": 0.05}, current) == []
+    assert run_config.same_run({"dt": 0.05}, dict(current, max_energy_gain=0.5)) == ["max_energy_gain"]
+    assert run_config.same_run({"dt": 0.1, "max_energy_gain": 0.05}, current) == ["dt"]
+    assert run_config.same_run({"dt": 0.05}, dict(current, no_such_key=1)) == ["no_such_key"]

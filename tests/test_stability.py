@@ -150,7 +150,8 @@ def test_sheared_lattice_critical_dt_is_the_bond_network_limit(sheared_lattice, 
     assert abs(sheared_lattice["measured_critical_dt"] - sheared_lattice["theory_critical_dt"]) <= tolerance
     assert sheared_lattice["reference_run"]["bonds_broken_fraction"] == 0.0
     assert sheared_lattice["below_limit"]["bonds_broken_fraction"] == 0.0
-    assert sheared_lattice["past_limit"]["bonds_broken_fraction"] > 0.5, sheared_lattice["past_limit"]
+    past = sheared_lattice["past_limit"]
+    assert past["failed"] and "beyond the boundary's work" in past["message"], past
 
 
 def shear(tmp_path, name, material, variant, scene, dt, cfg):
@@ -173,7 +174,8 @@ def test_below_the_limit_the_sheared_clusters_run_completes_intact(tmp_path, mat
 
 def test_past_its_detection_limit_the_shear_run_stops_with_a_clear_message(tmp_path, material, variant, cfg,
                                                                              lattice_scene, sheared_lattice):
-    """At 1.2 x the smallest dt the run detects (0.70 t0 measured, overlap > max_overlap)."""
+    """At 1.2 x the smallest dt the run detects (the bond network's limit since the start-up
+    energy check; 0.70 t0 before it, by overlap > max_overlap)."""
     dt = cfg["past_factor"] * sheared_lattice["run_error"]["measured_dt"]
     with pytest.raises(RunError, match="numerical failure at gamma"):
         shear(tmp_path, "past", material, variant, lattice_scene, dt, cfg)
@@ -182,11 +184,10 @@ def test_past_its_detection_limit_the_shear_run_stops_with_a_clear_message(tmp_p
     assert len(pd.read_csv(out / "timeseries.csv")) >= 1
 
 
-@pytest.mark.xfail(strict=True, reason="shear_run does not detect a bond network past its limit: from 0.41 to "
-                                       "0.70 t0 the run finishes with most bonds broken (see the report)")
 def test_past_the_bond_network_limit_the_shear_run_stops(tmp_path, material, variant, cfg, lattice_scene,
                                                          sheared_lattice):
-    """What the run should do at 1.2 x the measured critical dt: stop, not write shredded clusters."""
+    """At 1.2 x the measured critical dt the run stops in its start-up energy check instead of
+    writing shredded clusters (bonds broken, kinetic energy bounded: the run finished before)."""
     with pytest.raises(RunError, match="numerical failure"):
         shear(tmp_path, "shredded", material, variant, lattice_scene,
               cfg["past_factor"] * sheared_lattice["measured_critical_dt"], cfg)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from materials import params
 from postproc import paths
+from yade_scripts.bond_network import bond_network_critical_dt, load_scene_arrays
 
 STARTS = ("affine", "rest", "rigid_clusters")
 REQUIRED = ("scene", "shear_rate", "gamma_max", "output")
@@ -32,6 +33,8 @@ class RunConfig:
     progress_interval_s: float
     max_overlap: float
     max_kinetic_energy_per_disk: float
+    max_energy_gain: float
+    energy_check_steps: int
     stability_fraction: float
     vtk: bool
 
@@ -51,6 +54,27 @@ class RunConfig:
     @property
     def kept_snapshot_strains(self):
         return tuple(g for g in self.snapshot_strains if g <= self.gamma_max + 1e-12)
+
+
+def same_run(recorded, current):
+    """Keys in which a run folder's recorded configuration differs from the current one.
+
+    A key the recorded run did not have yet (it predates the key) counts as
+    equal when the current value is the key's default: the run was made with
+    the behaviour that default keeps.
+    """
+    defaults = params.read_toml(DEFAULTS_FILE)
+    missing = object()
+    differ = []
+    for key, value in current.items():
+        old = recorded.get(key, missing)
+        if old is missing:
+            default = defaults.get(key, missing)
+            if default is missing or default != value:
+                differ.append(key)
+        elif old != value:
+            differ.append(key)
+    return sorted(differ)
 
 
 def resolve(path):
@@ -91,7 +115,8 @@ def load_run_config(path):
             raise params.ParameterError(f"{path}: missing key '{key}'")
     merged = dict(defaults, **data)
     for key in ("shear_rate", "gamma_max", "dt", "record_interval", "checkpoint_interval_s",
-                "progress_interval_s", "max_overlap", "max_kinetic_energy_per_disk", "stability_fraction"):
+                "progress_interval_s", "max_overlap", "max_kinetic_energy_per_disk", "max_energy_gain",
+                "stability_fraction"):
         value = merged[key]
         if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value <= 0:
             _fail(path, key, value, "must be a positive number")
@@ -115,10 +140,15 @@ def load_run_config(path):
     if merged["variant"] not in known:
         _fail(path, "variant", merged["variant"], f"is not a variant of materials/variants.toml ({', '.join(known)})")
     params.load_variant(merged["variant"])
-    limit = merged["stability_fraction"] * critical_time_step(material)
+    one_contact = critical_time_step(material)
+    network = bond_network_critical_dt(load_scene_arrays(scene), material)["dt"]
+    limit = merged["stability_fraction"] * min(one_contact, network)
     if merged["dt"] > limit:
-        _fail(path, "dt", merged["dt"], f"is above the stability limit {limit:.3g} t0 of the contact law "
-                                        f"({merged['stability_fraction']} x the one-contact critical step)")
+        _fail(path, "dt", merged["dt"], f"is above the stability limit {limit:.3g} t0 ({merged['stability_fraction']} "
+                                        f"x the smaller critical step of one contact, {one_contact:.3g}, and of the "
+                                        f"scene's bond network, {network:.3g})")
+    if not isinstance(merged["energy_check_steps"], int) or merged["energy_check_steps"] < 0:
+        _fail(path, "energy_check_steps", merged["energy_check_steps"], "must be an integer >= 0")
     if not isinstance(merged["sync_steps"], int) or merged["sync_steps"] < 1:
         _fail(path, "sync_steps", merged["sync_steps"], "must be an integer >= 1")
     seed = merged.get("seed", 0)

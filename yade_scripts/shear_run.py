@@ -26,7 +26,8 @@ from postproc import paths
 from postproc.files import write_text_atomic
 from postproc.fragments import fragment_stats
 from yade_scripts import scene_builder, shear_state
-from yade_scripts.run_config import resolve
+from yade_scripts.energy_balance import CHECKED_LAWS, EnergyBalance
+from yade_scripts.run_config import resolve, same_run
 
 O = Omega()
 CELL_DEPTH = 10.0  # in d: the periodic cell must be deeper than twice the largest Aabb
@@ -80,6 +81,7 @@ class ShearRun:
         self.sync_steps = self.steps_per_record * max(1, round(config.sync_steps / self.steps_per_record))
         self.wall_time = lambda: 0.0  # seconds of wall time of the run so far; set by execute
         self.registry = None
+        self.energy_check = None  # an EnergyBalance over the first steps of a new run
         self._fragments = None  # (registry.version, FragmentStats)
         self.cluster_id = None
         self.L = None
@@ -108,8 +110,8 @@ class ShearRun:
                 raise RunError(f"output folder {self.out} is not empty and holds no run.json")
             return "new"
         recorded = json.loads(self.run_json.read_text())
-        if recorded.get("config") != self.config.as_dict():
-            changed = sorted(k for k in self.config.as_dict() if recorded.get("config", {}).get(k) != self.config.as_dict()[k])
+        changed = same_run(recorded.get("config", {}), self.config.as_dict())
+        if changed:
             raise RunError(f"output folder {self.out} holds a different run (differs in: {', '.join(changed)})")
         if recorded.get("status") == "finished":
             return "finished"
@@ -141,6 +143,10 @@ class ShearRun:
         self.scene_info = {"preset": scene.metadata["spec"]["preset"], "disks": len(scene.radii),
                            "clusters": int(scene.cluster_id.max()) + 1, "L": L, "bonds_in_scene": len(scene.bonds)}
         self.start_shear(scene)
+        if self.config.energy_check_steps > 0 and self.variant.unbonded_law in CHECKED_LAWS:
+            # energy scale: every disk moving at gamma_dot d relative to its neighbours
+            flow_energy = 0.5 * float(np.sum(scene.masses)) * (self.config.shear_rate * self.material.diameter_small) ** 2
+            self.energy_check = EnergyBalance(self.config.shear_rate, L * L, self.config.dt, flow_energy)
         self.state = {"iter_start": O.iter, "time_start": O.time, "rows": 0, "bonds_at_last_row": len(bonds),
                       "snapshots_done": []}
 
@@ -346,7 +352,7 @@ class ShearRun:
                 next_record = (done // self.steps_per_record + 1) * self.steps_per_record
                 next_check = (done // self.check_steps + 1) * self.check_steps
                 target = min(next_record, next_check, self.steps_total)
-                steps(target - done)
+                self.advance(target - done)
                 done = self.steps_done()
                 record_due = done % self.steps_per_record == 0 or done == self.steps_total
                 if done % self.check_steps == 0 and not record_due:  # a record scans and checks anyway
@@ -367,6 +373,22 @@ class ShearRun:
                     if now_s - last_progress >= self.config.progress_interval_s:
                         self.progress(done, progress_steps, now_s - last_progress)
                         last_progress, progress_steps = now_s, done
+
+    def advance(self, n):
+        """n steps; the first energy_check_steps of a new run one at a time, each checked
+        against the energy balance (see EnergyBalance)."""
+        while n > 0 and self.energy_check is not None:
+            O.step()
+            n -= 1
+            gain = self.energy_check.step()
+            if gain > self.config.max_energy_gain:
+                raise RunError(f"numerical failure at gamma = {self.gamma():.4f}: the scene gained {gain:.3g} of its "
+                               f"energy beyond the boundary's work in {self.energy_check.steps} steps (max_energy_gain "
+                               f"= {self.config.max_energy_gain}): the time step is above the limit of the bond or "
+                               f"contact network")
+            if self.energy_check.steps >= self.config.energy_check_steps:
+                self.energy_check = None
+        steps(n)
 
     def progress(self, done, since_steps, seconds):
         rate = (done - since_steps) / seconds

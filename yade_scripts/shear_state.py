@@ -9,6 +9,7 @@ import math
 import numpy as np
 from yade import Omega, utils
 
+from materials.contact_law import cohesive_law
 from postproc.fragments import fragment_labels
 
 O = Omega()
@@ -65,6 +66,17 @@ def kinetic_stress_from_yade():
 def contact_number():
     """2 N_c / N, N_c the real interactions (touching contacts and intact bonds)."""
     return 2.0 * O.interactions.countReal() / len(O.bodies)
+
+
+def elastic_energy():
+    """sum over real interactions of Fn^2/(2 kn) + Fs^2/(2 ks), by YADE.
+
+    The cohesive law's normElastEnergy/shearElastEnergy read only the NormShearPhys
+    fields (kn, ks, forces) of every real interaction, whatever its law; tests check
+    the sum against one in Python.
+    """
+    law = cohesive_law()
+    return law.normElastEnergy() + law.shearElastEnergy()
 
 
 def max_overlap_of_smaller_diameter(diameter_small):

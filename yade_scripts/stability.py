@@ -33,8 +33,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.sparse import coo_matrix, diags
-from scipy.sparse.linalg import eigsh
 
 from yade import Omega
 from yade.minieigenHP import Vector3
@@ -43,6 +41,7 @@ from materials import params
 from materials.contact_law import SIZE_SMALL, ContactModel
 from postproc import paths, reference_contact
 from yade_scripts import pair_checks, run_config, scene_builder
+from yade_scripts.bond_network import bond_network_critical_dt, bond_network_dynamical_matrix
 from yade_scripts.pair_checks import PairScene
 from yade_scripts.shear_run import RunError, ShearRun
 
@@ -147,55 +146,6 @@ def theoretical_limits(material, variant=None):
     }
     limits["bonded_pair"] = dict(limits["bonded_pair_tangential"], formula="min(normal, tangential) = tangential")
     return limits
-
-
-def bond_network_dynamical_matrix(scene, material):
-    """M^-1/2 K M^-1/2 of a scene's bonds: normal (kn) and tangential (kt, with disk
-    rotation) springs; degrees of freedom x, y, theta per disk; masses and m r^2/2.
-
-    Undamped: bonds have no dashpot. Unbonded contacts are left out (none at the
-    start: clusters are placed apart).
-    """
-    pos, radii, mass = scene.positions, scene.radii, scene.masses
-    i, j = scene.bonds[:, 0], scene.bonds[:, 1]
-    branch = pos[j] - pos[i]
-    branch -= scene.L * np.round(branch / scene.L)
-    normal = branch / np.linalg.norm(branch, axis=1)[:, None]
-    tangent = np.column_stack([-normal[:, 1], normal[:, 0]])
-    zeros = np.zeros(len(i))
-    # Each spring stretches by B . u, B given as (dof indices, coefficients) pairs;
-    # the contact point of i moves by r_i theta_i t, that of j by -r_j theta_j t.
-    springs = (
-        (material.kn, [(3 * i, -normal[:, 0]), (3 * i + 1, -normal[:, 1]), (3 * i + 2, zeros),
-                       (3 * j, normal[:, 0]), (3 * j + 1, normal[:, 1]), (3 * j + 2, zeros)]),
-        (material.kt, [(3 * i, -tangent[:, 0]), (3 * i + 1, -tangent[:, 1]), (3 * i + 2, -radii[i]),
-                       (3 * j, tangent[:, 0]), (3 * j + 1, tangent[:, 1]), (3 * j + 2, -radii[j])]),
-    )
-    rows, cols, values = [], [], []
-    for stiffness, stretch in springs:  # K += k B^T B
-        for dof_a, coef_a in stretch:
-            for dof_b, coef_b in stretch:
-                rows.append(dof_a)
-                cols.append(dof_b)
-                values.append(stiffness * coef_a * coef_b)
-    n_dof = 3 * len(radii)
-    stiffness_matrix = coo_matrix((np.concatenate(values), (np.concatenate(rows), np.concatenate(cols))),
-                                  shape=(n_dof, n_dof)).tocsr()
-    inertia = np.array([material.disk_inertia(m, r) for m, r in zip(mass, radii)])
-    inverse_sqrt_mass = diags(1.0 / np.sqrt(np.column_stack([mass, mass, inertia]).ravel()))
-    return inverse_sqrt_mass @ stiffness_matrix @ inverse_sqrt_mass
-
-
-def bond_network_critical_dt(scene, material):
-    """2/omega_max of the bond network, and how many disks its fastest mode involves
-    (participation number: 1 / sum of squared shares of the mode's norm)."""
-    values, vectors = eigsh(bond_network_dynamical_matrix(scene, material), k=1, which="LA")
-    omega_max = math.sqrt(float(values[0]))
-    share = np.sum(vectors[:, 0].reshape(-1, 3) ** 2, axis=1)
-    return {"dt": 2.0 / omega_max, "omega": omega_max, "zeta": 0.0,
-            "bonds_per_disk": 2 * len(scene.bonds) / len(scene.radii),
-            "fastest_mode_disks": float(1.0 / np.sum(share ** 2)), "disks": len(scene.radii),
-            "formula": "2/omega_max of the bond network (kn, kt with rotation; masses and m r^2/2)"}
 
 
 def unstable_mode_fractions(scene, material, dts):
@@ -481,7 +431,8 @@ def critical_dt_sheared_cluster(material, variant, scene_path, cfg=None):
         return outcome["failed"], outcome
 
     onset = bisect_critical_dt(breaks_or_fails, sc["dt_low"], sc["dt_high"], sc["resolution"])
-    detection = bisect_critical_dt(fails, onset.unstable_dt, sc["dt_high"], sc["resolution"])
+    # The run may detect right at the onset (its start-up energy check): from the onset's stable side.
+    detection = bisect_critical_dt(fails, onset.stable_dt, sc["dt_high"], sc["resolution"])
     scene = scene_builder.load_scene(scene_path)
     theory = bond_network_critical_dt(scene, material)
     past, below = cfg["past_factor"], cfg["below_factor"]

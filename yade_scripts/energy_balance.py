@@ -1,0 +1,63 @@
+"""Energy balance of the first steps of a shear run: a numerical instability creates energy.
+
+Energy E = fluctuation kinetic + elastic (springs of bonds and contacts). With
+gamma_dot > 0 the boundary does work W = integral of -Pxy gamma_dot S dt
+(Pxy of Eq. 4, compression positive, S = L^2); dashpots, friction and
+breaking bonds only take energy out, so E - E0 - W <= 0 up to round-off.
+Past its stability limit a bond network creates energy within tens of steps,
+then shreds itself and can look calm again (README "Stability"): hence the
+balance is checked step by step at the start, where that happens.
+"""
+from yade import Omega, utils
+
+from yade_scripts import shear_state
+
+O = Omega()
+# The first steps after the start mix the start's velocities with the forces of
+# the initial positions (YADE's velocities are half a step behind): the balance
+# starts after them (measured: the demo scene at dt 0.45 gains 0.11 in step 1,
+# then nothing).
+START_TRANSIENT_STEPS = 2
+# Unbonded laws whose forces the spring-energy sum F^2/2k can stand for. ViscElPhys
+# keeps a tangential dashpot inside shearForce, which the sum then counts as spring
+# energy (measured: a stable demo run "gained" 0.18 within 42 steps). FrictViscoPhys
+# has its normal dashpot inside normalForce too, but collisions are rare in the first
+# steps and the runs measured stay below 0.01 (README "Stability").
+CHECKED_LAWS = ("frictvisco", "cohfrict")
+
+
+class EnergyBalance:
+    """Step-by-step E - E0 - W, relative to E0 + |W| + the energy scale of the flow."""
+
+    def __init__(self, shear_rate, area, dt, flow_energy):
+        self.power_per_stress = -shear_rate * area  # W per unit time is this times Pxy
+        self.dt = dt
+        # A scene starting with no fluctuation energy (affine start) still has a scale:
+        # a gas's first collision stores 1.7e-5 kn d^2 in one step before its work shows (measured).
+        self.floor = flow_energy
+        self.steps = 0
+        self.reference = None
+        self.work = 0.0
+        self.pxy = None
+
+    @staticmethod
+    def energy():
+        return utils.kineticEnergy() + shear_state.elastic_energy()
+
+    @staticmethod
+    def shear_stress():
+        return (shear_state.contact_stress() + shear_state.kinetic_stress_from_yade())[0, 1]
+
+    def step(self):
+        """Call after each step; returns the relative energy gain so far (0 in the start transient)."""
+        self.steps += 1
+        if self.steps < START_TRANSIENT_STEPS:
+            return 0.0
+        pxy = self.shear_stress()
+        if self.reference is None:
+            self.reference, self.pxy = self.energy(), pxy
+            return 0.0
+        self.work += 0.5 * (self.pxy + pxy) * self.power_per_stress * self.dt
+        self.pxy = pxy
+        gain = self.energy() - self.reference - self.work
+        return gain / (self.reference + abs(self.work) + self.floor)
