@@ -408,7 +408,9 @@ def speed_accuracy_section(output):
         rows = [[c["label"], fmt(c["measured_critical_dt"], 4), fmt(c["theory_critical_dt"], 4),
                  fmt(c["relative_difference"], 2), c["criterion"]] for c in data["cases"]]
         lines += [f"Critical time steps ({paths.STABILITY_RESULTS.relative_to(paths.ROOT)}); the runs use "
-                  f"dt = {fmt(data['run_default_dt'])} and refuse dt > {fmt(data['run_refusal_dt'], 3)}.", "",
+                  f"dt = {fmt(data['run_default_dt'])} and, on the demo scene, refuse dt > "
+                  f"{fmt(data['run_refusal_dt'], 3)} (stability_fraction x the smaller of the one-contact and the "
+                  f"bond-network critical steps).", "",
                   table(["case", "measured dt_c / t0", "theory", "relative difference", "criterion"], rows), ""]
     else:
         lines += ["Critical time steps: not measured yet (`make stability`).", ""]

@@ -24,6 +24,7 @@ from yade_scripts import benchmarks, sweep_run  # noqa: E402
 
 STEPS = {"demo": 3162, "lite": 1264}  # per loop: a few seconds, 0.5 resp. 0.2 in gamma at 10^-2.5
 RATES_FROM = paths.MATERIALS / "sweeps" / "demo.table"
+STUDIES = ("demo", "paper")  # tables whose whole-study overhead is reported
 
 
 def measure_at(scene, steps, log_rate, defaults):
@@ -32,12 +33,14 @@ def measure_at(scene, steps, log_rate, defaults):
     results = benchmarks.measure(scene, steps * rate * defaults["dt"], repeats=3, rate=rate)
     engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
     events = benchmarks.event_costs(benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_")), 0.02))
+    events["startup_energy_check"] = results["full_run"]["seconds_in_energy_check"]
     shares = benchmarks.amortized_overhead(model / results["model"]["steps"], events, defaults, rate)
     # The rows' share from the seconds spent inside them (the difference of two loop
     # times is noisier than the rows cost itself on a shared machine).
     inside = results["full_run"]["seconds_in_rows"]
-    rows = inside / (full - inside)
-    results.update(log_rate=log_rate, event_seconds=events, event_overhead=shares, rows_overhead_vs_model=rows,
+    rows = inside / (full - inside - results["full_run"]["seconds_in_energy_check"])
+    results.update(log_rate=log_rate, rows=int(round(results["full_run"]["steps"] / max(1, round(
+        defaults["record_interval"] / (rate * defaults["dt"]))))) + 1, event_seconds=events, event_overhead=shares, rows_overhead_vs_model=rows,
                    loops_difference_vs_model=full / model - 1, overhead_vs_model=rows + sum(shares.values()),
                    overhead_vs_engine_only=(full + model * sum(shares.values())) / engine - 1)
     return results
@@ -58,11 +61,20 @@ def main():
             shares, events = r["event_overhead"], r["event_seconds"]
             print(f"{preset} at 10^{log_rate:g}: engine {engine:.2f} s, with bond checks {model:.2f} s, with rows "
                   f"{full:.2f} s ({100 * r['loops_difference_vs_model']:+.1f} %; inside the rows "
-                  f"{r['full_run']['seconds_in_rows']:.3f} s: {100 * r['rows_overhead_vs_model']:+.1f} %); snapshot {events['snapshot']:.3f} s "
+                  f"{r['full_run']['seconds_in_rows']:.3f} s: {100 * r['rows_overhead_vs_model']:+.1f} %); start-up "
+                  f"energy check {events['startup_energy_check']:.3f} s once ({100 * shares['startup_energy_check']:+.2f} "
+                  f"% of a run to gamma 10); snapshot {events['snapshot']:.3f} s "
                   f"({100 * shares['snapshot']:+.2f} %), sync {events['sync']:.3f} s ({100 * shares['sync']:+.2f} %), "
                   f"checkpoint {events['checkpoint']:.3f} s ({100 * shares['checkpoint']:+.3f} %): recording, "
                   f"fragments and checkpoints cost {100 * r['overhead_vs_model']:+.1f} % "
                   f"({100 * r['overhead_vs_engine_only']:+.1f} % over the bare engine loop)", flush=True)
+        measured = list(report[preset].values())
+        for study in STUDIES:
+            lines = sweep_table.parse_table(paths.MATERIALS / "sweeps" / f"{study}.table")
+            share = benchmarks.study_overhead(lines, measured, defaults)
+            report[preset][f"study_{study}"] = share
+            print(f"{preset}: the {study} study ({len(lines)} runs, weighted by their steps) would spend "
+                  f"{100 * share:+.1f} % on recording, fragments and checkpoints", flush=True)
     target = benchmarks.write_json("bench_run.json", report)
     print(f"wrote {target.relative_to(paths.ROOT)}")
     sys.exit(0)

@@ -52,6 +52,20 @@ class TimedShearRun(ShearRun):
     account of the overhead, free of the machine's load changes between loops."""
 
     bookkeeping_s = 0.0
+    energy_check_s = 0.0  # the start-up energy check: once per run, not per row
+
+    def build(self):
+        super().build()
+        if self.energy_check is not None:
+            check = self.energy_check.step
+
+            def timed_check():
+                start = time.perf_counter()
+                try:
+                    return check()
+                finally:
+                    self.energy_check_s += time.perf_counter() - start
+            self.energy_check.step = timed_check
 
     def record(self, handle):
         start = time.perf_counter()
@@ -77,6 +91,7 @@ def full_run(config):
     run.build()
     start = time.perf_counter()
     run.loop()
+    full_run.energy_check_s = run.energy_check_s
     return time.perf_counter() - start, run.steps_total, len(O.bodies), run.bookkeeping_s
 
 
@@ -104,6 +119,7 @@ def amortized_overhead(seconds_per_step, events, defaults, rate):
     snapshot_strains = defaults["snapshot_strains"]
     steps_per_run = max(snapshot_strains) / (rate * defaults["dt"])
     return {
+        "startup_energy_check": events["startup_energy_check"] / (steps_per_run * seconds_per_step),
         "snapshot": events["snapshot"] * len(snapshot_strains) / (steps_per_run * seconds_per_step),
         "sync": events["sync"] / (defaults["sync_steps"] * seconds_per_step),
         "checkpoint": events["checkpoint"] / defaults["checkpoint_interval_s"],
@@ -128,6 +144,8 @@ def measure(scene, gamma_max, repeats=1, rate=BENCH_RATE):
             if label not in results or seconds < results[label]["seconds"]:
                 results[label] = {"seconds": seconds, "steps": steps, "disks": disks,
                                   "disk_steps_per_s": steps * disks / seconds, "seconds_in_rows": inside}
+                if label == "full_run":
+                    results[label]["seconds_in_energy_check"] = full_run.energy_check_s
     return results
 
 
@@ -136,3 +154,28 @@ def write_json(name, data):
     target = paths.RESULTS / name
     target.write_text(json.dumps(data, indent=1))
     return target
+
+
+def study_overhead(lines, measured, defaults):
+    """Overhead of a whole study (sweep-table lines), weighted by each run's steps.
+
+    From one scene's measurements at several rates: the costliest row (seconds
+    inside a row per second of stepping, times steps per row, is rate-free),
+    the events' costs, and the seconds per step. Each run then pays its rows,
+    snapshots, syncs and checkpoints at its own rate and length.
+    """
+    row_cost = max(m["full_run"]["seconds_in_rows"] / m["rows"] for m in measured)
+    step_s = min(m["model"]["seconds"] / m["model"]["steps"] for m in measured)
+    events = {k: min(m["event_seconds"][k] for m in measured)
+              for k in ("startup_energy_check", "snapshot", "sync", "checkpoint")}
+    total_steps = weighted = 0.0
+    for line in lines:
+        steps_per_row = max(1, round(defaults["record_interval"] / (line.shear_rate * defaults["dt"])))
+        steps = line.gamma_max / (line.shear_rate * defaults["dt"])
+        snapshots = sum(1 for g in defaults["snapshot_strains"] if g <= line.gamma_max)
+        share = (row_cost / (steps_per_row * step_s) + events["sync"] / (defaults["sync_steps"] * step_s)
+                 + (snapshots * events["snapshot"] + events["startup_energy_check"]) / (steps * step_s)
+                 + events["checkpoint"] / defaults["checkpoint_interval_s"])
+        total_steps += steps
+        weighted += share * steps
+    return weighted / total_steps

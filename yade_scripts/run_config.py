@@ -97,6 +97,14 @@ def critical_time_step(material):
     return min(2.0 / omega_t, 2.0 / omega_n * (math.sqrt(1.0 + zeta ** 2) - zeta))
 
 
+def stability_limit(material, scene_path, fraction):
+    """The largest dt a run accepts on this scene, with the two critical steps it comes from:
+    fraction x min(one contact, the scene's bond network)."""
+    one_contact = critical_time_step(material)
+    network = bond_network_critical_dt(load_scene_arrays(scene_path), material)["dt"]
+    return fraction * min(one_contact, network), one_contact, network
+
+
 def _fail(path, key, value, allowed):
     raise params.ParameterError(f"{path}: key '{key}' = {value!r} {allowed}")
 
@@ -140,9 +148,7 @@ def load_run_config(path):
     if merged["variant"] not in known:
         _fail(path, "variant", merged["variant"], f"is not a variant of materials/variants.toml ({', '.join(known)})")
     params.load_variant(merged["variant"])
-    one_contact = critical_time_step(material)
-    network = bond_network_critical_dt(load_scene_arrays(scene), material)["dt"]
-    limit = merged["stability_fraction"] * min(one_contact, network)
+    limit, one_contact, network = stability_limit(material, scene, merged["stability_fraction"])
     if merged["dt"] > limit:
         _fail(path, "dt", merged["dt"], f"is above the stability limit {limit:.3g} t0 ({merged['stability_fraction']} "
                                         f"x the smaller critical step of one contact, {one_contact:.3g}, and of the "

@@ -134,15 +134,16 @@ def main():
                                         cfg)
         cases.append(dict(cluster, label=label))
     limits = stability.theoretical_limits(material, variant)
-    refusal = defaults["stability_fraction"] * run_config.critical_time_step(material)
+    refusal, one_contact, network = run_config.stability_limit(material, demo_scene(sc), defaults["stability_fraction"])
     write_json(STABILITY_RESULTS, dict(header, theory=limits, cases=cases, wall_s=seconds,
                                        run_refusal_dt=refusal, run_default_dt=defaults["dt"]))
 
     print_pair_table(rows)
     print()
     print_case_table(cases)
-    print(f"the shear run refuses dt > {refusal:.4g} t0 (stability_fraction {defaults['stability_fraction']} x "
-          f"{run_config.critical_time_step(material):.4g}); runs use dt = {defaults['dt']}")
+    print(f"on the demo scene the shear run refuses dt > {refusal:.4g} t0 (stability_fraction "
+          f"{defaults['stability_fraction']} x min(one contact {one_contact:.4g}, bond network {network:.4g})); "
+          f"runs use dt = {defaults['dt']}")
     print(f"wrote {STABILITY_RESULTS.relative_to(paths.ROOT)} and {PAIR_TIME_STEP_RESULTS.relative_to(paths.ROOT)}")
     sys.exit(0)
 
