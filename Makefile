@@ -107,7 +107,11 @@ stability: deps ## pair-level dt scan and critical time steps against theory -> 
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/stability_scan.py
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.stability
 
-study-accuracy: deps ## speed against accuracy: stability scan, dt sweep of the demo scene (resumable), charts
+ACCURACY_STUDIES := accuracy_dt accuracy_scene accuracy_variants
+study-accuracy: deps ## speed against accuracy: stability scan; dt, scene-size and variant sweeps (resumable); charts
 	$(MAKE) --no-print-directory stability
-	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/accuracy_dt.table
+	for study in $(ACCURACY_STUDIES); do \
+	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || exit 1; done
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_dt runs/accuracy_dt
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_scene runs/accuracy_scene
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_variants runs/accuracy_variants

@@ -21,7 +21,7 @@ import numpy as np
 
 from postproc import paths
 from postproc.fragments import fragment_stats
-from postproc.figures import common
+from postproc.figures import common, speed_accuracy_scene, speed_accuracy_variants
 
 # The paper's claims (section 3), quoted. Numbers here are the paper's, not ours.
 PAPER = {
@@ -489,6 +489,8 @@ def build(study, figures, output, n_boot=common.N_BOOTSTRAP):
         "",
         figure_section(study, figures, output),
         speed_accuracy_section(output),
+        speed_accuracy_scene.report_section(output),
+        speed_accuracy_variants.report_section(output),
         "## Every run",
         "",
         table(["run", "gamma_dot*", "seed", "scene", "status", "rows", "gamma reached", "gamma_max",
