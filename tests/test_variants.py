@@ -161,3 +161,12 @@ def test_report_section_before_and_after_the_study(tmp_path, monkeypatch):
     target.write_text(json.dumps(figure.summarise(by_rate, "ref", "b")))
     text = figure.report_section(tmp_path / "REPORT.md")
     assert "`ref`" in text and "| 10^-2.5 | b (default) |" in text and "| no |" in text, text
+
+
+def test_a_variant_with_a_failed_run_is_not_adequate_nor_chosen():
+    """'cheap' matches the reference exactly but one of its runs stopped on a numerical failure."""
+    failed = {"cheap": ["failed: numerical failure at gamma = 0.1: overlap 0.43 d exceeds max_overlap"]}
+    comparison = figure.compare({"ref": ensemble(wall=20.0), "cheap": ensemble(wall=5.0)}, "ref", failed)
+    rows = {r["variant"]: r for r in comparison["rows"]}
+    assert not rows["cheap"]["adequate"] and rows["cheap"]["failed_runs"] == 1
+    assert figure.cheapest_adequate({-2.5: comparison}) == "ref"

@@ -49,8 +49,21 @@ def variant_observables(runs):
     return dict(observables(runs), wall_s_per_strain_se=wall_per_strain_se(runs))
 
 
-def compare(by_variant, reference):
-    """One rate: each variant's errors against the reference variant, with their verdicts."""
+def failures_by_variant(runs):
+    """{variant: [status of each failed run]}: a run that stopped on a numerical failure."""
+    failed = {}
+    for run in runs:
+        if run.failed:
+            failed.setdefault(run.config["variant"], []).append(run.status)
+    return failed
+
+
+def compare(by_variant, reference, failed=None):
+    """One rate: each variant's errors against the reference variant, with their verdicts.
+
+    failed ({variant: [status]}) lists runs that stopped on a numerical failure: a variant with
+    any is not adequate, whatever its finished runs give."""
+    failed = failed or {}
     if reference not in by_variant:
         raise SystemExit(f"the reference variant {reference} has no runs at this rate "
                          f"(variants: {', '.join(sorted(by_variant))})")
@@ -58,19 +71,36 @@ def compare(by_variant, reference):
     for name in sorted(by_variant, key=lambda v: by_variant[v]["wall_s_per_strain"]):
         obs = by_variant[name]
         row = compare_row(obs, by_variant[reference], name == reference)
+        row["failed_runs"] = len(failed.get(name, []))
+        row["adequate"] = row["adequate"] and not row["failed_runs"]
         rows.append(dict(variant=name, wall_s_per_strain_se=obs.get("wall_s_per_strain_se", math.nan), **row))
-    return {"rows": rows}
+    return {"rows": rows, "failed": failed}
 
 
 def cheapest_adequate(by_rate):
     """The variant adequate at every rate with the least wall time per unit strain summed over the rates.
 
-    Only variants measured at every rate compete; the reference is adequate by definition.
+    Only variants measured at every rate, and with no failed run, compete; the reference is
+    adequate by definition.
     """
     per_rate = [{r["variant"]: r for r in comparison["rows"]} for comparison in by_rate.values()]
     everywhere = set.intersection(*(set(rows) for rows in per_rate))
+    everywhere -= {v for comparison in by_rate.values() for v in comparison.get("failed", {})}
     adequate = [v for v in everywhere if all(rows[v]["adequate"] for rows in per_rate)]
     return min(adequate, key=lambda v: sum(rows[v]["wall_s_per_strain"] for rows in per_rate))
+
+
+def saving_against(by_rate, chosen, default):
+    """Per rate: the wall time per unit strain the chosen variant saves against the default, with
+    the combined SE of the two costs (wall times vary with the machine's load: a saving within
+    2 SE is not resolved)."""
+    saving = {}
+    for log_rate, comparison in by_rate.items():
+        rows = {r["variant"]: r for r in comparison["rows"]}
+        a, b = rows[default], rows[chosen]
+        saving[str(log_rate)] = {"saving": a["wall_s_per_strain"] - b["wall_s_per_strain"],
+                                 "uncertainty": math.hypot(a["wall_s_per_strain_se"], b["wall_s_per_strain_se"])}
+    return saving
 
 
 def summarise(by_rate, reference, default):
@@ -79,8 +109,9 @@ def summarise(by_rate, reference, default):
     cost = {v: sum({r["variant"]: r for r in c["rows"]}[v]["wall_s_per_strain"] for c in by_rate.values())
             for v in (chosen, default, reference)}
     return {"reference": reference, "default": default, "cheapest_adequate": chosen,
-            "wall_s_per_strain_summed_over_rates": cost, "adequate_sigmas": ADEQUATE_SIGMAS,
-            "gamma_from": GAMMA_FROM, "rates": {str(k): v for k, v in by_rate.items()}}
+            "wall_s_per_strain_summed_over_rates": cost, "saving_against_default": saving_against(by_rate, chosen, default),
+            "adequate_sigmas": ADEQUATE_SIGMAS, "gamma_from": GAMMA_FROM,
+            "rates": {str(k): v for k, v in by_rate.items()}}
 
 
 def short_name(variant, reference):
@@ -90,36 +121,37 @@ def short_name(variant, reference):
 
 
 def plot(study, result, figures):
-    """Per observable: each variant's error against its wall time per unit strain, per rate."""
+    """One row per rate, one panel per observable: each variant's error against its wall time per unit strain."""
     from postproc import plotting
-    fig, axes = plotting.plt.subplots(1, 3, figsize=(13, 4.5))
+    rates = list(result["rates"].items())
+    fig, axes = plotting.plt.subplots(len(rates), 3, figsize=(13, 3.6 * len(rates)), squeeze=False)
     reference, default = result["reference"], result["default"]
-    for ax, key in zip(axes, OBSERVABLES):
-        for index, (log_rate, comparison) in enumerate(result["rates"].items()):
-            colour = f"C{index}"
+    for panels, (log_rate, comparison) in zip(axes, rates):
+        for ax, key in zip(panels, OBSERVABLES):
             for row in comparison["rows"]:
                 x = row["wall_s_per_strain"]
                 if row["variant"] == reference:  # error 0: its cost as a dashed line
-                    ax.axvline(x, ls="--", lw=0.8, color=colour)
+                    ax.axvline(x, ls="--", lw=0.8, color="grey", label=f"cost of the reference {reference}")
                     continue
                 error, sigma = row[key]["error"], row[key]["uncertainty"]
+                colour = "C0" if row["adequate"] else "C3"
                 marker = "*" if row["variant"] == default else ("o" if row["adequate"] else "x")
-                ax.plot(x, error, marker, ms=13 if marker == "*" else 6, color=colour,
-                        mfc=colour if row["adequate"] else "none")
-                ax.plot(x, ADEQUATE_SIGMAS * sigma, "_", ms=12, color=colour)
+                ax.errorbar(x, error, xerr=row["wall_s_per_strain_se"], fmt=marker, ms=13 if marker == "*" else 6,
+                            color=colour, elinewidth=0.6)
+                ax.plot(x, ADEQUATE_SIGMAS * sigma, "_", ms=14, color=colour)
                 ax.annotate(short_name(row["variant"], reference), (x, error), fontsize=6,
                             xytext=(3, 2), textcoords="offset points")
-            ax.plot([], [], "o", color=colour, label=common.rate_label(float(log_rate)))
-        ax.plot([], [], "--", color="grey", label=f"cost of the reference {reference}")
-        ax.set_yscale("log")  # costs lie within a factor of a few: a linear axis reads better
-        ax.set_xlabel("wall time per unit strain / s (one core)")
-        ax.set_ylabel(f"|error| of {LABELS[key]} vs {reference}")
-        ax.legend(fontsize=6)
+            ax.set_yscale("log")  # costs lie within a factor of a few: a linear x axis reads better
+            ax.set_xlabel("wall time per unit strain / s (one core, mean +- SE)")
+            ax.set_ylabel(f"|error| of {LABELS[key]}")
+            ax.set_title(f"{common.rate_label(float(log_rate))}: {LABELS[key]} vs {reference}", fontsize=8)
+        panels[0].legend(fontsize=6)
     common.add_caption(fig, common.caption(
         study, f"transient gamma >= {GAMMA_FROM}", study.by_rate,
-        extra=f"filled: adequate at that rate (every error within {ADEQUATE_SIGMAS:g} x the combined seed-to-seed "
-              f"SE, the '_' tick of the same colour); open or x: not; star: the default {default}; cheapest "
-              f"variant adequate at every rate: {result['cheapest_adequate']}"))
+        extra=f"blue: adequate at that rate (every error within {ADEQUATE_SIGMAS:g} x the combined seed-to-seed "
+              f"SE, the '_' tick); red x: not; star: the default {default}; cheapest variant adequate at every "
+              f"rate: {result['cheapest_adequate']}"))
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
     return common.save(fig, study.path, STEM, figures)
 
 
@@ -128,7 +160,9 @@ def main(argv=None):
     by_rate = {}
     for log_rate, runs in sorted(study.by_rate.items()):
         groups = runs_by_variant(runs)
-        by_rate[log_rate] = compare({v: variant_observables(rs) for v, rs in groups.items()}, REFERENCE_VARIANT)
+        failed = failures_by_variant(r for r in study.runs if r.log_rate == log_rate)
+        by_rate[log_rate] = compare({v: variant_observables(rs) for v, rs in groups.items()}, REFERENCE_VARIANT,
+                                    failed)
     result = summarise(by_rate, REFERENCE_VARIANT, default_variant())
     written = plot(study, result, args.figures)
     target = written[0].with_suffix(".json")
@@ -138,8 +172,20 @@ def main(argv=None):
     for log_rate, comparison in result["rates"].items():
         print(f"{common.rate_text(float(log_rate))}: adequate: "
               + ", ".join(r["variant"] for r in comparison["rows"] if r["adequate"]))
+        for variant, statuses in comparison["failed"].items():
+            print(f"  {variant}: {len(statuses)} failed run(s), e.g. {statuses[0]}")
     print(f"cheapest variant adequate at every rate: {result['cheapest_adequate']} (default {result['default']})")
     return 0
+
+
+def saving_text(data):
+    """', which it saves 1.2 +- 0.4 s per unit strain at 10^-3, ...' (nothing if it is the default)."""
+    from postproc.report import fmt
+    if data["cheapest_adequate"] == data["default"]:
+        return ""
+    parts = [f"{fmt(s['saving'], 2)} +- {fmt(s['uncertainty'], 2)} s at 10^{float(k):g}"
+             for k, s in data["saving_against_default"].items()]
+    return ", against which it saves " + ", ".join(parts) + " per unit strain (mean +- SE)"
 
 
 def report_section(output):
@@ -150,7 +196,7 @@ def report_section(output):
     if not source.exists():
         return "\n".join(lines + ["Model variants against cost: not measured yet (`make study-accuracy`).", ""])
     data = json.loads(source.read_text())
-    rows = []
+    rows, failures = [], []
     for log_rate, comparison in data["rates"].items():
         for r in comparison["rows"]:
             reference = r["variant"] == data["reference"]
@@ -160,6 +206,10 @@ def report_section(output):
                          *(("-" if reference else f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})")
                            for k in OBSERVABLES),
                          "-" if reference else ("yes" if r["adequate"] else "no")])
+    for log_rate, comparison in data["rates"].items():
+        for variant, statuses in comparison.get("failed", {}).items():
+            failures.append(f"`{variant}` at 10^{float(log_rate):g}: {len(statuses)} run(s) stopped "
+                            f"({statuses[0].removeprefix('failed: ')})")
     png = source.with_suffix(".png")
     lines += [f"Each variant of `materials/variants.toml` in the ablation ({os.path.relpath(source, paths.ROOT)}) "
               f"against the most faithful one, `{data['reference']}`, per rate: errors of ln<k> and -Pxy "
@@ -167,9 +217,11 @@ def report_section(output):
               f"snapshot, with {fmt(data['adequate_sigmas'])} combined seed-to-seed standard errors; a variant "
               f"is adequate where every error stays within them. Cost: wall time per unit strain on one core "
               f"(mean +- SE over the runs). The cheapest variant adequate at every rate is "
-              f"`{data['cheapest_adequate']}`; the default is `{data['default']}`.", "",
+              f"`{data['cheapest_adequate']}`; the default is `{data['default']}`{saving_text(data)}.", "",
               table(["gamma_dot*", "variant", "runs", "wall s per unit strain",
                      *(f"error of {TEXT_LABELS[k]}" for k in OBSERVABLES), "adequate"], rows), "",
+              *([("Failed runs (a variant with any is not adequate): " + "; ".join(failures) + "."), ""]
+                if failures else []),
               f"![model variants against cost]({os.path.relpath(png, output.parent)})", ""]
     return "\n".join(lines)
 
