@@ -16,13 +16,19 @@ twice that SE is "not resolved", not "absent". With three seeds the SE itself
 is uncertain by ~50 %, so a verdict near the 2-SE line is borderline.
 
 <k> and cluster size. ln <k> is compared as in every accuracy study, but the
-presets do not start at the same <k>: it starts at the mean cluster size,
-(N_small + N_large) / 2 for equal numbers of both, i.e. 750 for lite and paper
-and 375 for demo (250/500-disk clusters). The demo's ln <k> error thus holds
-ln 2 of cluster size besides any scene-size effect; the figure and json also
-give ln(<k> / <k>_0) (the transient mean of the log of <k> over its initial
-value), which removes that offset, with the same 2-SE test (reported beside
-the verdict of the three standard observables, not in it).
+presets do not start at the same <k>. Nominally it is the mean cluster size,
+(N_small + N_large) / 2 for equal numbers of both: 750 for lite and paper,
+375 for demo (250/500-disk clusters); the first row (gamma = 0, after one
+step) is lower, because bonds created beyond their strength break at once and
+every disk they release counts as a fragment (measured at 10^-2.5: demo
+350 +- 25, lite 614 +- 69, paper 547 +- 34, SE over 3 seeds). The figure and
+json therefore also give ln(<k> / <k>_0), the transient mean of ln <k> less
+that of its first row, with the same 2-SE test (beside the verdict of the
+three standard observables, not in it). Which of the two is the fair one
+depends on the rate: where clusters are ground to a few disks by gamma 0.5
+(10^-2.5: transient <k> ~ 1.5 in every scene) ln <k> no longer remembers <k>_0
+and ln(<k>/<k>_0) measures mostly ln <k>_0; where <k> stays near <k>_0 (slow
+rates) ln <k> measures mostly ln <k>_0 and the normalised one is fair.
 
 Writes figures/<study>/speed_accuracy_scene.png|pdf and .json (the numbers).
 report_section(output) turns the json into a Markdown section for REPORT.md.
@@ -124,6 +130,7 @@ def compare(measured):
                                         "partial", "gamma_reached", "alpha_strain")})
         row["relative_error"] = relative_errors(row)
         row[NORMALISED] = normalised_comparison(obs, ref)
+        row["own_se"] = {k: obs[k][1] for k in OBSERVABLES}
         row["alpha_strain_matches"] = obs["alpha_strain"] == ref["alpha_strain"]
         row["cost_vs_reference"] = obs["wall_s_per_strain"] / ref["wall_s_per_strain"]
         rows.append(row)
@@ -141,7 +148,7 @@ def plot_errors(ax, result, key):
         reference = next(r for r in comparison["rows"] if r["preset"] == comparison["reference_preset"])
         wall = [r["wall_s_per_strain"] for r in rows]
         line, = ax.plot(wall, [r[key]["error"] for r in rows], "o-", label=common.rate_label(log_rate))
-        ax.plot(wall, [ADEQUATE_SIGMAS * r[key]["uncertainty"] for r in rows], ":", color=line.get_color())
+        ax.plot(wall, [ADEQUATE_SIGMAS * r[key]["uncertainty"] for r in rows], "_:", ms=14, color=line.get_color())
         ax.axvline(reference["wall_s_per_strain"], ls="--", lw=0.8, color=line.get_color())
         for r in rows:
             ax.annotate(f"{r['preset']} ({r['disks']})", (r["wall_s_per_strain"], r[key]["error"]), fontsize=7)
@@ -163,9 +170,24 @@ def plot_cost(ax, result):
                         (r["disks"], r["wall_s_per_strain"]), fontsize=7)
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ax.margins(x=0.4, y=0.2)   # room for the labels of the end points
     ax.set_xlabel("disks in the scene")
     ax.set_ylabel("wall time per unit strain / s (one core)")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="lower right")
+
+
+def values_table(ax, result):
+    """The measured values (mean +- SE over seeds) per rate and preset, as text."""
+    lines = ["values +- SE over seeds", f"{'preset':6s} {'runs':>4s}  {'ln<k>':12s}  {'-Pxy':17s}  {'alpha':10s}"]
+    for log_rate, comparison in result.items():
+        lines.append(common.rate_text(log_rate))
+        for r in comparison["rows"]:
+            ln_k, stress, alpha = (r[k] for k in ("ln_k", "shear_stress", "alpha"))
+            own = r["own_se"]
+            lines.append(f"{r['preset']:6s} {r['runs']:4d}  {ln_k['value']:5.3f}+-{own['ln_k']:.3f}  "
+                         f"{stress['value']:.2e}+-{own['shear_stress']:.1e}  {alpha['value']:4.2f}+-{own['alpha']:.2f}")
+    ax.text(0.0, 1.0, "\n".join(lines), family="monospace", fontsize=7, va="top", transform=ax.transAxes)
+    ax.set_axis_off()
 
 
 def verdict_text(result):
@@ -180,8 +202,7 @@ def draw(study, result, args):
     for ax, key in zip(flat, LABELS):
         plot_errors(ax, result, key)
     plot_cost(flat[len(LABELS)], result)
-    for ax in flat[len(LABELS) + 1:]:
-        ax.remove()
+    values_table(flat[len(LABELS) + 1], result)
     reference = ", ".join(sorted({v["reference_preset"] for v in result.values()}))
     common.add_caption(fig, common.caption(
         study, f"transient gamma >= {GAMMA_FROM}; alpha at the last snapshot", study.by_rate,
@@ -246,9 +267,12 @@ def report_section(output, source=None):
     text = [f"Scene size against accuracy ({where}): each preset's transient means "
             f"(gamma >= {GAMMA_FROM}) and alpha at the last snapshot against the largest scene ({references}), "
             f"with twice the combined seed-to-seed standard error; a preset is adequate when ln<k>, -Pxy and "
-            f"alpha all stay within it. The small scenes are the noisier ones (fewer clusters), so they set "
-            f"that uncertainty. The presets' clusters differ in size ({initial_size_text(data, fmt)}), an "
-            f"offset in ln<k> that ln(<k>/<k>_0) removes.", "",
+            f"alpha all stay within it. A scene's seed spread falls roughly as one over the root of its "
+            f"clusters, so the small scenes set that uncertainty, and with three seeds the standard errors "
+            f"themselves are uncertain by about half: an error within it is not resolved, not shown absent. The presets' clusters differ in size ({initial_size_text(data, fmt)}), an "
+            f"offset in ln<k> that ln(<k>/<k>_0) removes; which of the two is fair depends on the rate (see "
+            f"the docstring of postproc/figures/{STEM}.py): where the clusters are ground to a few disks "
+            f"by gamma {GAMMA_FROM:g}, ln<k> has forgotten <k>_0 and the normalised one is not the fair one.", "",
             table(["gamma_dot*", "preset", "disks", "runs", "wall s per unit strain", "ln<k>", "-Pxy", "alpha",
                    "error of ln<k>", "error of ln(<k>/<k>_0)", "error of -Pxy", "error of alpha", "adequate"],
                   report_rows(data, fmt)), "",
