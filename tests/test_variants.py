@@ -170,3 +170,15 @@ def test_a_variant_with_a_failed_run_is_not_adequate_nor_chosen():
     rows = {r["variant"]: r for r in comparison["rows"]}
     assert not rows["cheap"]["adequate"] and rows["cheap"]["failed_runs"] == 1
     assert figure.cheapest_adequate({-2.5: comparison}) == "ref"
+
+
+def test_an_unresolved_saving_keeps_the_default():
+    """'cheap' is adequate and cheaper than the adequate default, but by less than 2 SE of the
+    costs (0.1 SE each): the choice stays the default; a saving of 10 SE changes it."""
+    def by_rate(cheap_wall):
+        rows = {"ref": ensemble(wall=30.0), "default": ensemble(wall=10.0), "cheap": ensemble(wall=cheap_wall)}
+        return {-2.5: figure.compare(rows, "ref")}
+    close = figure.summarise(by_rate(9.9), "ref", "default")
+    assert close["cheapest_adequate"] == "cheap" and close["choice"] == "default", close["choice_reason"]
+    far = figure.summarise(by_rate(8.0), "ref", "default")
+    assert far["choice"] == "cheap", far["choice_reason"]

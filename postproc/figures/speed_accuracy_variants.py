@@ -103,13 +103,32 @@ def saving_against(by_rate, chosen, default):
     return saving
 
 
+def choose(by_rate, cheapest, default, saving):
+    """(choice, reason): the cheapest adequate variant, unless the default is adequate too and
+    the saving against it is not resolved (within 2 SE of the costs at some rate): wall times
+    vary with the machine's load, and a default is not changed for noise."""
+    default_adequate = all({r["variant"]: r for r in c["rows"]}.get(default, {}).get("adequate", False)
+                           for c in by_rate.values())
+    if cheapest == default:
+        return default, "the default is the cheapest adequate variant"
+    if not default_adequate:
+        return cheapest, "the default is not adequate at every rate"
+    unresolved = [k for k, s in saving.items() if not s["saving"] > ADEQUATE_SIGMAS * s["uncertainty"]]
+    if unresolved:
+        return default, (f"the default is adequate, and the cheapest adequate variant {cheapest} saves no more "
+                         f"than {ADEQUATE_SIGMAS:g} SE of the cost at 10^{', 10^'.join(f'{float(k):g}' for k in unresolved)}")
+    return cheapest, f"it saves more than {ADEQUATE_SIGMAS:g} SE of the cost against the default at every rate"
+
+
 def summarise(by_rate, reference, default):
     """The json's content: per rate the rows, the reference, the default and the choice."""
-    chosen = cheapest_adequate(by_rate)
+    cheapest = cheapest_adequate(by_rate)
     cost = {v: sum({r["variant"]: r for r in c["rows"]}[v]["wall_s_per_strain"] for c in by_rate.values())
-            for v in (chosen, default, reference)}
-    return {"reference": reference, "default": default, "cheapest_adequate": chosen,
-            "wall_s_per_strain_summed_over_rates": cost, "saving_against_default": saving_against(by_rate, chosen, default),
+            for v in (cheapest, default, reference)}
+    saving = saving_against(by_rate, cheapest, default)
+    choice, reason = choose(by_rate, cheapest, default, saving)
+    return {"reference": reference, "default": default, "cheapest_adequate": cheapest, "choice": choice,
+            "choice_reason": reason, "wall_s_per_strain_summed_over_rates": cost, "saving_against_default": saving,
             "adequate_sigmas": ADEQUATE_SIGMAS, "gamma_from": GAMMA_FROM,
             "rates": {str(k): v for k, v in by_rate.items()}}
 
@@ -150,7 +169,7 @@ def plot(study, result, figures):
         study, f"transient gamma >= {GAMMA_FROM}", study.by_rate,
         extra=f"blue: adequate at that rate (every error within {ADEQUATE_SIGMAS:g} x the combined seed-to-seed "
               f"SE, the '_' tick); red x: not; star: the default {default}; cheapest variant adequate at every "
-              f"rate: {result['cheapest_adequate']}"))
+              f"rate: {result['cheapest_adequate']}; choice: {result['choice']}"))
     fig.tight_layout(rect=(0, 0, 1, 0.93))
     return common.save(fig, study.path, STEM, figures)
 
@@ -175,6 +194,7 @@ def main(argv=None):
         for variant, statuses in comparison["failed"].items():
             print(f"  {variant}: {len(statuses)} failed run(s), e.g. {statuses[0]}")
     print(f"cheapest variant adequate at every rate: {result['cheapest_adequate']} (default {result['default']})")
+    print(f"choice: {result['choice']} ({result['choice_reason']})")
     return 0
 
 
@@ -217,7 +237,8 @@ def report_section(output):
               f"snapshot, with {fmt(data['adequate_sigmas'])} combined seed-to-seed standard errors; a variant "
               f"is adequate where every error stays within them. Cost: wall time per unit strain on one core "
               f"(mean +- SE over the runs). The cheapest variant adequate at every rate is "
-              f"`{data['cheapest_adequate']}`; the default is `{data['default']}`{saving_text(data)}.", "",
+              f"`{data['cheapest_adequate']}`; the default is `{data['default']}`{saving_text(data)}. "
+              f"Choice: `{data['choice']}` ({data['choice_reason']}).", "",
               table(["gamma_dot*", "variant", "runs", "wall s per unit strain",
                      *(f"error of {TEXT_LABELS[k]}" for k in OBSERVABLES), "adequate"], rows), "",
               *([("Failed runs (a variant with any is not adequate): " + "; ".join(failures) + "."), ""]
