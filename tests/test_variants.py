@@ -182,3 +182,24 @@ def test_an_unresolved_saving_keeps_the_default():
     assert close["cheapest_adequate"] == "cheap" and close["choice"] == "default", close["choice_reason"]
     far = figure.summarise(by_rate(8.0), "ref", "default")
     assert far["choice"] == "cheap", far["choice_reason"]
+
+
+def test_blocked_spins_pass_the_start_up_energy_check(tmp_path, material):
+    """With rotations off the contact stress is not symmetric (the constraint takes the torques):
+    the boundary's power must use P_yx (the flow u_x = gamma_dot y works on r_y F_x). With Pxy
+    the check flagged every such run within 25 steps (gain 0.051-0.054 > 0.05, measured); with
+    P_yx the whole window must pass and stay below a fifth of the bound."""
+    scene_path = tmp_path / "lattice.npz"
+    synthetic_scenes.lattice_cluster_scene(scene_path, material, 2, 6.0, 14.0)
+    run_file = tmp_path / "run.toml"
+    run_file.write_text(f'scene = "{scene_path}"\noutput = "{tmp_path / "out"}"\nshear_rate = 0.01\n'
+                        f'gamma_max = 0.3\nstart = "rigid_clusters"\nsnapshot_strains = []\n')
+    run = ShearRun(run_config.load_run_config(run_file))
+    run.variant = dataclasses.replace(run.variant, rotations=False)
+    run.build()
+    check, gains = run.energy_check, []
+    step = check.step
+    check.step = lambda: gains.append(step()) or gains[-1]
+    run.advance(run.config.energy_check_steps)
+    assert run.energy_check is None and len(gains) == run.config.energy_check_steps
+    assert max(gains) < 0.2 * run.config.max_energy_gain, max(gains)

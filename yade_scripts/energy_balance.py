@@ -1,8 +1,8 @@
 """Energy balance of the first steps of a shear run: a numerical instability creates energy.
 
 Energy E = fluctuation kinetic + elastic (springs of bonds and contacts). With
-gamma_dot > 0 the boundary does work W = integral of -Pxy gamma_dot S dt
-(Pxy of Eq. 4, compression positive, S = L^2); dashpots, friction and
+gamma_dot > 0 the boundary does work W = integral of -Pyx gamma_dot S dt
+(P_ab = (1/S) sum r_a F_b of Eq. 4, compression positive, S = L^2); dashpots, friction and
 breaking bonds only take energy out, so E - E0 - W <= 0 up to round-off.
 Past its stability limit a bond network creates energy within tens of steps,
 then shreds itself and can look calm again (README "Stability"): hence the
@@ -30,7 +30,7 @@ class EnergyBalance:
     """Step-by-step E - E0 - W, relative to E0 + |W| + the energy scale of the flow."""
 
     def __init__(self, shear_rate, area, dt, flow_energy):
-        self.power_per_stress = -shear_rate * area  # W per unit time is this times Pxy
+        self.power_per_stress = -shear_rate * area  # W per unit time is this times Pyx
         self.dt = dt
         # A scene starting with no fluctuation energy (affine start) still has a scale:
         # a gas's first collision stores 1.7e-5 kn d^2 in one step before its work shows (measured).
@@ -38,7 +38,7 @@ class EnergyBalance:
         self.steps = 0
         self.reference = None
         self.work = 0.0
-        self.pxy = None
+        self.pyx = None
 
     @staticmethod
     def energy():
@@ -46,18 +46,20 @@ class EnergyBalance:
 
     @staticmethod
     def shear_stress():
-        return (shear_state.contact_stress() + shear_state.kinetic_stress_from_yade())[0, 1]
+        """P_yx: the flow u_x = gamma_dot y does work F_x (gamma_dot r_y) on each contact, i.e.
+        gamma_dot sum r_y F_x; it differs from Pxy where torques do not balance (blocked spins)."""
+        return (shear_state.contact_stress() + shear_state.kinetic_stress_from_yade())[1, 0]
 
     def step(self):
         """Call after each step; returns the relative energy gain so far (0 in the start transient)."""
         self.steps += 1
         if self.steps < START_TRANSIENT_STEPS:
             return 0.0
-        pxy = self.shear_stress()
+        pyx = self.shear_stress()
         if self.reference is None:
-            self.reference, self.pxy = self.energy(), pxy
+            self.reference, self.pyx = self.energy(), pyx
             return 0.0
-        self.work += 0.5 * (self.pxy + pxy) * self.power_per_stress * self.dt
-        self.pxy = pxy
+        self.work += 0.5 * (self.pyx + pyx) * self.power_per_stress * self.dt
+        self.pyx = pyx
         gain = self.energy() - self.reference - self.work
         return gain / (self.reference + abs(self.work) + self.floor)
