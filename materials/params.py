@@ -65,18 +65,21 @@ VARIANT_SCHEMA = {
                                 "an integer >= 1"),
     "rotations": (lambda x: True, "true or false"),
     "collider_verlet_dist": (lambda x: math.isfinite(x) and x > 0, "> 0, in d"),
+    "pair_checks": (lambda x: True, "true or false"),
 }
 # Keys a variant may leave out, and what it then gets: the behaviour of the runs
 # made before the keys existed (their run.json records only the variant's name).
 VARIANT_DEFAULTS = {
     "rotations": True,              # disks spin (blockedDOFs 'zXY'); false blocks the spin too
     "collider_verlet_dist": 0.1,    # in d; YADE's collider skin, not physics
+    "pair_checks": True,            # false: an ablation whose pair-level law differs from the paper's by design
 }
 # Keys whose value must have a type before its range can be checked: key -> (type test, what it must be)
 VARIANT_TYPES = {
     "newton_damping": (_is_number, "a number"),
     "collider_verlet_dist": (_is_number, "a number"),
     "rotations": (lambda x: isinstance(x, bool), "a boolean"),
+    "pair_checks": (lambda x: isinstance(x, bool), "a boolean"),
 }
 
 
@@ -133,6 +136,7 @@ class Variant:
     broken_bond_check_steps: int
     rotations: bool
     collider_verlet_dist: float
+    pair_checks: bool
 
     def as_dict(self):
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -199,5 +203,8 @@ def load_variant(name=None, path=paths.VARIANTS):
     return Variant(name=name, **table)
 
 
-def variant_names(path=paths.VARIANTS):
-    return [key for key, value in read_toml(path).items() if isinstance(value, dict)]
+def variant_names(path=paths.VARIANTS, pair_checked=False):
+    """The variants' names; with pair_checked, only those the pair-level checks of the
+    paper's contact law apply to (not the ablations that change it by design)."""
+    return [key for key, value in read_toml(path).items()
+            if isinstance(value, dict) and (not pair_checked or value.get("pair_checks", True))]

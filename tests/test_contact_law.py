@@ -11,7 +11,7 @@ from materials import params
 from yade_scripts import pair_checks
 
 
-@pytest.mark.parametrize("variant_name", params.variant_names())
+@pytest.mark.parametrize("variant_name", params.variant_names(pair_checked=True))
 @pytest.mark.parametrize("check_name", list(pair_checks.ALL_CHECKS))
 def test_pair_check(check_name, variant_name, material, checks_config):
     variant = params.load_variant(variant_name)

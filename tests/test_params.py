@@ -111,3 +111,13 @@ def test_bad_type_of_an_existing_variant_key_is_refused(tmp_path, old, new, key)
     path = write(tmp_path, VARIANT_HEAD.replace(old, new), "v.toml")
     with pytest.raises(params.ParameterError, match=key):
         params.load_variant(path=path)
+
+
+def test_ablations_that_change_the_pair_law_are_left_out_of_the_pair_checks():
+    """variants.toml marks frictvisco_norot and frictvisco_newton pair_checks = false (their
+    pair-level en/et differ by design); every other variant, the default first, is checked."""
+    checked = params.variant_names(pair_checked=True)
+    every = params.variant_names()
+    assert set(every) - set(checked) == {"frictvisco_norot", "frictvisco_newton"}
+    assert params.load_variant().name in checked
+    assert not params.load_variant("frictvisco_norot").rotations

@@ -41,7 +41,7 @@ def print_table(rows):
 
 
 def main():
-    names = sys.argv[1:] or params.variant_names()
+    names = sys.argv[1:] or params.variant_names(pair_checked=True)
     try:
         rows = run_checks(names)
     except params.ParameterError as error:
