@@ -22,19 +22,25 @@ from yade_scripts.shear_run import steps as run_steps
 O = Omega()
 
 
-def sheared_lattice_spins(tmp_path, material, rotations, steps=200, samples=3):
+def built_lattice_run(tmp_path, material, rotations):
     """Four bonded lattice clusters built and started as a run does (rigid-cluster start: every disk
-    given the flow's spin), then sheared at gamma_dot* = 0.01 for samples x steps steps (gamma 0.3),
-    with the default variant or the same without rotations: the spins at the start and after each
-    stretch, and the largest bond or contact shear force at the end."""
+    given the flow's spin) at gamma_dot* = 0.01 to gamma 0.3, with the default variant or the same
+    without rotations."""
     scene_path = tmp_path / "lattice.npz"
     synthetic_scenes.lattice_cluster_scene(scene_path, material, 2, 6.0, 14.0)
     run_file = tmp_path / "run.toml"
     run_file.write_text(f'scene = "{scene_path}"\noutput = "{tmp_path / "out"}"\nshear_rate = 0.01\n'
-                        f'gamma_max = 0.3\nstart = "rigid_clusters"\n')
+                        f'gamma_max = 0.3\nstart = "rigid_clusters"\nsnapshot_strains = []\n')
     run = ShearRun(run_config.load_run_config(run_file))
     run.variant = dataclasses.replace(run.variant, rotations=rotations)
     run.build()
+    return run
+
+
+def sheared_lattice_spins(tmp_path, material, rotations, steps=200, samples=3):
+    """built_lattice_run sheared for samples x steps steps: the spins at the start and after each
+    stretch, and the largest bond or contact shear force at the end."""
+    built_lattice_run(tmp_path, material, rotations)
     spins = [np.array([b.state.angVel[2] for b in O.bodies])]
     for _ in range(samples):
         run_steps(steps)
@@ -189,14 +195,7 @@ def test_blocked_spins_pass_the_start_up_energy_check(tmp_path, material):
     the boundary's power must use P_yx (the flow u_x = gamma_dot y works on r_y F_x). With Pxy
     the check flagged every such run within 25 steps (gain 0.051-0.054 > 0.05, measured); with
     P_yx the whole window must pass and stay below a fifth of the bound."""
-    scene_path = tmp_path / "lattice.npz"
-    synthetic_scenes.lattice_cluster_scene(scene_path, material, 2, 6.0, 14.0)
-    run_file = tmp_path / "run.toml"
-    run_file.write_text(f'scene = "{scene_path}"\noutput = "{tmp_path / "out"}"\nshear_rate = 0.01\n'
-                        f'gamma_max = 0.3\nstart = "rigid_clusters"\nsnapshot_strains = []\n')
-    run = ShearRun(run_config.load_run_config(run_file))
-    run.variant = dataclasses.replace(run.variant, rotations=False)
-    run.build()
+    run = built_lattice_run(tmp_path, material, rotations=False)
     check, gains = run.energy_check, []
     step = check.step
     check.step = lambda: gains.append(step()) or gains[-1]
