@@ -313,7 +313,7 @@ def plan(table, throughput):
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     commands = ("makefile", "sbatch", "summary", "plan")
-    if len(argv) < 2 or argv[0] not in commands:
+    if len(argv) < 2 or argv[0] not in commands or (argv[0] == "plan" and len(argv) < 3):
         print(f"usage: python3 -m postproc.sweep_table {{{','.join(commands)}}} TABLE [disk-steps/s]", file=sys.stderr)
         return 2
     command, table = argv[0], argv[1]

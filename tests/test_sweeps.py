@@ -101,3 +101,10 @@ def test_yade_batch_runs_the_same_table(study_table, tmp_path):
     assert result.returncode == 0, result.stdout + result.stderr
     (line,) = sweep_table.parse_table(table)
     assert sweep_table.run_status(line) == "done", result.stdout
+
+
+def test_plan_without_a_throughput_prints_the_usage(tmp_path, capsys):
+    table = tmp_path / "t.table"
+    table.write_text(HEADER + "demo -2.5 0 5\n")
+    assert sweep_table.main(["plan", str(table)]) == 2
+    assert "usage:" in capsys.readouterr().err
