@@ -107,12 +107,13 @@ stability: deps ## pair-level dt scan and critical time steps against theory -> 
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/stability_scan.py
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.stability
 
-ACCURACY_STUDIES := accuracy_dt accuracy_scene accuracy_variants
+ACCURACY_STUDIES := accuracy_dt accuracy_dt_lite accuracy_scene accuracy_variants
 study-accuracy: deps ## speed against accuracy: stability scan; dt, scene-size and variant sweeps (resumable); charts
 	$(MAKE) --no-print-directory stability
 	@# a failed run is a result here (viscel overlaps at 10^-2.5): the charts count it, so go on
 	for study in $(ACCURACY_STUDIES); do \
 	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; done
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_dt runs/accuracy_dt
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_dt runs/accuracy_dt_lite
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_scene runs/accuracy_scene
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_variants runs/accuracy_variants

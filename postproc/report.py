@@ -397,7 +397,29 @@ def figure_section(study, figures, output):
     return "\n".join(lines)
 
 
-ACCURACY_STUDY = "accuracy_dt"
+ACCURACY_STUDIES = ("accuracy_dt", "accuracy_dt_lite")  # time-step studies (make study-accuracy)
+
+
+def dt_study_lines(accuracy, output):
+    """One time-step study's table from its speed_accuracy_dt.json."""
+    if not accuracy.exists():
+        return [f"Time step against accuracy ({accuracy.parent.name}): not measured yet (`make study-accuracy`).", ""]
+    data = json.loads(accuracy.read_text())
+    rows = []
+    for log_rate, comparison in data.items():
+        for r in comparison["rows"]:
+            rows.append([f"10^{log_rate}", fmt(r["dt"]), r["runs"], fmt(r["wall_s_per_strain"]),
+                         *(f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
+                           for k in ("ln_k", "shear_stress", "alpha")),
+                         "yes" if r["adequate"] else "no"])
+    chosen = ", ".join(f"10^{k}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
+    png = accuracy.with_suffix(".png")
+    return [f"Time step against accuracy ({accuracy.relative_to(paths.ROOT)}): errors against the smallest "
+            f"dt of each rate, with twice the combined seed-to-seed standard error; largest dt whose "
+            f"errors all stay within it (and all smaller dts too): {chosen}.", "",
+            table(["gamma_dot*", "dt", "runs", "wall s per unit strain", "error of ln<k>", "error of -Pxy",
+                   "error of alpha", "adequate"], rows), "",
+            f"![speed against accuracy]({os.path.relpath(png, output.parent)})", ""]
 
 
 def speed_accuracy_section(output):
@@ -414,26 +436,8 @@ def speed_accuracy_section(output):
                   table(["case", "measured dt_c / t0", "theory", "relative difference", "criterion"], rows), ""]
     else:
         lines += ["Critical time steps: not measured yet (`make stability`).", ""]
-    accuracy = paths.FIGURES / ACCURACY_STUDY / "speed_accuracy_dt.json"
-    if accuracy.exists():
-        data = json.loads(accuracy.read_text())
-        rows = []
-        for log_rate, comparison in data.items():
-            for r in comparison["rows"]:
-                rows.append([f"10^{log_rate}", fmt(r["dt"]), r["runs"], fmt(r["wall_s_per_strain"]),
-                             *(f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
-                               for k in ("ln_k", "shear_stress", "alpha")),
-                             "yes" if r["adequate"] else "no"])
-        chosen = ", ".join(f"10^{k}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
-        png = accuracy.with_suffix(".png")
-        lines += [f"Time step against accuracy ({accuracy.relative_to(paths.ROOT)}): errors against the smallest "
-                  f"dt of each rate, with twice the combined seed-to-seed standard error; largest dt whose "
-                  f"errors all stay within it (and all smaller dts too): {chosen}.", "",
-                  table(["gamma_dot*", "dt", "runs", "wall s per unit strain", "error of ln<k>", "error of -Pxy",
-                         "error of alpha", "adequate"], rows), "",
-                  f"![speed against accuracy]({os.path.relpath(png, output.parent)})", ""]
-    else:
-        lines += ["Time step against accuracy: not measured yet (`make study-accuracy`).", ""]
+    for study in ACCURACY_STUDIES:
+        lines += dt_study_lines(paths.FIGURES / study / "speed_accuracy_dt.json", output)
     return "\n".join(lines)
 
 
