@@ -39,8 +39,7 @@ def measure_at(scene, steps, log_rate, defaults):
     # times is noisier than the rows cost itself on a shared machine).
     inside = results["full_run"]["seconds_in_rows"]
     rows = inside / (full - inside - results["full_run"]["seconds_in_energy_check"])
-    results.update(log_rate=log_rate, rows=int(round(results["full_run"]["steps"] / max(1, round(
-        defaults["record_interval"] / (rate * defaults["dt"]))))) + 1, event_seconds=events, event_overhead=shares, rows_overhead_vs_model=rows,
+    results.update(log_rate=log_rate, event_seconds=events, event_overhead=shares, rows_overhead_vs_model=rows,
                    loops_difference_vs_model=full / model - 1, overhead_vs_model=rows + sum(shares.values()),
                    overhead_vs_engine_only=(full + model * sum(shares.values())) / engine - 1)
     return results

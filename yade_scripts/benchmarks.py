@@ -44,55 +44,50 @@ def engine_loop(config, with_bond_checks=True):
             shear_run.steps(chunk)
             done += chunk
             run.registry.update_if_sheared()
-    return time.perf_counter() - start, run.steps_total, len(O.bodies), 0.0
+    return time.perf_counter() - start, run.steps_total, len(O.bodies), {}
+
+
+def timed(method, add):
+    """method, with its seconds passed to add(seconds) after each call."""
+    def wrapper(*args):
+        start = time.perf_counter()
+        try:
+            return method(*args)
+        finally:
+            add(time.perf_counter() - start)
+    return wrapper
 
 
 class TimedShearRun(ShearRun):
-    """A ShearRun that adds up the seconds spent in rows and health checks: a direct
-    account of the overhead, free of the machine's load changes between loops."""
+    """A ShearRun that adds up the seconds spent in rows and health checks, and in the
+    start-up energy check (once per run, not per row): a direct account of the
+    overhead, free of the machine's load changes between loops."""
 
-    bookkeeping_s = 0.0
-    energy_check_s = 0.0  # the start-up energy check: once per run, not per row
+    def __init__(self, config):
+        super().__init__(config)
+        self.inside = {"seconds_in_rows": 0.0, "seconds_in_energy_check": 0.0}
+        self.record = timed(self.record, lambda s: self._add("seconds_in_rows", s))
+        self.quick_health_check = timed(self.quick_health_check, lambda s: self._add("seconds_in_rows", s))
+
+    def _add(self, key, seconds):
+        self.inside[key] += seconds
 
     def build(self):
         super().build()
         if self.energy_check is not None:
-            check = self.energy_check.step
-
-            def timed_check():
-                start = time.perf_counter()
-                try:
-                    return check()
-                finally:
-                    self.energy_check_s += time.perf_counter() - start
-            self.energy_check.step = timed_check
-
-    def record(self, handle):
-        start = time.perf_counter()
-        try:
-            return super().record(handle)
-        finally:
-            self.bookkeeping_s += time.perf_counter() - start
-
-    def quick_health_check(self):
-        start = time.perf_counter()
-        try:
-            return super().quick_health_check()
-        finally:
-            self.bookkeeping_s += time.perf_counter() - start
+            self.energy_check.step = timed(self.energy_check.step, lambda s: self._add("seconds_in_energy_check", s))
 
 
 def full_run(config):
     """Seconds for the same steps with a row every record interval (bond refresh,
     fragments, stress, health check) and the run's loop bookkeeping; also the
-    seconds spent inside the rows and health checks."""
+    seconds spent inside the rows and the start-up check, and the rows written."""
     run = TimedShearRun(config)
     run.out.mkdir(parents=True, exist_ok=True)
     run.build()
     start = time.perf_counter()
     run.loop()
-    full_run.energy_check_s = run.energy_check_s
-    return time.perf_counter() - start, run.steps_total, len(O.bodies), run.bookkeeping_s
+    return time.perf_counter() - start, run.steps_total, len(O.bodies), dict(run.inside, rows=run.state["rows"])
 
 
 def event_costs(config, repeats=3):
@@ -142,10 +137,8 @@ def measure(scene, gamma_max, repeats=1, rate=BENCH_RATE):
             finally:
                 shutil.rmtree(folder, ignore_errors=True)
             if label not in results or seconds < results[label]["seconds"]:
-                results[label] = {"seconds": seconds, "steps": steps, "disks": disks,
-                                  "disk_steps_per_s": steps * disks / seconds, "seconds_in_rows": inside}
-                if label == "full_run":
-                    results[label]["seconds_in_energy_check"] = full_run.energy_check_s
+                results[label] = dict(inside, seconds=seconds, steps=steps, disks=disks,
+                                      disk_steps_per_s=steps * disks / seconds)
     return results
 
 
@@ -164,7 +157,7 @@ def study_overhead(lines, measured, defaults):
     the events' costs, and the seconds per step. Each run then pays its rows,
     snapshots, syncs and checkpoints at its own rate and length.
     """
-    row_cost = max(m["full_run"]["seconds_in_rows"] / m["rows"] for m in measured)
+    row_cost = max(m["full_run"]["seconds_in_rows"] / m["full_run"]["rows"] for m in measured)
     step_s = min(m["model"]["seconds"] / m["model"]["steps"] for m in measured)
     events = {k: min(m["event_seconds"][k] for m in measured)
               for k in ("startup_energy_check", "snapshot", "sync", "checkpoint")}
