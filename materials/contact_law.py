@@ -9,6 +9,7 @@ broken pair still in contact comes back as an ordinary unbonded contact (mu,
 dashpot) instead of sliding on the bond's slope Ft0/Fn0.
 """
 import math
+from itertools import compress, starmap
 
 import numpy as np
 from yade import Omega, utils
@@ -290,10 +291,17 @@ def _rows_in(pairs, wanted):
     return np.isin(key, wanted[:, 0] * (1 << 32) + wanted[:, 1])
 
 
-def missing_bonds(pairs):
-    """Boolean mask of the pairs (a list of (id1, id2) ints) that have no real interaction."""
-    has = O.interactions.has
-    return np.array([not has(a, b, True) for a, b in pairs], dtype=bool)
+def real_queries(pairs):
+    """(id1, id2, True) tuples of an (n, 2) array of pairs: the arguments of O.interactions.has(id1, id2, onlyReal)."""
+    return [(a, b, True) for a, b in pairs.tolist()]
+
+
+def missing_bonds(queries):
+    """Boolean mask of the pairs (real_queries tuples) that have no real interaction.
+
+    starmap calls has() from C: a third of the time of a Python loop over the pairs.
+    """
+    return ~np.fromiter(starmap(O.interactions.has, queries), dtype=bool, count=len(queries))
 
 
 def cohesive_law():
@@ -307,8 +315,8 @@ def cohesive_law():
 
 
 def bond_census(bond_slope):
-    """One lean pass (~1.3 ms for 4000 interactions, against ~2 ms for scan_bonds, which
-    lists every bond): the number of intact bonds, the broken bonds still in contact
+    """One lean pass over the real interactions (~0.5 us each; the demo's 2700 at the start
+    of shear take 1.3 ms, against ~2 ms for scan_bonds, which lists every bond): the number of intact bonds, the broken bonds still in contact
     (CohFrictPhys with the bond's slope), and every other real pair (ordinary contacts,
     among them bonds broken in tension that touch again).
 
@@ -317,17 +325,17 @@ def bond_census(bond_slope):
     and with the slope mu instead of the bond's.
     """
     count, broken, other = 0, [], []
-    for inter in O.interactions:
-        if inter.isReal:
-            phys = inter.phys
-            if type(phys) is CohFrictPhys:
-                if not phys.cohesionBroken:
-                    count += 1
-                    continue
-                if abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
-                    broken.append((min(inter.id1, inter.id2), max(inter.id1, inter.id2)))
-                    continue
-            other.append((inter.id1, inter.id2))
+    # all(True) leaves out the collider's potential pairs in C++ (2/3 of the container once clusters break)
+    for inter in O.interactions.all(True):
+        phys = inter.phys
+        if type(phys) is CohFrictPhys:
+            if not phys.cohesionBroken:
+                count += 1
+                continue
+            if abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
+                broken.append((min(inter.id1, inter.id2), max(inter.id1, inter.id2)))
+                continue
+        other.append((inter.id1, inter.id2))
     return count, broken, other
 
 
@@ -340,12 +348,16 @@ class BondRegistry:
     """
 
     def __init__(self, bonds, bond_slope):
-        self.bonds = np.asarray(bonds, dtype=np.int64).reshape(-1, 2)
+        self._set_bonds(np.asarray(bonds, dtype=np.int64).reshape(-1, 2))
         self.initial_count = len(self.bonds)
         self.bond_slope = bond_slope
         self._dissipation_seen = None
         self.version = 0  # grows whenever the bond list changes (callers cache on it)
         self.scans = 0  # full passes over the interactions so far
+
+    def _set_bonds(self, bonds):
+        self.bonds = bonds
+        self._queries = real_queries(bonds)  # kept alongside: building them costs as much as the has() calls
 
     def update_if_sheared(self):
         """Update only if a bond broke in shear since the last update (cheap test, every few steps).
@@ -373,7 +385,7 @@ class BondRegistry:
         broken = len(self.bonds) - intact
         if broken == 0 and not broken_in_contact:
             return 0
-        lost = missing_bonds(self.bonds.tolist())
+        lost = missing_bonds(self._queries)
         for pairs in (broken_in_contact, other):
             if pairs:
                 lost |= _rows_in(self.bonds, _sorted_pairs(np.array(pairs, dtype=np.int64)))
@@ -382,6 +394,7 @@ class BondRegistry:
         for id1, id2 in broken_in_contact:
             O.interactions.erase(id1, id2)
         self.bonds = self.bonds[~lost]
+        self._queries = list(compress(self._queries, (~lost).tolist()))
         self.version += 1
         return broken
 
@@ -394,6 +407,6 @@ class BondRegistry:
         broken = len(self.bonds) - len(intact)
         if broken or not np.array_equal(intact, self.bonds):
             self.version += 1
-        self.bonds = intact
+        self._set_bonds(intact)
         self._dissipation_seen = cohesive_law().plasticDissipation()
         return broken
