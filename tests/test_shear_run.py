@@ -170,7 +170,8 @@ def yade_run(path, **kwargs):
 
 def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, scenes):
     """A run killed with SIGKILL after some checkpoints and started again ends with a
-    timeseries.csv byte-identical to an uninterrupted run (one thread)."""
+    timeseries.csv byte-identical to an uninterrupted run (one thread), even when the
+    run file's sync_steps changed in between (a new default): the folder's are kept."""
     keys = dict(shear_rate=0.01, gamma_max=1.5, start="affine", snapshot_strains=[0.0, 1.0], sync_steps=200,
                 checkpoint_interval_s=1e-6)
     reference = write_run(tmp_path, "reference", scenes["lattice9"][0], **keys)
@@ -190,6 +191,7 @@ def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, 
     process.wait()
     rows_at_kill = (out / "timeseries.csv").read_text().count("\n")
     assert rows_at_kill < 152, "the run must be killed before it ends"
+    killed = write_run(tmp_path, "killed", scenes["lattice9"][0], **dict(keys, sync_steps=300))
     resumed = yade_run(killed)
     _, err = resumed.communicate(timeout=300)
     assert resumed.returncode == 0 and "resuming at gamma" in err, err
@@ -312,10 +314,12 @@ def test_elastic_energy_by_yade_equals_a_sum_over_every_real_interaction(tmp_pat
 
 def test_a_run_folder_that_predates_a_key_is_the_same_run_at_the_keys_default():
     """Keys added later (e.g. max_energy_gain) must not make older run folders 'different'
-    while they are at their default; any other difference still counts."""
+    while they are at their default, nor may bookkeeping keys; any other difference counts."""
     defaults = params.read_toml(paths.RUN_DEFAULTS)
     current = {"dt": 0.05, "max_energy_gain": defaults["max_energy_gain"]}
     assert run_config.same_run({"dt": 0.05}, current) == []
     assert run_config.same_run({"dt": 0.05}, dict(current, max_energy_gain=0.5)) == ["max_energy_gain"]
     assert run_config.same_run({"dt": 0.1, "max_energy_gain": 0.05}, current) == ["dt"]
     assert run_config.same_run({"dt": 0.05}, dict(current, no_such_key=1)) == ["no_such_key"]
+    # bookkeeping keys (run_config.BOOKKEEPING_KEYS) never make a run different
+    assert run_config.same_run({"dt": 0.05, "sync_steps": 5000}, dict(current, sync_steps=20000)) == []

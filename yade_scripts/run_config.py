@@ -13,6 +13,11 @@ from yade_scripts.bond_network import bond_network_critical_dt, load_scene_array
 STARTS = ("affine", "rest", "rigid_clusters")
 REQUIRED = ("scene", "shear_rate", "gamma_max", "output")
 DEFAULTS_FILE = paths.RUN_DEFAULTS
+# Keys that change neither the physics nor what a run records (sync_steps moves
+# the reloads, which reorder force sums: round-off only). A folder recorded with
+# other values holds the same run, and a resumed run keeps the folder's
+# sync_steps, so that it still repeats its uninterrupted self exactly.
+BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "sync_steps")
 
 
 @dataclass(frozen=True)
@@ -61,12 +66,14 @@ def same_run(recorded, current):
 
     A key the recorded run did not have yet (it predates the key) counts as
     equal when the current value is the key's default: the run was made with
-    the behaviour that default keeps.
+    the behaviour that default keeps. BOOKKEEPING_KEYS never differ.
     """
     defaults = params.read_toml(DEFAULTS_FILE)
     missing = object()
     differ = []
     for key, value in current.items():
+        if key in BOOKKEEPING_KEYS:
+            continue
         old = recorded.get(key, missing)
         if old is missing:
             default = defaults.get(key, missing)

@@ -78,7 +78,7 @@ class ShearRun:
         self.check_steps = self.variant.broken_bond_check_steps
         # Sync points: records where the scene is reloaded from its own serialization
         # (see sync), the only steps where a checkpoint may be taken.
-        self.sync_steps = self.steps_per_record * max(1, round(config.sync_steps / self.steps_per_record))
+        self.sync_steps = self.sync_points_every(config.sync_steps)
         self.wall_time = lambda: 0.0  # seconds of wall time of the run so far; set by execute
         self.registry = None
         self.energy_check = None  # an EnergyBalance over the first steps of a new run
@@ -86,6 +86,9 @@ class ShearRun:
         self.cluster_id = None
         self.L = None
         self.state = None
+
+    def sync_points_every(self, sync_steps):
+        return self.steps_per_record * max(1, round(sync_steps / self.steps_per_record))
 
     # -- files ---------------------------------------------------------------
     @property
@@ -326,6 +329,8 @@ class ShearRun:
         else:
             self.resume()
             recorded = json.loads(self.run_json.read_text())
+            # the folder's sync points, not the run file's: see run_config.BOOKKEEPING_KEYS
+            self.sync_steps = self.sync_points_every(recorded["config"].get("sync_steps", self.config.sync_steps))
             self.write_run_json(resumes=recorded.get("resumes", []) + [{"at": now(), "step": self.steps_done()}],
                                 project_commit_on_resume=project_commit())
             print(f"{self.out}: resuming at gamma = {self.gamma():.4f}", file=self.log)
