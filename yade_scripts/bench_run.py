@@ -5,10 +5,12 @@ rate of the default study (materials/sweeps/demo.table), times side by side,
 interleaved, over the same number of steps: the bare YADE engine loop, the
 loop with the broken-bond check (part of the contact model) and the run's loop
 (a row every 0.01 in gamma: bond refresh, fragments, stress, health checks).
-Snapshots, sync reloads and checkpoints happen on a schedule (6 snapshots per
-run to gamma 10, a sync every ~5000 steps, a checkpoint every 600 s): each is
-timed on the sheared scene and added as its share of the stepping time
-between two of them. Writes results/bench_run.json.
+Each rate is timed over the start of a run (the costliest rows: most bonds,
+most breaks), and the fastest rate, where rows are densest, also over a whole
+run to gamma 10: what a run pays. Snapshots, sync reloads and checkpoints
+happen on a schedule (6 snapshots per run to gamma 10, a sync every sync_steps,
+a checkpoint every 600 s): each is timed on the sheared scene and added as its
+share of the stepping time between two of them. Writes results/bench_run.json.
 """
 import sys
 from pathlib import Path
@@ -22,15 +24,15 @@ from materials import params  # noqa: E402
 from postproc import paths, sweep_table  # noqa: E402
 from yade_scripts import benchmarks, sweep_run  # noqa: E402
 
-STEPS = {"demo": 3162, "lite": 1264}  # per loop: a few seconds, 0.5 resp. 0.2 in gamma at 10^-2.5
+STEPS = {"demo": 3162, "lite": 1264}  # the start of a run: a few seconds, 0.5 resp. 0.2 in gamma at 10^-2.5
 RATES_FROM = paths.MATERIALS / "sweeps" / "demo.table"
 STUDIES = ("demo", "paper")  # tables whose whole-study overhead is reported
 
 
-def measure_at(scene, steps, log_rate, defaults):
-    """Loop times and the scheduled events' shares at one rate."""
+def measure_at(scene, gamma, log_rate, defaults, repeats):
+    """Loop times to gamma and the scheduled events' shares at one rate."""
     rate = 10.0 ** log_rate
-    results = benchmarks.measure(scene, steps * rate * defaults["dt"], repeats=3, rate=rate)
+    results = benchmarks.measure(scene, gamma, repeats=repeats, rate=rate)
     engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
     events = benchmarks.event_costs(benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_")), 0.02))
     events["startup_energy_check"] = results["full_run"]["seconds_in_energy_check"]
@@ -39,41 +41,52 @@ def measure_at(scene, steps, log_rate, defaults):
     # times is noisier than the rows cost itself on a shared machine).
     inside = results["full_run"]["seconds_in_rows"]
     rows = inside / (full - inside - results["full_run"]["seconds_in_energy_check"])
-    results.update(log_rate=log_rate, event_seconds=events, event_overhead=shares, rows_overhead_vs_model=rows,
+    results.update(log_rate=log_rate, gamma=gamma, event_seconds=events, event_overhead=shares, rows_overhead_vs_model=rows,
                    loops_difference_vs_model=full / model - 1, overhead_vs_model=rows + sum(shares.values()),
                    overhead_vs_engine_only=(full + model * sum(shares.values())) / engine - 1)
     return results
+
+
+def describe(preset, label, r):
+    engine, model, full = (r[k]["seconds"] for k in ("engine_only", "model", "full_run"))
+    shares, events = r["event_overhead"], r["event_seconds"]
+    print(f"{preset} at 10^{r['log_rate']:g}, {label} (to gamma {r['gamma']:.3g}): engine {engine:.2f} s, with bond "
+          f"checks {model:.2f} s, with rows {full:.2f} s ({100 * r['loops_difference_vs_model']:+.1f} %; inside the "
+          f"rows {r['full_run']['seconds_in_rows']:.3f} s: {100 * r['rows_overhead_vs_model']:+.1f} %); start-up "
+          f"energy check {events['startup_energy_check']:.3f} s once ({100 * shares['startup_energy_check']:+.2f} "
+          f"% of a run to gamma 10); snapshot {events['snapshot']:.3f} s "
+          f"({100 * shares['snapshot']:+.2f} %), sync {events['sync']:.3f} s ({100 * shares['sync']:+.2f} %), "
+          f"checkpoint {events['checkpoint']:.3f} s ({100 * shares['checkpoint']:+.3f} %): recording, "
+          f"fragments and checkpoints cost {100 * r['overhead_vs_model']:+.1f} % "
+          f"({100 * r['overhead_vs_engine_only']:+.1f} % over the bare engine loop)", flush=True)
 
 
 def main():
     presets = sys.argv[1:] or ["demo", "lite"]
     defaults = params.read_toml(paths.RUN_DEFAULTS)
     log_rates = sorted({line.log_rate for line in sweep_table.parse_table(RATES_FROM)}, reverse=True)
+    run_length = max(defaults["snapshot_strains"])
     report = {}
     for preset in presets:
         scene = sweep_run.ensure_scene(preset, 0)
         report[preset] = {}
         for log_rate in log_rates:
-            r = measure_at(scene, STEPS.get(preset, STEPS["lite"]), log_rate, defaults)
+            window = STEPS.get(preset, STEPS["lite"]) * 10.0 ** log_rate * defaults["dt"]
+            r = measure_at(scene, window, log_rate, defaults, repeats=3)
             report[preset][f"{log_rate:g}"] = r
-            engine, model, full = (r[k]["seconds"] for k in ("engine_only", "model", "full_run"))
-            shares, events = r["event_overhead"], r["event_seconds"]
-            print(f"{preset} at 10^{log_rate:g}: engine {engine:.2f} s, with bond checks {model:.2f} s, with rows "
-                  f"{full:.2f} s ({100 * r['loops_difference_vs_model']:+.1f} %; inside the rows "
-                  f"{r['full_run']['seconds_in_rows']:.3f} s: {100 * r['rows_overhead_vs_model']:+.1f} %); start-up "
-                  f"energy check {events['startup_energy_check']:.3f} s once ({100 * shares['startup_energy_check']:+.2f} "
-                  f"% of a run to gamma 10); snapshot {events['snapshot']:.3f} s "
-                  f"({100 * shares['snapshot']:+.2f} %), sync {events['sync']:.3f} s ({100 * shares['sync']:+.2f} %), "
-                  f"checkpoint {events['checkpoint']:.3f} s ({100 * shares['checkpoint']:+.3f} %): recording, "
-                  f"fragments and checkpoints cost {100 * r['overhead_vs_model']:+.1f} % "
-                  f"({100 * r['overhead_vs_engine_only']:+.1f} % over the bare engine loop)", flush=True)
+            describe(preset, "start of a run", r)
+        # a whole run once (minutes): the rows' share is counted inside them, free of load changes
+        r = measure_at(scene, run_length, log_rates[0], defaults, repeats=1)
+        report[preset][f"whole_run_{log_rates[0]:g}"] = r
+        describe(preset, "whole run", r)
         measured = list(report[preset].values())
         for study in STUDIES:
             lines = sweep_table.parse_table(paths.MATERIALS / "sweeps" / f"{study}.table")
             share = benchmarks.study_overhead(lines, measured, defaults)
             report[preset][f"study_{study}"] = share
-            print(f"{preset}: the {study} study ({len(lines)} runs, weighted by their steps) would spend "
-                  f"{100 * share:+.1f} % on recording, fragments and checkpoints", flush=True)
+            print(f"{preset}: the {study} study ({len(lines)} runs, weighted by their steps) would spend at most "
+                  f"{100 * share:+.1f} % on recording, fragments and checkpoints (rows at their costliest, "
+                  f"the start of a run)", flush=True)
     target = benchmarks.write_json("bench_run.json", report)
     print(f"wrote {target.relative_to(paths.ROOT)}")
     sys.exit(0)
