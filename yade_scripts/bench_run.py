@@ -47,6 +47,39 @@ def measure_at(scene, gamma, log_rate, defaults, repeats):
     return results
 
 
+def measure_whole_run(scene, log_rate, defaults):
+    """One run to gamma 10 with the default schedule: rows, snapshots, sync reloads and
+    the start-up check are timed inside the run itself; only checkpoints (one per
+    checkpoint_interval_s of wall time) are charged as a share."""
+    rate = 10.0 ** log_rate
+    gamma = max(defaults["snapshot_strains"])
+    results = benchmarks.measure(scene, gamma, repeats=1, rate=rate, snapshot_strains=defaults["snapshot_strains"])
+    engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
+    inside = results["full_run"]
+    seconds = {"rows": inside["seconds_in_rows"] - inside["seconds_in_snapshots"],
+               "snapshot": inside["seconds_in_snapshots"], "sync": inside["seconds_in_syncs"],
+               "startup_energy_check": inside["seconds_in_energy_check"]}
+    stepping = full - sum(seconds.values())
+    shares = {k: v / stepping for k, v in seconds.items()}
+    checkpoint = benchmarks.event_costs(benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_")),
+                                                                0.02))["checkpoint"]
+    shares["checkpoint"] = checkpoint / defaults["checkpoint_interval_s"]
+    results.update(log_rate=log_rate, gamma=gamma, seconds_inside=dict(seconds, checkpoint=checkpoint),
+                   overhead_shares=shares, overhead_vs_model=sum(shares.values()),
+                   loops_difference_vs_model=full / model - 1, loops_difference_vs_engine_only=full / engine - 1)
+    return results
+
+
+def describe_whole_run(preset, r):
+    engine, model, full = (r[k]["seconds"] for k in ("engine_only", "model", "full_run"))
+    seconds, shares = r["seconds_inside"], r["overhead_shares"]
+    parts = ", ".join(f"{k.replace('_', ' ')} {seconds[k]:.3f} s ({100 * shares[k]:+.2f} %)" for k in shares)
+    print(f"{preset} at 10^{r['log_rate']:g}, whole run to gamma {r['gamma']:g}: engine {engine:.1f} s, with bond "
+          f"checks {model:.1f} s, the run {full:.1f} s ({100 * r['loops_difference_vs_model']:+.1f} %, a trajectory "
+          f"of its own); inside the run: {parts} (a checkpoint: its cost per checkpoint_interval_s): recording, "
+          f"fragments and checkpoints cost {100 * r['overhead_vs_model']:+.1f} % of its stepping", flush=True)
+
+
 def describe(preset, label, r):
     engine, model, full = (r[k]["seconds"] for k in ("engine_only", "model", "full_run"))
     shares, events = r["event_overhead"], r["event_seconds"]
@@ -65,7 +98,6 @@ def main():
     presets = sys.argv[1:] or ["demo", "lite"]
     defaults = params.read_toml(paths.RUN_DEFAULTS)
     log_rates = sorted({line.log_rate for line in sweep_table.parse_table(RATES_FROM)}, reverse=True)
-    run_length = max(defaults["snapshot_strains"])
     report = {}
     for preset in presets:
         scene = sweep_run.ensure_scene(preset, 0)
@@ -75,11 +107,11 @@ def main():
             r = measure_at(scene, window, log_rate, defaults, repeats=3)
             report[preset][f"{log_rate:g}"] = r
             describe(preset, "start of a run", r)
-        # a whole run once (minutes): the rows' share is counted inside them, free of load changes
-        r = measure_at(scene, run_length, log_rates[0], defaults, repeats=1)
-        report[preset][f"whole_run_{log_rates[0]:g}"] = r
-        describe(preset, "whole run", r)
         measured = list(report[preset].values())
+        # a whole run once (minutes): every share is counted inside the run, free of load changes
+        r = measure_whole_run(scene, log_rates[0], defaults)
+        report[preset][f"whole_run_{log_rates[0]:g}"] = r
+        describe_whole_run(preset, r)
         for study in STUDIES:
             lines = sweep_table.parse_table(paths.MATERIALS / "sweeps" / f"{study}.table")
             share = benchmarks.study_overhead(lines, measured, defaults)

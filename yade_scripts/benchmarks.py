@@ -49,25 +49,29 @@ def engine_loop(config, with_bond_checks=True):
 
 def timed(method, add):
     """method, with its seconds passed to add(seconds) after each call."""
-    def wrapper(*args):
+    def wrapper(*args, **kwargs):
         start = time.perf_counter()
         try:
-            return method(*args)
+            return method(*args, **kwargs)
         finally:
             add(time.perf_counter() - start)
     return wrapper
 
 
 class TimedShearRun(ShearRun):
-    """A ShearRun that adds up the seconds spent in rows and health checks, and in the
-    start-up energy check (once per run, not per row): a direct account of the
+    """A ShearRun that adds up the seconds spent in rows and health checks, in the
+    start-up energy check (once per run, not per row), in snapshots (taken inside
+    rows, and counted there too) and in sync reloads: a direct account of the
     overhead, free of the machine's load changes between loops."""
 
     def __init__(self, config):
         super().__init__(config)
-        self.inside = {"seconds_in_rows": 0.0, "seconds_in_energy_check": 0.0}
+        self.inside = {"seconds_in_rows": 0.0, "seconds_in_energy_check": 0.0, "seconds_in_snapshots": 0.0,
+                       "seconds_in_syncs": 0.0}
         self.record = timed(self.record, lambda s: self._add("seconds_in_rows", s))
         self.quick_health_check = timed(self.quick_health_check, lambda s: self._add("seconds_in_rows", s))
+        self.write_snapshot = timed(self.write_snapshot, lambda s: self._add("seconds_in_snapshots", s))
+        self.sync = timed(self.sync, lambda s: self._add("seconds_in_syncs", s))
 
     def _add(self, key, seconds):
         self.inside[key] += seconds
@@ -121,8 +125,9 @@ def amortized_overhead(seconds_per_step, events, defaults, rate):
     }
 
 
-def measure(scene, gamma_max, repeats=1, rate=BENCH_RATE):
-    """Best-of-repeats times of the three loops on one scene, side by side.
+def measure(scene, gamma_max, repeats=1, rate=BENCH_RATE, **keys):
+    """Best-of-repeats times of the three loops on one scene, side by side (keys: more
+    run-file keys, e.g. snapshot_strains).
 
     The repeats are interleaved (engine, model, full, engine, ...), so that a
     change in the machine's load hits the three alike.
@@ -133,7 +138,7 @@ def measure(scene, gamma_max, repeats=1, rate=BENCH_RATE):
         for label, function in loops:
             folder = Path(tempfile.mkdtemp(prefix="bench_"))
             try:
-                seconds, steps, disks, inside = function(bench_config(scene, folder, gamma_max, rate))
+                seconds, steps, disks, inside = function(bench_config(scene, folder, gamma_max, rate, **keys))
             finally:
                 shutil.rmtree(folder, ignore_errors=True)
             if label not in results or seconds < results[label]["seconds"]:
