@@ -315,24 +315,28 @@ def cohesive_law():
 
 
 def bond_census(bond_slope):
-    """One lean pass over the real interactions (~0.4 us each; the demo's 2700 at the start
-    of shear take 1.2 ms, against ~2 ms for scan_bonds, which lists every bond): the number
-    of intact bonds, and the broken bonds still in contact (CohFrictPhys with the bond's slope).
+    """One lean pass over the real interactions (~0.5 us each; the demo's 2700 at the start
+    of shear take 1.3 ms, against ~2 ms for scan_bonds, which lists every bond): the number of intact bonds, the broken bonds still in contact
+    (CohFrictPhys with the bond's slope), and every other real pair (ordinary contacts,
+    among them bonds broken in tension that touch again).
 
     Only bonds are CohFrictPhys with intact cohesion: new contacts get the
     unbonded law, or in the cohfrict variant a CohFrictPhys without cohesion
     and with the slope mu instead of the bond's.
     """
-    count, broken = 0, []
+    count, broken, other = 0, [], []
     # all(True) leaves out the collider's potential pairs in C++ (2/3 of the container once clusters break)
     for inter in O.interactions.all(True):
         phys = inter.phys
         if type(phys) is CohFrictPhys:
             if not phys.cohesionBroken:
                 count += 1
-            elif abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
+                continue
+            if abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
                 broken.append((min(inter.id1, inter.id2), max(inter.id1, inter.id2)))
-    return count, broken
+                continue
+        other.append((inter.id1, inter.id2))
+    return count, broken, other
 
 
 class BondRegistry:
@@ -371,19 +375,20 @@ class BondRegistry:
 
         The intact bonds in YADE are a subset of the listed ones, so the list is
         exact when its length equals their count. Otherwise a listed bond is
-        broken if its interaction is gone (tension) or flagged broken and still
-        touching (shear; erased here so that the pair gets the unbonded law).
-        If these do not account for the whole drop, a broken pair touches
-        again as an ordinary contact, and a full scan decides.
+        broken if its interaction is gone (tension), flagged broken and still
+        touching (shear; erased here so that the pair gets the unbonded law), or
+        an ordinary contact again; if these do not account for the whole drop,
+        a full scan decides.
         """
-        intact, broken_in_contact = bond_census(self.bond_slope)
+        intact, broken_in_contact, other = bond_census(self.bond_slope)
         self._dissipation_seen = cohesive_law().plasticDissipation()
         broken = len(self.bonds) - intact
         if broken == 0 and not broken_in_contact:
             return 0
         lost = missing_bonds(self._queries)
-        if broken_in_contact:
-            lost |= _rows_in(self.bonds, _sorted_pairs(np.array(broken_in_contact, dtype=np.int64)))
+        for pairs in (broken_in_contact, other):
+            if pairs:
+                lost |= _rows_in(self.bonds, _sorted_pairs(np.array(pairs, dtype=np.int64)))
         if np.count_nonzero(lost) != broken:
             return self.update()
         for id1, id2 in broken_in_contact:
