@@ -314,29 +314,33 @@ def cohesive_law():
     raise RuntimeError("the scene has no Law2_ScGeom6D_CohFrictPhys_CohesionMoment")
 
 
-def bond_census(bond_slope):
-    """One lean pass over the real interactions (~0.5 us each; the demo's 2700 at the start
-    of shear take 1.3 ms, against ~2 ms for scan_bonds, which lists every bond): the number of intact bonds, the broken bonds still in contact
-    (CohFrictPhys with the bond's slope), and every other real pair (ordinary contacts,
-    among them bonds broken in tension that touch again).
+def bond_census(bond_slope, bonds_made_before, touching_since):
+    """One lean pass over the real interactions: the number of intact bonds, the broken
+    bonds still in contact (CohFrictPhys with the bond's slope), and the contacts made
+    real from step touching_since on (among them bonds broken in tension that touch again).
 
-    Only bonds are CohFrictPhys with intact cohesion: new contacts get the
-    unbonded law, or in the cohfrict variant a CohFrictPhys without cohesion
-    and with the slope mu instead of the bond's.
+    Every bond was made real before step bonds_made_before, so a younger
+    interaction (iterMadeReal, kept through save and load) is an ordinary contact,
+    told apart without reading its phys: ~0.25 us against ~0.45 us for an old
+    one (the demo's 2700 bonds at the start of shear take 1.3 ms). Only bonds are
+    CohFrictPhys with intact cohesion: new contacts get the unbonded law, or in the
+    cohfrict variant a CohFrictPhys without cohesion and with the slope mu.
     """
-    count, broken, other = 0, [], []
+    count, broken, touching = 0, [], []
     # all(True) leaves out the collider's potential pairs in C++ (2/3 of the container once clusters break)
     for inter in O.interactions.all(True):
+        made = inter.iterMadeReal
+        if made >= bonds_made_before:
+            if made >= touching_since:
+                touching.append((inter.id1, inter.id2))
+            continue
         phys = inter.phys
         if type(phys) is CohFrictPhys:
             if not phys.cohesionBroken:
                 count += 1
-                continue
-            if abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
+            elif abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
                 broken.append((min(inter.id1, inter.id2), max(inter.id1, inter.id2)))
-                continue
-        other.append((inter.id1, inter.id2))
-    return count, broken, other
+    return count, broken, touching
 
 
 class BondRegistry:
@@ -352,6 +356,8 @@ class BondRegistry:
         self.initial_count = len(self.bonds)
         self.bond_slope = bond_slope
         self._dissipation_seen = None
+        # Bonds are made before the registry; a broken pair can touch again only after the last refresh.
+        self.made_before = self.refreshed_at = O.iter
         self.version = 0  # grows whenever the bond list changes (callers cache on it)
         self.scans = 0  # full passes over the interactions so far
 
@@ -377,10 +383,11 @@ class BondRegistry:
         exact when its length equals their count. Otherwise a listed bond is
         broken if its interaction is gone (tension), flagged broken and still
         touching (shear; erased here so that the pair gets the unbonded law), or
-        an ordinary contact again; if these do not account for the whole drop,
-        a full scan decides.
+        an ordinary contact again, made real since the last refresh; if these do
+        not account for the whole drop, a full scan decides.
         """
-        intact, broken_in_contact, other = bond_census(self.bond_slope)
+        intact, broken_in_contact, other = bond_census(self.bond_slope, self.made_before, self.refreshed_at)
+        self.refreshed_at = O.iter
         self._dissipation_seen = cohesive_law().plasticDissipation()
         broken = len(self.bonds) - intact
         if broken == 0 and not broken_in_contact:
@@ -408,5 +415,6 @@ class BondRegistry:
         if broken or not np.array_equal(intact, self.bonds):
             self.version += 1
         self._set_bonds(intact)
+        self.refreshed_at = O.iter
         self._dissipation_seen = cohesive_law().plasticDissipation()
         return broken

@@ -254,35 +254,48 @@ def test_an_unstable_time_step_stops_the_run_with_a_clear_message(tmp_path, scen
     assert len(timeseries(out)) >= 1
 
 
-def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, scenes):
+@pytest.mark.parametrize("every, kinds", [
+    (3, ("unchanged", "changed", "broken in shear, touching", "broken, parted")),
+    (61, ("unchanged", "changed", "broken in shear, touching", "broken, parted", "broken, parted, touching again")),
+])
+def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, scenes, every, kinds):
     """The record's cheap bond refresh must give the bond list of a full scan of the same state.
 
     Lattice clusters under the affine start at gamma_dot* = 0.01 break bonds in
-    tension and in shear; the registry is refreshed every 3 steps (odd, so that
-    it also meets states between the 20-step shear checks) and compared with an
-    independent scan. Both kinds of break and both outcomes (unchanged, changed
-    without a full scan) must have been met.
+    tension and in shear; the registry is refreshed every few steps and compared
+    with an independent scan: every 3 steps (odd, so that it also meets states
+    between the 20-step shear checks), and every 61 (as a row every 63 at
+    10^-2.5), long enough for broken pairs to part and touch again as ordinary
+    contacts (the census finds those among the contacts made since its last
+    call). The listed kinds of break and both outcomes (unchanged, changed
+    without a full scan) must have been met at least 3 times.
     """
+    from yade import Omega
     from materials.contact_law import scan_bonds
     from yade_scripts import shear_run
 
+    O = Omega()
     config = run_config.load_run_config(write_run(tmp_path, "refresh", scenes["lattice"][0], shear_rate=0.01,
                                                   gamma_max=0.3, start="affine", snapshot_strains=[0.0]))
     run = ShearRun(config)
     run.build()
     registry = run.registry
-    met = {"unchanged": 0, "changed": 0, "broken in shear, touching": 0, "broken in tension": 0}
-    for step in range(run.steps_total // 3):
-        shear_run.steps(3)
+    met = dict.fromkeys(kinds, 0)
+    for step in range(run.steps_total // every):
+        shear_run.steps(every)
         if step % 7 == 0:
             registry.update_if_sheared()
         intact, touching = scan_bonds(registry.bond_slope)
-        before, version = len(registry.bonds), registry.version
+        listed, version = registry.bonds.copy(), registry.version
         registry.refresh()
+        assert np.array_equal(registry.bonds, intact), step
         met["unchanged" if registry.version == version else "changed"] += 1
         met["broken in shear, touching"] += len(touching)
-        met["broken in tension"] += before - len(intact) - len(touching)
-        assert np.array_equal(registry.bonds, intact), step
+        gone = {tuple(p) for p in listed.tolist()} - {tuple(p) for p in intact.tolist()} - set(touching)
+        again = sum(O.interactions.has(a, b, True) for a, b in gone)
+        met["broken, parted"] += len(gone) - again
+        if "broken, parted, touching again" in met:
+            met["broken, parted, touching again"] += again
     assert registry.scans == 0, "the census must account for every break here"
     assert min(met.values()) >= 3, met
 
