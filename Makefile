@@ -45,7 +45,7 @@ bench-fragments: deps ## time fragment labelling of a 30 000-disk snapshot
 TABLE ?= materials/sweeps/demo.table
 STUDY_OF = $(basename $(notdir $(1)))
 NPROC := $(shell nproc)
-.PHONY: sweep slurm plan summary figures report demo lite paper
+.PHONY: sweep slurm plan summary figures report demo ensemble lite paper
 
 sweep: deps ## run every line of TABLE (make -j N sweep TABLE=...): only what is missing or failed
 	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table makefile $(TABLE) >/dev/null
@@ -77,6 +77,10 @@ demo: deps ## the default study on all cores: demo scenes, 3 rates x 2 seeds to 
 	@echo "demo: 6 runs of the demo preset on $(NPROC) cores (about 6 min here); progress below, logs in runs/demo/logs/"
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/demo.table
 	$(MAKE) --no-print-directory figures report STUDY=demo
+
+ensemble: deps ## the default study with 8 seeds per rate (24 runs, ~15 min on 2 cores): verdicts with 7 degrees of freedom
+	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/ensemble.table
+	$(MAKE) --no-print-directory figures report STUDY=ensemble
 
 lite: deps ## the longer study (lite preset, 4 rates x 3 seeds), resumable: run overnight
 	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/lite.table
