@@ -23,6 +23,9 @@ SCENES = ROOT / "scenes"
 RUNS = ROOT / "runs"
 FIGURES = ROOT / "figures"
 REPORT = ROOT / "REPORT.md"
+# A study folder (runs/<study>/) holds its run folders and these two of the sweep's.
+STUDY_CONFIGS = "configs"
+STUDY_LOGS = "logs"
 
 
 def scene_file(preset, seed):

@@ -23,6 +23,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from postproc import paths
+
 TIMESERIES_COLUMNS = (
     "step", "gamma", "time", "Pxx", "Pyy", "Pxy", "Pxy_kinetic", "intact_bonds", "fragments",
     "mean_fragment_size", "largest_fragment", "kinetic_energy", "contact_number", "bonds_broken",
@@ -259,15 +261,16 @@ def read_run(folder):
 def scan_study(study_dir):
     """(runs, skipped): every sub-folder of the study read as a Run or set aside.
 
-    Files beside the run folders (run .toml files, logs) are not folders and
-    are ignored silently; sub-folders that are not runs are returned in
-    `skipped`. Runs are sorted by rate, then seed.
+    Files beside the run folders and the sweep's own folders (run files,
+    logs) are ignored silently; other sub-folders that are not runs are
+    returned in `skipped`. Runs are sorted by rate, then seed.
     """
     study_dir = Path(study_dir)
     if not study_dir.is_dir():
         raise FileNotFoundError(f"no study folder {study_dir}")
     runs, skipped = [], []
-    for folder in sorted(p for p in study_dir.iterdir() if p.is_dir()):
+    sweep_folders = {paths.STUDY_CONFIGS, paths.STUDY_LOGS}
+    for folder in sorted(p for p in study_dir.iterdir() if p.is_dir() and p.name not in sweep_folders):
         result = read_run(folder)
         (skipped if isinstance(result, SkippedFolder) else runs).append(result)
     runs.sort(key=lambda r: (r.rate, r.seed, r.name))

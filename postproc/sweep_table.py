@@ -73,11 +73,11 @@ class SweepLine:
 
     @property
     def config_file(self):
-        return study_dir(self.table) / "configs" / f"{self.name}.toml"
+        return study_dir(self.table) / paths.STUDY_CONFIGS / f"{self.name}.toml"
 
     @property
     def log_file(self):
-        return study_dir(self.table) / "logs" / f"{self.name}.log"
+        return study_dir(self.table) / paths.STUDY_LOGS / f"{self.name}.log"
 
     @property
     def done_stamp(self):
@@ -207,7 +207,7 @@ def write_makefile(table):
     lines = sorted(parse_table(table), key=lambda l: -l.steps * disks_of(l.preset))
     target = study_dir(table) / "sweep.mk"
     target.parent.mkdir(parents=True, exist_ok=True)
-    (study_dir(table) / "logs").mkdir(exist_ok=True)
+    (study_dir(table) / paths.STUDY_LOGS).mkdir(exist_ok=True)
     table_arg = relative(Path(table).resolve())
     out = [f"# Written by postproc/sweep_table.py from {table_arg}; run from the repository root.",
            "YADE ?= yade", "SHELL := /bin/bash", ".SHELLFLAGS := -o pipefail -c", "",
@@ -218,7 +218,7 @@ def write_makefile(table):
                 " | sed -un -E '/^(\\S+: gamma|sweep_run|shear)/p'", ""]
     for scene in sorted({(l.preset, l.seed) for l in lines}):
         scene_file = paths.scene_file(*scene)
-        log = study_dir(table) / "logs" / f"scene_{scene_file.stem}.log"
+        log = study_dir(table) / paths.STUDY_LOGS / f"scene_{scene_file.stem}.log"
         out += [f"{relative(scene_file)}:",
                 f"\t$(YADE) -n -x yade_scripts/build_scene.py {scene[0]} {scene[1]} > {relative(log)} 2>&1", ""]
     out.append(".PHONY: all")
@@ -233,7 +233,7 @@ def write_sbatch(table):
     uniform = all((l.cpus, l.time, l.mem) == (first.cpus, first.time, first.mem) for l in lines)
     target = study_dir(table) / "sweep.sbatch"
     target.parent.mkdir(parents=True, exist_ok=True)
-    (study_dir(table) / "logs").mkdir(exist_ok=True)
+    (study_dir(table) / paths.STUDY_LOGS).mkdir(exist_ok=True)
     table_path = shlex.quote(str(Path(table).resolve()))
     numbers = " ".join(str(l.lineno) for l in lines)
     resources = " ".join(f"{l.cpus}:{l.time}:{l.mem}" for l in lines)
