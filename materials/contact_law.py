@@ -317,7 +317,7 @@ def cohesive_law():
 def bond_census(bond_slope, bonds_made_before, touching_since):
     """One lean pass over the real interactions: the number of intact bonds, the broken
     bonds still in contact (CohFrictPhys with the bond's slope), and the contacts made
-    real from step touching_since on (among them bonds broken in tension that touch again).
+    real from step touching_since on (among them broken pairs that parted and touch again).
 
     Every bond was made real before step bonds_made_before, so a younger
     interaction (iterMadeReal, kept through save and load) is an ordinary contact,
@@ -386,14 +386,14 @@ class BondRegistry:
         an ordinary contact again, made real since the last refresh; if these do
         not account for the whole drop, a full scan decides.
         """
-        intact, broken_in_contact, other = bond_census(self.bond_slope, self.made_before, self.refreshed_at)
+        intact, broken_in_contact, touching_again = bond_census(self.bond_slope, self.made_before, self.refreshed_at)
         self.refreshed_at = O.iter
         self._dissipation_seen = cohesive_law().plasticDissipation()
         broken = len(self.bonds) - intact
         if broken == 0 and not broken_in_contact:
             return 0
         lost = missing_bonds(self._queries)
-        for pairs in (broken_in_contact, other):
+        for pairs in (broken_in_contact, touching_again):
             if pairs:
                 lost |= _rows_in(self.bonds, _sorted_pairs(np.array(pairs, dtype=np.int64)))
         if np.count_nonzero(lost) != broken:
