@@ -187,6 +187,12 @@ def claim_onset(study, measurements):
         e = m.onset_runs
         interval = e.interval()
         end = float(m.curve.gamma[-1])
+        # how far <k> has fallen where the paper sees it start: the 10 % criterion alone
+        # fires on one chipped disk when a scene has few clusters (each is a fragment of size 1)
+        at_paper = common.estimate_over_runs([np.interp(paper["value"], m.curve.gamma, k) / k[0]
+                                              for k in m.curve.per_run] if end >= paper["value"] else [])
+        context = (f"; at gamma = {fmt(paper['value'])} <k>/<k>(0) = {fmt(at_paper.value)} ± "
+                   f"{fmt(at_paper.stderr, 2)}" if at_paper.n else "")
         v = verdict(e.value, interval, allowed)
         if not np.isfinite(m.onset):
             # never fell by 10 %: too early to say, unless the data already pass the allowed range
@@ -196,7 +202,7 @@ def claim_onset(study, measurements):
             "onset", f"<k> starts to fall near gamma ~ {fmt(paper['value'])} ({common.rate_text(log_rate)})",
             f"{fmt(paper['value'])}; near = {fmt_range(allowed)}", allowed, e.value, interval,
             f"ensemble <k> below {fmt(common.ONSET_FRACTION * 100)} % of <k>(0) from gamma = {fmt(m.onset)}; "
-            f"per run {fmt(e.value)} ± {fmt(e.stderr, 2)}, {fmt_interval(interval)}"
+            f"per run {fmt(e.value)} ± {fmt(e.stderr, 2)}, {fmt_interval(interval)}" + context
             + (f"; {never} run(s) never fell by that much up to gamma = {fmt(end)}" if never else ""),
             runs_text(m.curve.runs), v, log_rate))
     return rows

@@ -8,6 +8,7 @@ is exactly 0.5 and it does not change with gamma.
 """
 import json
 import os
+import re
 import tempfile
 
 os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
@@ -149,6 +150,9 @@ def test_report_beta_and_verdicts(study_dir, study, tmp_path):
     for c in by_key["stress_strain"]:
         assert abs(c.value) < EXACT                         # noise-free and constant in gamma
     assert all(not c.verdict.startswith(report.NOT_MEASURED) for c in by_key["alpha"])
+    # <k> stays at <k>(0) up to gamma = 0.5 in the synthetic runs, so the onset's context is exactly 1
+    assert all(re.search(r"at gamma = 0\.5 <k>/<k>\(0\) = 1 ± 0(;|$)", c.ours) for c in by_key["onset"]), \
+        [c.ours for c in by_key["onset"]]
     assert "| claim | paper (allowed range) | ours | runs | verdict |" in text
     assert all(run.name in text for run in study.runs)
     assert "![Fig. 3: mean fragment size against strain](fig3_mean_fragment_size.png)" in text
