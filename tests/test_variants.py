@@ -161,12 +161,14 @@ def test_a_missing_reference_is_refused():
 def test_report_section_before_and_after_the_study(tmp_path, monkeypatch):
     monkeypatch.setattr(figure.paths, "FIGURES", tmp_path)
     assert "not measured yet (`make study-accuracy`)" in figure.report_section(tmp_path / "REPORT.md")
-    by_rate = {-2.5: figure.compare({"ref": ensemble(wall=20.0), "b": ensemble(3.0, wall=5.0)}, "ref")}
+    b = dict(ensemble(3.0, wall=5.0), onset=(0.25, 0.05))
+    by_rate = {-2.5: figure.compare({"ref": ensemble(wall=20.0), "b": b}, "ref")}
     target = tmp_path / figure.STUDY / f"{figure.STEM}.json"
     target.parent.mkdir()
     target.write_text(json.dumps(figure.summarise(by_rate, "ref", "b")))
     text = figure.report_section(tmp_path / "REPORT.md")
-    assert "`ref`" in text and "| 10^-2.5 | b (default) |" in text and "| no |" in text, text
+    assert "`ref`" in text and "| 10^-2.5 | b (default) |" in text and "| no | 0.25 +- 0.05 |" in text, text
+    assert "| - | - |" in text, text  # the reference: no verdict, and its ensemble here carries no onset
 
 
 def test_a_variant_with_a_failed_run_is_not_adequate_nor_chosen():

@@ -44,9 +44,17 @@ def wall_per_strain_se(runs):
     return float(np.std(values, ddof=1) / math.sqrt(len(values))) if len(values) > 1 else math.nan
 
 
+def onset_over_runs(runs):
+    """(mean, SE) over the runs of the strain where <k> first falls below 90 % of <k>(0)
+    (the report's onset; shown beside the observables, not part of the adequacy test)."""
+    e = common.estimate_over_runs([common.onset_strain(r.column("gamma"), common.mean_fragment_size(r))
+                                   for r in runs])
+    return e.value, e.stderr
+
+
 def variant_observables(runs):
-    """postproc.accuracy.observables plus the SE of the cost."""
-    return dict(observables(runs), wall_s_per_strain_se=wall_per_strain_se(runs))
+    """postproc.accuracy.observables plus the SE of the cost and the onset of fragmentation."""
+    return dict(observables(runs), wall_s_per_strain_se=wall_per_strain_se(runs), onset=onset_over_runs(runs))
 
 
 def failures_by_variant(runs):
@@ -73,7 +81,8 @@ def compare(by_variant, reference, failed=None):
         row = compare_row(obs, by_variant[reference], name == reference)
         row["failed_runs"] = len(failed.get(name, []))
         row["adequate"] = row["adequate"] and not row["failed_runs"]
-        rows.append(dict(variant=name, wall_s_per_strain_se=obs.get("wall_s_per_strain_se", math.nan), **row))
+        rows.append(dict(variant=name, wall_s_per_strain_se=obs.get("wall_s_per_strain_se", math.nan),
+                         onset=obs.get("onset"), **row))
     return {"rows": rows, "failed": failed}
 
 
@@ -225,7 +234,8 @@ def report_section(output):
                          f"{fmt(r['wall_s_per_strain'])} +- {fmt(r['wall_s_per_strain_se'], 2)}",
                          *(("-" if reference else f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})")
                            for k in OBSERVABLES),
-                         "-" if reference else ("yes" if r["adequate"] else "no")])
+                         "-" if reference else ("yes" if r["adequate"] else "no"),
+                         "-" if not r.get("onset") else f"{fmt(r['onset'][0])} +- {fmt(r['onset'][1], 2)}"])
     for log_rate, comparison in data["rates"].items():
         for variant, statuses in comparison.get("failed", {}).items():
             failures.append(f"`{variant}` at 10^{float(log_rate):g}: {len(statuses)} run(s) stopped "
@@ -236,11 +246,12 @@ def report_section(output):
               f"(averaged over gamma >= {fmt(data['gamma_from'])}) and of the P(k) exponent at the last "
               f"snapshot, with {fmt(data['adequate_sigmas'])} combined seed-to-seed standard errors; a variant "
               f"is adequate where every error stays within them. Cost: wall time per unit strain on one core "
-              f"(mean +- SE over the runs). The cheapest variant adequate at every rate is "
+              f"(mean +- SE over the runs). The last column, beside the test, is the strain where <k> first "
+              f"falls below 90 % of <k>(0) (mean +- SE over the runs). The cheapest variant adequate at every rate is "
               f"`{data['cheapest_adequate']}`; the default is `{data['default']}`{saving_text(data)}. "
               f"Choice: `{data['choice']}` ({data['choice_reason']}).", "",
               table(["gamma_dot*", "variant", "runs", "wall s per unit strain",
-                     *(f"error of {TEXT_LABELS[k]}" for k in OBSERVABLES), "adequate"], rows), "",
+                     *(f"error of {TEXT_LABELS[k]}" for k in OBSERVABLES), "adequate", "onset strain"], rows), "",
               *([("Failed runs (a variant with any is not adequate): " + "; ".join(failures) + "."), ""]
                 if failures else []),
               f"![model variants against cost]({os.path.relpath(png, output.parent)})", ""]
