@@ -29,13 +29,18 @@ RATES_FROM = paths.MATERIALS / "sweeps" / "demo.table"
 STUDIES = ("demo", "paper")  # tables whose whole-study overhead is reported
 
 
-def measure_at(scene, gamma, log_rate, defaults, repeats):
+def scheduled_event_costs(scene):
+    """Seconds of one snapshot, sync reload and checkpoint of the scene sheared a little
+    (the same at every rate: measured once per scene)."""
+    return benchmarks.event_costs(benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_")), 0.02))
+
+
+def measure_at(scene, gamma, log_rate, defaults, repeats, event_seconds):
     """Loop times to gamma and the scheduled events' shares at one rate."""
     rate = 10.0 ** log_rate
     results = benchmarks.measure(scene, gamma, repeats=repeats, rate=rate)
     engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
-    events = benchmarks.event_costs(benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_")), 0.02))
-    events["startup_energy_check"] = results["full_run"]["seconds_in_energy_check"]
+    events = dict(event_seconds, startup_energy_check=results["full_run"]["seconds_in_energy_check"])
     shares = benchmarks.amortized_overhead(model / results["model"]["steps"], events, defaults, rate)
     # The rows' share from the seconds spent inside them (the difference of two loop
     # times is noisier than the rows cost itself on a shared machine).
@@ -47,7 +52,7 @@ def measure_at(scene, gamma, log_rate, defaults, repeats):
     return results
 
 
-def measure_whole_run(scene, log_rate, defaults):
+def measure_whole_run(scene, log_rate, defaults, event_seconds):
     """One run to gamma 10 with the default schedule: rows, snapshots, sync reloads and
     the start-up check are timed inside the run itself; only checkpoints (one per
     checkpoint_interval_s of wall time) are charged as a share."""
@@ -61,8 +66,7 @@ def measure_whole_run(scene, log_rate, defaults):
                "startup_energy_check": inside["seconds_in_energy_check"]}
     stepping = full - sum(seconds.values())
     shares = {k: v / stepping for k, v in seconds.items()}
-    checkpoint = benchmarks.event_costs(benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_")),
-                                                                0.02))["checkpoint"]
+    checkpoint = event_seconds["checkpoint"]
     shares["checkpoint"] = checkpoint / defaults["checkpoint_interval_s"]
     results.update(log_rate=log_rate, gamma=gamma, seconds_inside=dict(seconds, checkpoint=checkpoint),
                    overhead_shares=shares, overhead_vs_model=sum(shares.values()),
@@ -102,14 +106,15 @@ def main():
     for preset in presets:
         scene = sweep_run.ensure_scene(preset, 0)
         report[preset] = {}
+        events = scheduled_event_costs(scene)
         for log_rate in log_rates:
             window = STEPS.get(preset, STEPS["lite"]) * 10.0 ** log_rate * defaults["dt"]
-            r = measure_at(scene, window, log_rate, defaults, repeats=3)
+            r = measure_at(scene, window, log_rate, defaults, repeats=3, event_seconds=events)
             report[preset][f"{log_rate:g}"] = r
             describe(preset, "start of a run", r)
         measured = list(report[preset].values())
         # a whole run once (minutes): every share is counted inside the run, free of load changes
-        r = measure_whole_run(scene, log_rates[0], defaults)
+        r = measure_whole_run(scene, log_rates[0], defaults, events)
         report[preset][f"whole_run_{log_rates[0]:g}"] = r
         describe_whole_run(preset, r)
         for study in STUDIES:
