@@ -9,7 +9,8 @@ broken pair still in contact comes back as an ordinary unbonded contact (mu,
 dashpot) instead of sliding on the bond's slope Ft0/Fn0.
 """
 import math
-from itertools import compress, starmap
+from itertools import compress
+from operator import attrgetter
 
 import numpy as np
 from yade import Omega, utils
@@ -35,6 +36,8 @@ from yade.wrapper import (
 from yade.minieigenHP import Vector3
 
 O = Omega()
+_MADE_REAL = attrgetter("iterMadeReal")
+_COHESION_BROKEN = attrgetter("cohesionBroken")
 
 # Cohesion used only during the bonding step, so that no bond breaks before
 # the per-bond thresholds are written (they replace it right after).
@@ -291,19 +294,6 @@ def _rows_in(pairs, wanted):
     return np.isin(key, wanted[:, 0] * (1 << 32) + wanted[:, 1])
 
 
-def real_queries(pairs):
-    """(id1, id2, True) tuples of an (n, 2) array of pairs: the arguments of O.interactions.has(id1, id2, onlyReal)."""
-    return [(a, b, True) for a, b in pairs.tolist()]
-
-
-def missing_bonds(queries):
-    """Boolean mask of the pairs (real_queries tuples) that have no real interaction.
-
-    starmap calls has() from C: a third of the time of a Python loop over the pairs.
-    """
-    return ~np.fromiter(starmap(O.interactions.has, queries), dtype=bool, count=len(queries))
-
-
 def cohesive_law():
     """The CohFrictPhys law functor of the running scene's InteractionLoop."""
     for engine in O.engines:
@@ -314,33 +304,19 @@ def cohesive_law():
     raise RuntimeError("the scene has no Law2_ScGeom6D_CohFrictPhys_CohesionMoment")
 
 
-def bond_census(bond_slope, bonds_made_before, touching_since):
-    """One lean pass over the real interactions: the number of intact bonds, the broken
-    bonds still in contact (CohFrictPhys with the bond's slope), and the contacts made
-    real from step touching_since on (among them broken pairs that parted and touch again).
+class _Gone:
+    """Stands for a listed bond whose interaction or bond phys a loaded scene no longer has."""
+    iterMadeReal = -1
+    cohesionBroken = True
+    isReal = False
 
-    Every bond was made real before step bonds_made_before, so a younger
-    interaction (iterMadeReal, kept through save and load) is an ordinary contact,
-    told apart without reading its phys: ~0.25 us against ~0.45 us for an old
-    one (the demo's 2700 bonds at the start of shear take 1.3 ms). Only bonds are
-    CohFrictPhys with intact cohesion: new contacts get the unbonded law, or in the
-    cohfrict variant a CohFrictPhys without cohesion and with the slope mu.
-    """
-    count, broken, touching = 0, [], []
-    # all(True) leaves out the collider's potential pairs in C++ (2/3 of the container once clusters break)
-    for inter in O.interactions.all(True):
-        made = inter.iterMadeReal
-        if made >= bonds_made_before:
-            if made >= touching_since:
-                touching.append((inter.id1, inter.id2))
-            continue
-        phys = inter.phys
-        if type(phys) is CohFrictPhys:
-            if not phys.cohesionBroken:
-                count += 1
-            elif abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
-                broken.append((min(inter.id1, inter.id2), max(inter.id1, inter.id2)))
-    return count, broken, touching
+
+_GONE = _Gone()
+
+
+def _bond_phys(interaction):
+    phys = interaction.phys if interaction.isReal else None
+    return phys if type(phys) is CohFrictPhys else _GONE
 
 
 class BondRegistry:
@@ -349,21 +325,44 @@ class BondRegistry:
     A bond is broken when its interaction is gone (tension) or flagged
     cohesionBroken (shear). A broken bond still in contact is erased, so the
     collider gives the pair the unbonded law at the next step.
+
+    The registry holds each listed bond's Interaction and CohFrictPhys objects,
+    so that a refresh reads two plain fields per bond (~0.07 us each through
+    attrgetter) instead of asking the container for every interaction:
+    - the law resets the Interaction of a bond broken in tension (iterMadeReal
+      becomes -1), and if the pair touches again the collider reuses that object
+      as an ordinary contact, made real after the bond was made;
+    - a bond broken in shear keeps its Interaction, and its CohFrictPhys says
+      cohesionBroken.
+    A loaded scene (sync, resume) has new objects: the registry binds again
+    when the scene's first body is no longer the one it bound to.
     """
 
     def __init__(self, bonds, bond_slope):
-        self._set_bonds(np.asarray(bonds, dtype=np.int64).reshape(-1, 2))
-        self.initial_count = len(self.bonds)
         self.bond_slope = bond_slope
         self._dissipation_seen = None
-        # Bonds are made before the registry; a broken pair can touch again only after the last refresh.
-        self.made_before = self.refreshed_at = O.iter
+        # Bonds are made before the registry: a younger interaction is an ordinary contact.
+        self.made_before = O.iter
+        self._set_bonds(np.asarray(bonds, dtype=np.int64).reshape(-1, 2))
+        self.initial_count = len(self.bonds)
         self.version = 0  # grows whenever the bond list changes (callers cache on it)
-        self.scans = 0  # full passes over the interactions so far
+        self._broken = []  # arrays of the pairs broken since the last take_broken()
 
     def _set_bonds(self, bonds):
         self.bonds = bonds
-        self._queries = real_queries(bonds)  # kept alongside: building them costs as much as the has() calls
+        self._bind()
+
+    def _bind(self):
+        """Hold the Interaction and CohFrictPhys of every listed bond in the current scene."""
+        # a held Body keeps its address taken, so a loaded scene's first body cannot reuse it
+        self._bound_to = O.bodies[0] if len(O.bodies) else None
+        self._bound_repr = repr(self._bound_to)
+        has, interactions = O.interactions.has, O.interactions
+        self._interactions = [interactions[a, b] if has(a, b) else _GONE for a, b in self.bonds.tolist()]
+        self._phys = [_bond_phys(inter) for inter in self._interactions]
+
+    def _bound_to_this_scene(self):
+        return repr(O.bodies[0] if len(O.bodies) else None) == self._bound_repr
 
     def update_if_sheared(self):
         """Update only if a bond broke in shear since the last update (cheap test, every few steps).
@@ -377,44 +376,44 @@ class BondRegistry:
         return self.refresh()
 
     def refresh(self):
-        """Make the bond list exact at this step; return how many broke since the last call.
-
-        The intact bonds in YADE are a subset of the listed ones, so the list is
-        exact when its length equals their count. Otherwise a listed bond is
-        broken if its interaction is gone (tension), flagged broken and still
-        touching (shear; erased here so that the pair gets the unbonded law), or
-        an ordinary contact again, made real since the last refresh; if these do
-        not account for the whole drop, a full scan decides.
-        """
-        intact, broken_in_contact, touching_again = bond_census(self.bond_slope, self.made_before, self.refreshed_at)
-        self.refreshed_at = O.iter
+        """Make the bond list exact at this step; return how many broke since the last call."""
         self._dissipation_seen = cohesive_law().plasticDissipation()
-        broken = len(self.bonds) - intact
-        if broken == 0 and not broken_in_contact:
+        if not self._bound_to_this_scene():
+            self._bind()
+        count = len(self._interactions)
+        made = np.fromiter(map(_MADE_REAL, self._interactions), dtype=np.int64, count=count)
+        flagged = np.fromiter(map(_COHESION_BROKEN, self._phys), dtype=bool, count=count)
+        gone = (made < 0) | (made >= self.made_before)  # reset by the law, or an ordinary contact since
+        sheared = flagged & ~gone  # broken in shear, still touching
+        lost = gone | sheared
+        broken = int(np.count_nonzero(lost))
+        if broken == 0:
             return 0
-        lost = missing_bonds(self._queries)
-        for pairs in (broken_in_contact, touching_again):
-            if pairs:
-                lost |= _rows_in(self.bonds, _sorted_pairs(np.array(pairs, dtype=np.int64)))
-        if np.count_nonzero(lost) != broken:
-            return self.update()
-        for id1, id2 in broken_in_contact:
+        for id1, id2 in self.bonds[sheared].tolist():
             O.interactions.erase(id1, id2)
+        self._broken.append(self.bonds[lost])
+        kept = (~lost).tolist()
         self.bonds = self.bonds[~lost]
-        self._queries = list(compress(self._queries, (~lost).tolist()))
+        self._interactions = list(compress(self._interactions, kept))
+        self._phys = list(compress(self._phys, kept))
         self.version += 1
+        return broken
+
+    def take_broken(self):
+        """The pairs (an (n, 2) array) that broke since the last call."""
+        broken = np.concatenate(self._broken) if self._broken else np.empty((0, 2), dtype=np.int64)
+        self._broken = []
         return broken
 
     def update(self):
         """Full scan: drop broken bonds, erase those still in contact; return how many broke."""
         intact, broken_in_contact = scan_bonds(self.bond_slope)
-        self.scans += 1
         for id1, id2 in broken_in_contact:
             O.interactions.erase(id1, id2)
         broken = len(self.bonds) - len(intact)
         if broken or not np.array_equal(intact, self.bonds):
             self.version += 1
+            self._broken.append(self.bonds[~_rows_in(self.bonds, intact)])
         self._set_bonds(intact)
-        self.refreshed_at = O.iter
         self._dissipation_seen = cohesive_law().plasticDissipation()
         return broken

@@ -8,7 +8,7 @@ every disk belongs to exactly one fragment.
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
+from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
 
@@ -39,9 +39,9 @@ def fragment_labels(n_disks, bonds):
     bonds = _as_bond_array(bonds, n_disks)
     # A sparse adjacency matrix: duplicate bonds only add up their (ignored)
     # weights, and directed=False makes (i, j) and (j, i) the same edge.
-    weights = np.ones(len(bonds), dtype=np.int8)
-    adjacency = coo_matrix((weights, (bonds[:, 0], bonds[:, 1])),
-                           shape=(n_disks, n_disks)).tocsr()
+    # float weights: connected_components would convert any other type
+    weights = np.ones(len(bonds))
+    adjacency = csr_matrix((weights, (bonds[:, 0], bonds[:, 1])), shape=(n_disks, n_disks))
     _, labels = connected_components(adjacency, directed=False)
     return labels.astype(np.int64)
 
@@ -51,8 +51,7 @@ def fragment_sizes(labels):
     labels = np.asarray(labels)
     if labels.size == 0:
         return np.empty(0, dtype=np.int64)
-    _, sizes = np.unique(labels, return_counts=True)
-    return sizes.astype(np.int64)
+    return np.bincount(labels).astype(np.int64)
 
 
 @dataclass(frozen=True)
@@ -85,3 +84,35 @@ def fragment_stats(n_disks, bonds):
         largest=int(sizes.max()),
         size_counts=np.bincount(sizes),
     )
+
+
+class FragmentTracker:
+    """Fragment statistics of a bond network that only loses bonds, counted again
+    only when a loss may have split a fragment.
+
+    Removing bonds leaves the fragments as they were when the two disks of every
+    removed bond are still joined by the bonds left; a bonded neighbour the two
+    share proves it at once (bonded disks mostly close triangles). Otherwise
+    the fragments are counted again from the bonds left.
+    """
+
+    def __init__(self, n_disks, bonds):
+        self.n_disks = n_disks
+        self.neighbours = [set() for _ in range(n_disks)]
+        for a, b in _as_bond_array(bonds, n_disks).tolist():
+            self.neighbours[a].add(b)
+            self.neighbours[b].add(a)
+        self.stats = fragment_stats(n_disks, bonds)
+        self.recounts = 0  # how many removals needed a full count
+
+    def remove(self, lost, bonds):
+        """The statistics after losing the (m, 2) pairs `lost`; `bonds` are the bonds left."""
+        pairs = _as_bond_array(lost, self.n_disks).tolist()
+        neighbours = self.neighbours
+        for a, b in pairs:
+            neighbours[a].discard(b)
+            neighbours[b].discard(a)
+        if any(neighbours[a].isdisjoint(neighbours[b]) for a, b in pairs):
+            self.stats = fragment_stats(self.n_disks, bonds)
+            self.recounts += 1
+        return self.stats

@@ -266,9 +266,10 @@ def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, sce
     with an independent scan: every 3 steps (odd, so that it also meets states
     between the 20-step shear checks), and every 61 (as a row every 63 at
     10^-2.5), long enough for broken pairs to part and touch again as ordinary
-    contacts (the census finds those among the contacts made since its last
-    call). The listed kinds of break and both outcomes (unchanged, changed
-    without a full scan) must have been met at least 3 times.
+    contacts (the collider reuses the bond's reset Interaction for them). Every
+    third comparison follows a sync reload, whose scene has new objects: the
+    registry must let go of those it held. The listed kinds of break and both
+    outcomes (unchanged, changed) must have been met at least 3 times.
     """
     from yade import Omega
     from materials.contact_law import scan_bonds
@@ -280,11 +281,14 @@ def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, sce
     run = ShearRun(config)
     run.build()
     registry = run.registry
-    met = dict.fromkeys(kinds, 0)
+    met = dict.fromkeys(kinds + ("after a reload",), 0)
     for step in range(run.steps_total // every):
         shear_run.steps(every)
         if step % 7 == 0:
             registry.update_if_sheared()
+        if step % 3 == 2:
+            run.sync(checkpoint=False)
+            met["after a reload"] += 1
         intact, touching = scan_bonds(registry.bond_slope)
         listed, version = registry.bonds.copy(), registry.version
         registry.refresh()
@@ -296,7 +300,6 @@ def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, sce
         met["broken, parted"] += len(gone) - again
         if "broken, parted, touching again" in met:
             met["broken, parted, touching again"] += again
-    assert registry.scans == 0, "the census must account for every break here"
     assert min(met.values()) >= 3, met
 
 

@@ -24,7 +24,7 @@ from materials import params
 from materials.contact_law import BondRegistry, ContactModel, scan_bonds
 from postproc import paths
 from postproc.files import write_text_atomic
-from postproc.fragments import fragment_stats
+from postproc.fragments import FragmentTracker
 from yade_scripts import scene_builder, shear_state
 from yade_scripts.energy_balance import CHECKED_LAWS, EnergyBalance
 from yade_scripts.run_config import resolve, same_run
@@ -82,7 +82,7 @@ class ShearRun:
         self.wall_time = lambda: 0.0  # seconds of wall time of the run so far; set by execute
         self.registry = None
         self.energy_check = None  # an EnergyBalance over the first steps of a new run
-        self._fragments = None  # (registry.version, FragmentStats)
+        self._fragments = None  # FragmentTracker of the registry's bonds
         self.cluster_id = None
         self.L = None
         self.state = None
@@ -140,7 +140,7 @@ class ShearRun:
                 raise RunError(f"scene mass {mass} differs from the material's disk mass {body.state.mass}")
             O.bodies.append(body)
         bonds = model.form_bonds(allowed_pairs=scene.bonds)
-        self.registry = self.bond_registry(bonds)
+        self.set_registry(bonds)
         self.cluster_id = scene.cluster_id
         self.L = L
         self.scene_info = {"preset": scene.metadata["spec"]["preset"], "disks": len(scene.radii),
@@ -153,8 +153,9 @@ class ShearRun:
         self.state = {"iter_start": O.iter, "time_start": O.time, "rows": 0, "bonds_at_last_row": len(bonds),
                       "snapshots_done": []}
 
-    def bond_registry(self, bonds):
-        return BondRegistry(bonds, self.material.Ft0 / self.material.Fn0)
+    def set_registry(self, bonds):
+        self.registry = BondRegistry(bonds, self.material.Ft0 / self.material.Fn0)
+        self._fragments = None
 
     def start_shear(self, scene):
         """Switch the shear on; the start option sets the velocities it begins with.
@@ -224,7 +225,7 @@ class ShearRun:
         self.state = {k: state[k] for k in ("iter_start", "time_start", "rows", "bonds_at_last_row", "snapshots_done")}
         self.cluster_id = np.load(self.out / state["cluster_id_file"])
         self.L = O.cell.hSize[0, 0]
-        self.registry = self.bond_registry(scan_bonds(self.material.Ft0 / self.material.Fn0)[0])
+        self.set_registry(scan_bonds(self.material.Ft0 / self.material.Fn0)[0])
         self.truncate_timeseries(self.state["rows"])
 
     def truncate_timeseries(self, rows):
@@ -243,10 +244,13 @@ class ShearRun:
         return O.iter - self.state["iter_start"]
 
     def fragment_stats(self):
-        """Fragments of the intact bonds, recomputed only when the bond list changed."""
-        if self._fragments is None or self._fragments[0] != self.registry.version:
-            self._fragments = (self.registry.version, fragment_stats(len(O.bodies), self.registry.bonds))
-        return self._fragments[1]
+        """Fragments of the intact bonds, counted again only when a broken bond may have split one."""
+        broken = self.registry.take_broken()
+        if self._fragments is None:
+            self._fragments = FragmentTracker(len(O.bodies), self.registry.bonds)
+        elif len(broken):
+            self._fragments.remove(broken, self.registry.bonds)
+        return self._fragments.stats
 
     def record(self, handle):
         self.registry.refresh()
