@@ -288,12 +288,6 @@ def _sorted_pairs(pairs):
     return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
 
 
-def _rows_in(pairs, wanted):
-    """Boolean mask of the rows of pairs that are rows of wanted (both (n, 2) int arrays)."""
-    key = pairs[:, 0] * (1 << 32) + pairs[:, 1]
-    return np.isin(key, wanted[:, 0] * (1 << 32) + wanted[:, 1])
-
-
 def cohesive_law():
     """The CohFrictPhys law functor of the running scene's InteractionLoop."""
     for engine in O.engines:
@@ -346,7 +340,6 @@ class BondRegistry:
         self._set_bonds(np.asarray(bonds, dtype=np.int64).reshape(-1, 2))
         self.initial_count = len(self.bonds)
         self.version = 0  # grows whenever the bond list changes (callers cache on it)
-        self._broken = []  # arrays of the pairs broken since the last take_broken()
 
     def _set_bonds(self, bonds):
         self.bonds = bonds
@@ -391,18 +384,11 @@ class BondRegistry:
             return 0
         for id1, id2 in self.bonds[sheared].tolist():
             O.interactions.erase(id1, id2)
-        self._broken.append(self.bonds[lost])
         kept = (~lost).tolist()
         self.bonds = self.bonds[~lost]
         self._interactions = list(compress(self._interactions, kept))
         self._phys = list(compress(self._phys, kept))
         self.version += 1
-        return broken
-
-    def take_broken(self):
-        """The pairs (an (n, 2) array) that broke since the last call."""
-        broken = np.concatenate(self._broken) if self._broken else np.empty((0, 2), dtype=np.int64)
-        self._broken = []
         return broken
 
     def update(self):
@@ -413,7 +399,6 @@ class BondRegistry:
         broken = len(self.bonds) - len(intact)
         if broken or not np.array_equal(intact, self.bonds):
             self.version += 1
-            self._broken.append(self.bonds[~_rows_in(self.bonds, intact)])
         self._set_bonds(intact)
         self._dissipation_seen = cohesive_law().plasticDissipation()
         return broken

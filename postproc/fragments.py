@@ -85,34 +85,3 @@ def fragment_stats(n_disks, bonds):
         size_counts=np.bincount(sizes),
     )
 
-
-class FragmentTracker:
-    """Fragment statistics of a bond network that only loses bonds, counted again
-    only when a loss may have split a fragment.
-
-    Removing bonds leaves the fragments as they were when the two disks of every
-    removed bond are still joined by the bonds left; a bonded neighbour the two
-    share proves it at once (bonded disks mostly close triangles). Otherwise
-    the fragments are counted again from the bonds left.
-    """
-
-    def __init__(self, n_disks, bonds):
-        self.n_disks = n_disks
-        self.neighbours = [set() for _ in range(n_disks)]
-        for a, b in _as_bond_array(bonds, n_disks).tolist():
-            self.neighbours[a].add(b)
-            self.neighbours[b].add(a)
-        self.stats = fragment_stats(n_disks, bonds)
-        self.recounts = 0  # how many removals needed a full count
-
-    def remove(self, lost, bonds):
-        """The statistics after losing the (m, 2) pairs `lost`; `bonds` are the bonds left."""
-        pairs = _as_bond_array(lost, self.n_disks).tolist()
-        neighbours = self.neighbours
-        for a, b in pairs:
-            neighbours[a].discard(b)
-            neighbours[b].discard(a)
-        if any(neighbours[a].isdisjoint(neighbours[b]) for a, b in pairs):
-            self.stats = fragment_stats(self.n_disks, bonds)
-            self.recounts += 1
-        return self.stats

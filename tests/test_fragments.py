@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from postproc.fragments import FragmentTracker, fragment_labels, fragment_sizes, fragment_stats
+from postproc.fragments import fragment_labels, fragment_sizes, fragment_stats
 
 # 10 disks: triangle {0,1,2}, chain 3-4-5-6, isolated pair {7,8}, lone disk 9
 TRIANGLE_CHAIN_PAIR = np.array([[0, 1], [1, 2], [2, 0],
@@ -70,34 +70,3 @@ def test_malformed_bonds_are_refused(bad):
     with pytest.raises(ValueError):
         fragment_labels(10, bad)
 
-
-def triangular_lattice_bonds(rows, cols):
-    """Bonds of a triangular lattice of rows x cols disks (every inner disk has 6)."""
-    index = np.arange(rows * cols).reshape(rows, cols)
-    pairs = [np.column_stack([index[:, :-1].ravel(), index[:, 1:].ravel()]),
-             np.column_stack([index[:-1, :].ravel(), index[1:, :].ravel()]),
-             np.column_stack([index[:-1, 1:].ravel(), index[1:, :-1].ravel()])]
-    return np.vstack(pairs)
-
-
-@pytest.mark.parametrize("batch", [1, 7])
-def test_tracker_agrees_with_a_full_count_while_bonds_break(batch):
-    """Bonds of a 20 x 20 triangular lattice removed in random order, `batch` at a
-    time until none is left: after every removal the tracker's statistics must be
-    those of a full count. Both paths must be taken many times: losses a shared
-    neighbour proves harmless (early) and losses that split fragments (late)."""
-    bonds = triangular_lattice_bonds(20, 20)
-    n_disks = 400
-    order = np.random.default_rng(batch).permutation(len(bonds))
-    tracker = FragmentTracker(n_disks, bonds)
-    alive = np.ones(len(bonds), dtype=bool)
-    for start in range(0, len(bonds), batch):
-        lost = order[start:start + batch]
-        alive[lost] = False
-        got = tracker.remove(bonds[lost], bonds[alive])
-        want = fragment_stats(n_disks, bonds[alive])
-        assert (got.n_fragments, got.largest, got.size_counts.tolist()) == (
-            want.n_fragments, want.largest, want.size_counts.tolist()), start
-    removals = -(-len(bonds) // batch)
-    assert 10 <= tracker.recounts <= removals - 10, (tracker.recounts, removals)
-    assert tracker.stats.n_fragments == n_disks

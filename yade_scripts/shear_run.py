@@ -24,7 +24,7 @@ from materials import params
 from materials.contact_law import BondRegistry, ContactModel, scan_bonds
 from postproc import paths
 from postproc.files import write_text_atomic
-from postproc.fragments import FragmentTracker
+from postproc.fragments import fragment_stats
 from yade_scripts import scene_builder, shear_state
 from yade_scripts.energy_balance import CHECKED_LAWS, EnergyBalance
 from yade_scripts.run_config import resolve, same_run
@@ -82,7 +82,7 @@ class ShearRun:
         self.wall_time = lambda: 0.0  # seconds of wall time of the run so far; set by execute
         self.registry = None
         self.energy_check = None  # an EnergyBalance over the first steps of a new run
-        self._fragments = None  # FragmentTracker of the registry's bonds
+        self._fragments = None  # (registry.version, FragmentStats)
         self.cluster_id = None
         self.L = None
         self.state = None
@@ -244,13 +244,10 @@ class ShearRun:
         return O.iter - self.state["iter_start"]
 
     def fragment_stats(self):
-        """Fragments of the intact bonds, counted again only when a broken bond may have split one."""
-        broken = self.registry.take_broken()
-        if self._fragments is None:
-            self._fragments = FragmentTracker(len(O.bodies), self.registry.bonds)
-        elif len(broken):
-            self._fragments.remove(broken, self.registry.bonds)
-        return self._fragments.stats
+        """Fragments of the intact bonds, recomputed only when the bond list changed."""
+        if self._fragments is None or self._fragments[0] != self.registry.version:
+            self._fragments = (self.registry.version, fragment_stats(len(O.bodies), self.registry.bonds))
+        return self._fragments[1]
 
     def record(self, handle):
         self.registry.refresh()
