@@ -106,12 +106,16 @@ bench-figures: deps ## all figures and the report for a synthetic study of 30 ru
 bench-pack: deps ## time packing a fresh 500- and 1000-disk cluster on one core -> results/bench_packing.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_packing.py
 
-.PHONY: stability study-accuracy
+.PHONY: stability study-accuracy study-onset
 stability: deps ## pair-level dt scan and critical time steps against theory -> results/stability.json, figures/stability.png
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/stability_scan.py
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.stability
 
 ACCURACY_STUDIES := accuracy_dt accuracy_dt_lite accuracy_scene accuracy_variants
+study-onset: deps ## the onset of fragmentation against the start of shear (72 demo runs to gamma 1, ~10 min on 2 cores) -> figures/onset_start/
+	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/onset_start.table
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.onset_by_start runs/onset_start
+
 study-accuracy: deps ## speed against accuracy: stability scan; dt, scene-size and variant sweeps (resumable); charts
 	$(MAKE) --no-print-directory stability
 	@# a failed run is a result here (viscel overlaps at 10^-2.5): the charts count it, so go on

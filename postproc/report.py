@@ -21,7 +21,7 @@ import numpy as np
 
 from postproc import paths
 from postproc.fragments import fragment_stats
-from postproc.figures import common, speed_accuracy_scene, speed_accuracy_variants
+from postproc.figures import common, onset_by_start, speed_accuracy_scene, speed_accuracy_variants
 
 # The paper's claims (section 3), quoted. Numbers here are the paper's, not ours.
 PAPER = {
@@ -501,6 +501,7 @@ def build(study, figures, output, n_boot=common.N_BOOTSTRAP):
         speed_accuracy_section(output),
         speed_accuracy_scene.report_section(output),
         speed_accuracy_variants.report_section(output),
+        onset_by_start.report_section(output),
         "## Every run",
         "",
         table(["run", "gamma_dot*", "seed", "scene", "status", "rows", "gamma reached", "gamma_max",
