@@ -95,12 +95,15 @@ def test_study_files_and_exact_errors(two_presets):
     assert small["shear_stress"]["error"] < EXACT
     assert not small["adequate"]                              # ln 2 is far beyond 2 SE (~0.02)
     assert small["cost_vs_reference"] == pytest.approx(1.0)   # the synthetic runs share their wall times
+    # <k> holds to gamma 0.5, then falls as 0.5 / gamma: below 90 % one row (0.01) past 0.5 / 0.9
+    assert small["onset"][0] == pytest.approx(0.5 / 0.9, abs=0.01) and small["onset"][2] == 3
+    assert small["k_ratio_at_paper_onset"][0] == pytest.approx(1.0, abs=EXACT)
 
 
 def test_report_section_from_the_json_or_not_measured(two_presets, tmp_path):
     _, figures = two_presets
     text = scene.report_section(tmp_path / "REPORT.md", source=figures / f"{scene.STEM}.json")
     assert "| 10^-2.5 | small | 200 | 3 |" in text and "| 10^-2.5 | large | 800 | 3 |" in text
-    assert "reference" in text and "| no |" in text
+    assert "reference" in text and "| no | 0.56 +- 0 | 1 +- 0 |" in text, text
     missing = scene.report_section(tmp_path / "REPORT.md", source=tmp_path / "absent.json")
     assert "not measured yet (`make study-accuracy`)" in missing

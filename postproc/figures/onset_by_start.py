@@ -126,7 +126,7 @@ def report_section(output):
     """REPORT.md's section on the start of shear, from the json of main()."""
     from postproc.report import fmt, table  # deferred: report imports this module
     source = result_file()
-    lines = ["### The onset of fragmentation against the start of shear", ""]
+    lines = ["## The onset of fragmentation against the start of shear", ""]
     if not source.exists():
         return "\n".join(lines + ["Not measured yet (`make study-onset`).", ""])
     data = json.loads(source.read_text())

@@ -41,7 +41,7 @@ import numpy as np
 
 from postproc import paths, plotting
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, observables, transient_mean
-from postproc.figures import common
+from postproc.figures import common, onset_by_start
 
 STEM = "speed_accuracy_scene"
 STUDY = "accuracy_scene"
@@ -94,6 +94,8 @@ def scene_measurements(runs):
         gamma_reached=float(min(r.gamma_reached for r in runs)),
     )
     obs[NORMALISED] = normalised_log_size(runs)
+    early = onset_by_start.start_measurements(runs)  # beside the comparison, not part of it
+    obs.update(onset=early["onset"], k_ratio_at_paper_onset=early["k_ratio_at_paper_onset"])
     return obs
 
 
@@ -128,6 +130,7 @@ def compare(measured):
         row = dict(preset=preset, **compare_row(obs, ref, preset == reference))
         row.update({k: obs[k] for k in ("disks", "clusters", "initial_mean_k", "disk_steps_per_s", "seeds",
                                         "partial", "gamma_reached", "alpha_strain")})
+        row.update({k: obs.get(k) for k in ("onset", "k_ratio_at_paper_onset")})
         row["relative_error"] = relative_errors(row)
         row[NORMALISED] = normalised_comparison(obs, ref)
         row["own_se"] = {k: obs[k][1] for k in OBSERVABLES}
@@ -244,7 +247,9 @@ def report_rows(data, fmt):
             rows.append([f"10^{float(log_rate):g}", r["preset"], r["disks"], r["runs"],
                          fmt(r["wall_s_per_strain"]), fmt(r["ln_k"]["value"]), fmt(r["shear_stress"]["value"]),
                          fmt(r["alpha"]["value"]), *errors,
-                         "-" if is_reference else ("yes" if r["adequate"] else "no")])
+                         "-" if is_reference else ("yes" if r["adequate"] else "no"),
+                         *(onset_by_start.fmt_estimate(r[k]) if r.get(k) else "-"
+                           for k in ("onset", "k_ratio_at_paper_onset"))])
     return rows
 
 
@@ -272,9 +277,13 @@ def report_section(output, source=None):
             f"themselves are uncertain by about half: an error within it is not resolved, not shown absent. The presets' clusters differ in size ({initial_size_text(data, fmt)}), an "
             f"offset in ln<k> that ln(<k>/<k>_0) removes; which of the two is fair depends on the rate (see "
             f"the docstring of postproc/figures/{STEM}.py): where the clusters are ground to a few disks "
-            f"by gamma {GAMMA_FROM:g}, ln<k> has forgotten <k>_0 and the normalised one is not the fair one.", "",
+            f"by gamma {GAMMA_FROM:g}, ln<k> has forgotten <k>_0 and the normalised one is not the fair one. "
+            f"The last two columns, beside the test, are the onset strain (<k> first below "
+            f"{fmt(100 * common.ONSET_FRACTION)} % of <k>(0)) and <k>/<k>(0) at gamma = "
+            f"{fmt(onset_by_start.PAPER_ONSET)}, the paper's onset (mean +- SE over the runs).", "",
             table(["gamma_dot*", "preset", "disks", "runs", "wall s per unit strain", "ln<k>", "-Pxy", "alpha",
-                   "error of ln<k>", "error of ln(<k>/<k>_0)", "error of -Pxy", "error of alpha", "adequate"],
+                   "error of ln<k>", "error of ln(<k>/<k>_0)", "error of -Pxy", "error of alpha", "adequate",
+                   "onset strain", f"<k>/<k>(0) at {fmt(onset_by_start.PAPER_ONSET)}"],
                   report_rows(data, fmt)), "",
             f"![scene size against accuracy]({os.path.relpath(png, output.parent)})", ""]
     return "\n".join(text)
