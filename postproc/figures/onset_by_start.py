@@ -22,9 +22,14 @@ from postproc.figures import common
 
 STEM = "onset_by_start"
 STUDY = "onset_start"
-PAPER_ONSET = 0.5  # "the mean size starts decreasing by around gamma = 0.5" (paper, Fig. 3)
 EARLY_STRAIN = 0.3  # DESIGN.md section 4: the start decides how much breaks in the first 0.3
 STARTS = ("rigid_clusters", "affine", "rest")  # the options of yade_scripts/run_config.py, default first
+
+
+def paper_onset():
+    """The strain where the paper sees <k> start to fall (postproc/report.py's PAPER)."""
+    from postproc.report import PAPER  # deferred: report imports this module
+    return PAPER["onset"]["value"]
 
 
 def result_file(figures_dir=None):
@@ -49,7 +54,7 @@ def start_measurements(runs):
     """Onset, <k>/<k>(0) at the paper's onset and broken fraction by EARLY_STRAIN over the runs."""
     estimates = {
         "onset": [common.onset_strain(r.column("gamma"), common.mean_fragment_size(r)) for r in runs],
-        "k_ratio_at_paper_onset": [at_strain(r, "mean_fragment_size", PAPER_ONSET) for r in runs],
+        "k_ratio_at_paper_onset": [at_strain(r, "mean_fragment_size", paper_onset()) for r in runs],
         "broken_by_early_strain": [1.0 - at_strain(r, "intact_bonds", EARLY_STRAIN) for r in runs],
     }
     result = {"runs": len(runs)}
@@ -60,7 +65,7 @@ def start_measurements(runs):
 
 
 def measure(study):
-    """{log_rate: {start: measurements, or the failures}} of a study."""
+    """{log_rate: {start: measurements and the count of failed runs}} of a study."""
     failed = [r for r in study.runs if r.failed]
     rates = {}
     for log_rate, runs in sorted(study.by_rate.items()):
@@ -69,11 +74,11 @@ def measure(study):
             start: dict(start_measurements(groups[start]),
                         failed=sum(1 for r in failed if r.log_rate == log_rate and r.config["start"] == start))
             for start in STARTS if start in groups}
-    return {"paper_onset": PAPER_ONSET, "early_strain": EARLY_STRAIN, "onset_fraction": common.ONSET_FRACTION,
+    return {"paper_onset": paper_onset(), "early_strain": EARLY_STRAIN, "onset_fraction": common.ONSET_FRACTION,
             "rates": rates}
 
 
-def plot(study, data, output):
+def plot(study, output):
     import matplotlib.pyplot as plt
     rates = sorted(study.by_rate)
     fig, axes = plt.subplots(2, len(rates), figsize=(4.2 * len(rates), 6.4), squeeze=False, sharex=True)
@@ -82,7 +87,7 @@ def plot(study, data, output):
         for start in STARTS:
             if start not in groups:
                 continue
-            for row, (name, normalise) in enumerate((("mean_fragment_size", True), ("intact_bonds", True))):
+            for row, name in enumerate(("mean_fragment_size", "intact_bonds")):
                 curve = common.ensemble(groups[start], lambda r, c=name: r.column(c) / r.column(c)[0])
                 ax = axes[row, column]
                 line, = ax.plot(curve.gamma, curve.mean, label=f"{start} ({curve.n_runs} runs)")
@@ -91,7 +96,7 @@ def plot(study, data, output):
         for row, label in enumerate((r"$\langle k\rangle / \langle k\rangle(0)$", "intact bonds / initial")):
             ax = axes[row, column]
             ax.set_yscale("log")
-            ax.axvline(PAPER_ONSET, color="0.5", linestyle=":", linewidth=1)
+            ax.axvline(paper_onset(), color="0.5", linestyle=":", linewidth=1)
             if column == 0:
                 ax.set_ylabel(label)
         axes[0, column].axhline(common.ONSET_FRACTION, color="0.5", linestyle="--", linewidth=1)
@@ -101,7 +106,7 @@ def plot(study, data, output):
     common.add_caption(fig, common.caption(
         study, "gamma 0-1", study.by_rate,
         f"mean +- SE over seeds; dashed: {common.ONSET_FRACTION:g} of <k>(0) (the onset criterion); "
-        f"dotted: gamma = {PAPER_ONSET:g}, where the paper sees <k> start to fall"))
+        f"dotted: gamma = {paper_onset():g}, where the paper sees <k> start to fall"))
     return common.save(fig, study.path, STEM, output)
 
 
@@ -111,7 +116,7 @@ def main(argv=None):
     target = result_file(common.figures_dir(study.path, args.figures))
     target.parent.mkdir(parents=True, exist_ok=True)
     target.write_text(json.dumps(data, indent=1))
-    plot(study, data, args.figures)
+    plot(study, args.figures)
     print(f"wrote {target}")
     return 0
 

@@ -280,10 +280,10 @@ def report_section(output, source=None):
             f"by gamma {GAMMA_FROM:g}, ln<k> has forgotten <k>_0 and the normalised one is not the fair one. "
             f"The last two columns, beside the test, are the onset strain (<k> first below "
             f"{fmt(100 * common.ONSET_FRACTION)} % of <k>(0)) and <k>/<k>(0) at gamma = "
-            f"{fmt(onset_by_start.PAPER_ONSET)}, the paper's onset (mean +- SE over the runs).", "",
+            f"{fmt(onset_by_start.paper_onset())}, the paper's onset (mean +- SE over the runs).", "",
             table(["gamma_dot*", "preset", "disks", "runs", "wall s per unit strain", "ln<k>", "-Pxy", "alpha",
                    "error of ln<k>", "error of ln(<k>/<k>_0)", "error of -Pxy", "error of alpha", "adequate",
-                   "onset strain", f"<k>/<k>(0) at {fmt(onset_by_start.PAPER_ONSET)}"],
+                   "onset strain", f"<k>/<k>(0) at {fmt(onset_by_start.paper_onset())}"],
                   report_rows(data, fmt)), "",
             f"![scene size against accuracy]({os.path.relpath(png, output.parent)})", ""]
     return "\n".join(text)
