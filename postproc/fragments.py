@@ -84,4 +84,3 @@ def fragment_stats(n_disks, bonds):
         largest=int(sizes.max()),
         size_counts=np.bincount(sizes),
     )
-
