@@ -76,3 +76,7 @@ def test_report_section_before_and_after_the_study(tmp_path, monkeypatch):
                                   "rates": {"-3.0": {"rest": entry}}}))
     text = onset_by_start.report_section(tmp_path / "REPORT.md")
     assert "| 10^-3 | rest | 8 | 1 | 0.05 +- 0.01 | 0.2 +- 0.03 | 0.1 +- 0.02 |" in text, text
+    entry["onset"] = [0.5, 0.1, 7]  # one run never fell below 90 %
+    target.write_text(json.dumps({"paper_onset": 0.5, "early_strain": 0.3, "onset_fraction": 0.9,
+                                  "rates": {"-4.5": {"rigid_clusters": entry}}}))
+    assert "| 0.5 +- 0.1 (7 of 8 fell) |" in onset_by_start.report_section(tmp_path / "REPORT.md")

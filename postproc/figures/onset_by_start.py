@@ -138,12 +138,14 @@ def report_section(output):
     rows = []
     for log_rate, starts in data["rates"].items():
         for start, m in starts.items():
-            rows.append([f"10^{float(log_rate):g}", start, m["runs"], m["failed"], fmt_estimate(m["onset"]),
+            fell = m["onset"][2]
+            onset = fmt_estimate(m["onset"]) + (f" ({fell} of {m['runs']} fell)" if fell < m["runs"] else "")
+            rows.append([f"10^{float(log_rate):g}", start, m["runs"], m["failed"], onset,
                          fmt_estimate(m["k_ratio_at_paper_onset"]), fmt_estimate(m["broken_by_early_strain"])])
     png = source.with_suffix(".png")
     lines += [f"Each start option over the same scenes and seeds ({os.path.relpath(source, paths.ROOT)}), "
               f"mean +- SE over the runs: the onset strain (<k> below {fmt(100 * data['onset_fraction'])} % "
-              f"of <k>(0)), <k>/<k>(0) at gamma = {fmt(data['paper_onset'])} (the paper's onset), and the "
+              f"of <k>(0), over the runs that fell that far), <k>/<k>(0) at gamma = {fmt(data['paper_onset'])} (the paper's onset), and the "
               f"fraction of bonds broken by gamma = {fmt(data['early_strain'])}. Failed runs (a numerical "
               f"failure) are counted, not used.", "",
               table(["gamma_dot*", "start", "runs", "failed", "onset strain",
