@@ -112,7 +112,7 @@ stability: deps ## pair-level dt scan and critical time steps against theory -> 
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.stability
 
 ACCURACY_STUDIES := accuracy_dt accuracy_dt_lite accuracy_scene accuracy_variants
-study-onset: deps ## the onset of fragmentation against the start of shear (88 demo runs to gamma 1, ~45 min on 2 cores) -> figures/onset_start/
+study-onset: deps ## the onset of fragmentation against the start of shear (88 demo runs to gamma 1, ~66 min on 2 cores) -> figures/onset_start/
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/onset_start.table
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.onset_by_start runs/onset_start
 
