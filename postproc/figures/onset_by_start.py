@@ -102,7 +102,8 @@ def plot(study, output):
         axes[0, column].axhline(common.ONSET_FRACTION, color="0.5", linestyle="--", linewidth=1)
         axes[0, column].set_title(common.rate_label(log_rate))
         axes[1, column].set_xlabel(r"$\gamma$")
-    axes[0, 0].legend(fontsize=8)
+    widest = max(range(len(rates)), key=lambda c: len(by_start(study.by_rate[rates[c]])))
+    axes[0, widest].legend(fontsize=8)  # the panel with the most starts
     common.add_caption(fig, common.caption(
         study, "gamma 0-1", study.by_rate,
         f"mean +- SE over seeds; dashed: {common.ONSET_FRACTION:g} of <k>(0) (the onset criterion); "
