@@ -15,7 +15,7 @@ import numpy as np
 
 from postproc import paths
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, observables
-from postproc.figures import common
+from postproc.figures import common, onset_by_start
 
 STUDY = "accuracy_variants"
 STEM = "speed_accuracy_variants"
@@ -47,9 +47,8 @@ def wall_per_strain_se(runs):
 def onset_over_runs(runs):
     """(mean, SE) over the runs of the strain where <k> first falls below 90 % of <k>(0)
     (the report's onset; shown beside the observables, not part of the adequacy test)."""
-    e = common.estimate_over_runs([common.onset_strain(r.column("gamma"), common.mean_fragment_size(r))
-                                   for r in runs])
-    return e.value, e.stderr
+    value, stderr, _ = onset_by_start.start_measurements(runs)["onset"]
+    return value, stderr
 
 
 def variant_observables(runs):
