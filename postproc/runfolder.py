@@ -1,0 +1,89 @@
+"""The run-folder format: every file name and column a shear run writes and the readers read.
+
+The writer (yade_scripts/lib/shear_run.py) and every reader (postproc.runs, the
+sweep summary, the tests) take names from here; nothing else spells them.
+
+    <run>/run.json            frozen resolved configuration, status, versions
+    <run>/timeseries.csv      one row per record_interval of strain (TIMESERIES_COLUMNS)
+    <run>/snapshots/gamma_<g>.npz   per-disk state at the snapshot strains (SNAPSHOT_KEYS)
+    <run>/cluster_id.npy      initial cluster of each disk
+    <run>/checkpoint.json     the last checkpoint (the commit point of a resume)
+    <run>/checkpoint_<iter>.yade.gz
+    <run>/vtk/gamma_<g>-spheres-<iter>.vtk   optional, for ParaView
+    <run>/.done               stamp of a finished sweep line
+"""
+import re
+from pathlib import Path
+
+RUN_JSON = "run.json"
+TIMESERIES = "timeseries.csv"
+SNAPSHOTS = "snapshots"
+CLUSTER_ID = "cluster_id.npy"
+CHECKPOINT_JSON = "checkpoint.json"
+CHECKPOINT_GLOB = "checkpoint_*"
+VTK = "vtk"
+DONE_STAMP = ".done"
+
+TIMESERIES_COLUMNS = (
+    "step", "gamma", "time", "Pxx", "Pyy", "Pxy", "Pxy_kinetic", "intact_bonds", "fragments",
+    "mean_fragment_size", "largest_fragment", "kinetic_energy", "contact_number", "bonds_broken",
+    "max_overlap",
+)
+SNAPSHOT_KEYS = (
+    "target_gamma", "gamma", "time", "L", "cell_shear", "positions", "positions_raw", "radii", "masses",
+    "cluster_id", "fragment_id", "velocities", "fluctuation_velocities", "angular_velocities",
+    "disk_stress", "bonds",
+)
+SNAPSHOT_NAME = re.compile(r"^gamma_(?P<gamma>[0-9.eE+-]+)\.npz$")
+
+
+def snapshot_name(gamma):
+    return f"gamma_{gamma:g}.npz"
+
+
+def checkpoint_name(iteration):
+    return f"checkpoint_{iteration}.yade.gz"
+
+
+class RunFolder:
+    """The paths of one run folder."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+
+    @property
+    def run_json(self):
+        return self.path / RUN_JSON
+
+    @property
+    def timeseries(self):
+        return self.path / TIMESERIES
+
+    @property
+    def snapshots(self):
+        return self.path / SNAPSHOTS
+
+    def snapshot(self, gamma):
+        return self.snapshots / snapshot_name(gamma)
+
+    @property
+    def cluster_id(self):
+        return self.path / CLUSTER_ID
+
+    @property
+    def checkpoint_json(self):
+        return self.path / CHECKPOINT_JSON
+
+    def checkpoint(self, iteration):
+        return self.path / checkpoint_name(iteration)
+
+    @property
+    def vtk(self):
+        return self.path / VTK
+
+    def vtk_prefix(self, gamma):
+        return self.vtk / f"gamma_{gamma:g}"
+
+    @property
+    def done_stamp(self):
+        return self.path / DONE_STAMP
