@@ -48,21 +48,21 @@ NPROC := $(shell nproc)
 .PHONY: sweep slurm plan summary figures report demo ensemble lite paper
 
 sweep: deps ## run every line of TABLE (make -j N sweep TABLE=...): only what is missing or failed
-	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table makefile $(TABLE) >/dev/null
+	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py makefile $(TABLE) >/dev/null
 	cd $(ROOT) && $(MAKE) --no-print-directory -k -f runs/$(call STUDY_OF,$(TABLE))/sweep.mk all YADE=$(YADE) || true
-	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table summary $(TABLE)
+	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py summary $(TABLE)
 
 summary: ## done / failed / missing for each run of TABLE
-	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table summary $(TABLE)
+	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py summary $(TABLE)
 
 slurm: deps ## write runs/<study>/sweep.sbatch, a SLURM job array for TABLE (submit with sbatch)
-	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table sbatch $(TABLE)
+	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py sbatch $(TABLE)
 
 results/throughput.json:
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/measure_throughput.py
 
 plan: deps results/throughput.json ## runs, steps, core-hours and disk of TABLE, from this machine's throughput
-	cd $(ROOT) && $(PYTHON) -m postproc.sweep_table plan $(TABLE) \
+	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py plan $(TABLE) \
 	  $$($(PYTHON) -c 'import json; print(json.load(open("results/throughput.json"))["disk_steps_per_s"])')
 
 figures: deps ## all figures of a study: make figures STUDY=demo -> figures/<study>/
@@ -98,7 +98,7 @@ bench-run: deps ## cost of recording/fragments/checkpoints over the bare engine 
 
 .PHONY: bench-sweep bench-figures bench-pack
 bench-sweep: deps ## make -j2 sweep of four demo runs against the same one after another -> results/bench_sweep.json
-	cd $(ROOT) && $(PYTHON) -m postproc.bench_sweep
+	cd $(ROOT) && $(PYTHON) yade_scripts/bench_sweep.py
 
 bench-figures: deps ## all figures and the report for a synthetic study of 30 runs of 30 000 disks
 	cd $(ROOT) && $(PYTHON) -m postproc.bench_figures

@@ -149,6 +149,12 @@ def read_toml(path):
             return tomllib.load(handle)
     except FileNotFoundError:
         raise ParameterError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise ParameterError(f"{path}: is a directory, not a TOML file") from None
+    except OSError as error:
+        raise ParameterError(f"{path}: cannot be read ({error.strerror})") from None
+    except UnicodeDecodeError as error:
+        raise ParameterError(f"{path}: not UTF-8 text (byte {error.start}); a TOML file must be UTF-8") from None
     except tomllib.TOMLDecodeError as error:
         raise ParameterError(f"{path}: not valid TOML ({error})") from None
 

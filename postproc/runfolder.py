@@ -9,8 +9,8 @@ sweep summary, the tests) take names from here; nothing else spells them.
     <run>/cluster_id.npy      initial cluster of each disk
     <run>/checkpoint.json     the last checkpoint (the commit point of a resume)
     <run>/checkpoint_<iter>.yade.gz
-    <run>/vtk/gamma_<g>-spheres-<iter>.vtk   optional, for ParaView
-    <run>/.done               stamp of a finished sweep line
+    <run>/vtk/gamma_<g>.vtk   optional (vtk = true), for ParaView
+    <run>/.done-gamma<g>      stamp of a sweep line finished to gamma_max = g
 """
 import re
 from pathlib import Path
@@ -22,7 +22,7 @@ CLUSTER_ID = "cluster_id.npy"
 CHECKPOINT_JSON = "checkpoint.json"
 CHECKPOINT_GLOB = "checkpoint_*"
 VTK = "vtk"
-DONE_STAMP = ".done"
+DONE_STAMP = ".done-gamma{gamma_max:g}"
 
 TIMESERIES_COLUMNS = (
     "step", "gamma", "time", "Pxx", "Pyy", "Pxy", "Pxy_kinetic", "intact_bonds", "fragments",
@@ -81,9 +81,9 @@ class RunFolder:
     def vtk(self):
         return self.path / VTK
 
-    def vtk_prefix(self, gamma):
-        return self.vtk / f"gamma_{gamma:g}"
+    def vtk_file(self, gamma):
+        return self.vtk / f"gamma_{gamma:g}.vtk"
 
-    @property
-    def done_stamp(self):
-        return self.path / DONE_STAMP
+    def done_stamp(self, gamma_max):
+        """The sweep's stamp of this folder's run finished to gamma_max (a make target)."""
+        return self.path / DONE_STAMP.format(gamma_max=gamma_max)

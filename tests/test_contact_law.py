@@ -8,7 +8,7 @@ independent integration of that law's own force model gives.
 import pytest
 
 from materials import params
-from yade_scripts import pair_checks
+from yade_scripts.lib import pair_checks
 
 
 @pytest.mark.parametrize("variant_name", params.variant_names(pair_checked=True))

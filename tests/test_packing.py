@@ -14,7 +14,7 @@ import pytest
 from materials import params
 from postproc import paths
 from postproc.fragments import fragment_stats
-from yade_scripts import cluster_packing
+from yade_scripts.lib import cluster_packing
 
 N_TEST = 250
 

@@ -18,7 +18,7 @@ from scipy.spatial import cKDTree
 
 from materials import params
 from postproc import paths
-from yade_scripts import cluster_packing, scene_builder
+from yade_scripts.lib import cluster_packing, scene_builder
 
 SMALL_SCENE = dict(n_small=2, N_small=250, n_large=2, N_large=500)
 

@@ -14,12 +14,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import synthetic_scenes
+from yade_scripts.lib import hand_built_scenes as synthetic_scenes
 from materials import params
 from postproc import paths
 from postproc.fragments import fragment_stats
-from yade_scripts import run_config
-from yade_scripts.shear_run import RunError, ShearRun
+from yade_scripts.lib import run_config
+from yade_scripts.lib.shear_run import RunError, ShearRun
 
 
 def write_run(tmp_path, name, scene_path, **keys):
@@ -272,8 +272,8 @@ def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, sce
     outcomes (unchanged, changed) must have been met at least 3 times.
     """
     from yade import Omega
-    from materials.contact_law import scan_bonds
-    from yade_scripts import shear_run
+    from yade_scripts.lib.bond_registry import scan_bonds
+    from yade_scripts.lib import shear_run
 
     O = Omega()
     config = run_config.load_run_config(write_run(tmp_path, "refresh", scenes["lattice"][0], shear_rate=0.01,
@@ -310,7 +310,7 @@ def test_elastic_energy_by_yade_equals_a_sum_over_every_real_interaction(tmp_pat
     sums differ only in order: relative tolerance 1e-12."""
     from yade import Omega
 
-    from yade_scripts import shear_run, shear_state
+    from yade_scripts.lib import shear_run, shear_state
 
     config = run_config.load_run_config(write_run(tmp_path, "energy", scenes["lattice"][0], shear_rate=0.01,
                                                   gamma_max=0.3, start="affine", snapshot_strains=[0.0]))
@@ -329,13 +329,15 @@ def test_elastic_energy_by_yade_equals_a_sum_over_every_real_interaction(tmp_pat
 
 
 def test_a_run_folder_that_predates_a_key_is_the_same_run_at_the_keys_default():
-    """Keys added later (e.g. max_energy_gain) must not make older run folders 'different'
+    """Keys added later (e.g. start) must not make older run folders 'different'
     while they are at their default, nor may bookkeeping keys; any other difference counts."""
     defaults = params.read_toml(paths.RUN_DEFAULTS)
-    current = {"dt": 0.05, "max_energy_gain": defaults["max_energy_gain"]}
+    current = {"dt": 0.05, "start": defaults["start"]}
     assert run_config.same_run({"dt": 0.05}, current) == []
-    assert run_config.same_run({"dt": 0.05}, dict(current, max_energy_gain=0.5)) == ["max_energy_gain"]
-    assert run_config.same_run({"dt": 0.1, "max_energy_gain": 0.05}, current) == ["dt"]
+    assert run_config.same_run({"dt": 0.05}, dict(current, start="affine")) == ["start"]
+    assert run_config.same_run({"dt": 0.1, "start": defaults["start"]}, current) == ["dt"]
     assert run_config.same_run({"dt": 0.05}, dict(current, no_such_key=1)) == ["no_such_key"]
-    # bookkeeping keys (run_config.BOOKKEEPING_KEYS) never make a run different
+    # a larger gamma_max or more snapshot strains extend a run (run_config.EXTENDABLE_KEYS)
+    assert run_config.same_run({"dt": 0.05, "gamma_max": 5.0}, dict(current, gamma_max=10.0)) == []
     assert run_config.same_run({"dt": 0.05, "sync_steps": 5000}, dict(current, sync_steps=20000)) == []
+    assert run_config.same_run({"dt": 0.05, "max_energy_gain": 0.05}, dict(current, max_energy_gain=0.5)) == []

@@ -13,12 +13,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import synthetic_scenes
+from yade_scripts.lib import hand_built_scenes as synthetic_scenes
 from materials import params
 from postproc.figures import stability as stability_figure
-from yade_scripts import run_config, stability
-from yade_scripts.scene_builder import Scene
-from yade_scripts.shear_run import RunError, ShearRun
+from yade_scripts.lib import run_config, stability
+from yade_scripts.lib.scene_builder import Scene
+from yade_scripts.lib.shear_run import RunError, ShearRun
 
 # YADE's dashpot uses the relative velocity times d/(d - overlap) (measured, see
 # stability.py); at the collision's v dt <= 1.5e-3 d this moves the en = 1 crossing

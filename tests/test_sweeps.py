@@ -1,4 +1,5 @@
 """Sweep tables and their executors: the parser, the Make rules, failure reporting, SLURM."""
+import json
 import shutil
 import subprocess
 import uuid
@@ -6,7 +7,9 @@ import uuid
 import pytest
 
 import slurm_cluster
-from postproc import paths, sweep_table
+from postproc import paths
+from postproc.runfolder import RunFolder
+from yade_scripts.lib import sweeps
 
 HEADER = "preset  log_rate  seed  gamma_max\n"
 
@@ -19,7 +22,7 @@ def study_table(tmp_path):
     def make(text):
         table = tmp_path / f"test_{uuid.uuid4().hex[:8]}.table"
         table.write_text(text)
-        made.append(sweep_table.study_dir(table))
+        made.append(sweeps.study_dir(table))
         return table
     yield make
     for folder in made:
@@ -39,17 +42,41 @@ def study_table(tmp_path):
 def test_bad_table_lines_are_named(tmp_path, text, message):
     table = tmp_path / "bad.table"
     table.write_text(text)
-    with pytest.raises(sweep_table.TableError, match=message.replace("(", r"\(").replace(")", r"\)")):
-        sweep_table.parse_table(table)
+    with pytest.raises(sweeps.TableError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        sweeps.parse_table(table)
 
 
 def test_table_lines_are_numbered_as_in_the_file(tmp_path):
     table = tmp_path / "ok.table"
     table.write_text("# a comment\n\n" + HEADER + "demo -2.5 0 5   # first\n= -3.0 = =\n")
-    first, second = sweep_table.parse_table(table)
+    first, second = sweeps.parse_table(table)
     assert (first.lineno, second.lineno) == (4, 5)
     assert (second.preset, second.seed, second.gamma_max) == ("demo", 0, 5.0)
-    assert second.name == "demo_rate-3.0_seed00" and abs(second.shear_rate - 1e-3) < 1e-15
+    assert second.name.startswith("demo_rate-3.0_seed00_frictvisco_dt0.05_rigid_clusters_")
+    assert abs(second.shear_rate - 1e-3) < 1e-15
+
+
+def test_a_folder_name_carries_every_physics_key_and_the_identity_hash(tmp_path):
+    """Each key of a line and every resolved default that changes the run changes the name;
+    gamma_max does not (a larger one extends the same run)."""
+    table = tmp_path / "names.table"
+    table.write_text("preset log_rate seed gamma_max dt variant start\n"
+                     "demo -2.5 0 5 0.05 frictvisco rigid_clusters\n"
+                     "demo -2.5 0 5 0.1 frictvisco rigid_clusters\n"
+                     "demo -2.5 0 5 0.05 viscel rigid_clusters\n"
+                     "demo -2.5 0 5 0.05 frictvisco affine\n"
+                     "demo -2.5 1 5 0.05 frictvisco rigid_clusters\n"
+                     "demo -3.0 0 5 0.05 frictvisco rigid_clusters\n"
+                     "lite -2.5 0 5 0.05 frictvisco rigid_clusters\n")
+    lines = sweeps.parse_table(table)
+    assert len({line.identity for line in lines}) == len(lines)
+    assert [line.name.rsplit("_", 1)[1] for line in lines] == [line.identity for line in lines]
+    table.write_text("preset log_rate seed gamma_max\ndemo -2.5 0 10\n")
+    (longer,) = sweeps.parse_table(table)
+    assert longer.name == lines[0].name, "gamma_max must not change the run's identity"
+    changed = dict(lines[0].physics)
+    changed["material"] = dict(changed["material"], eta_n=0.5)
+    assert sweeps.run_config.identity_hash(changed) != lines[0].identity
 
 
 def make_sweep(table, *extra):
@@ -63,9 +90,9 @@ def test_make_sweep_runs_what_is_missing_reports_failures_and_never_redoes(study
     table = study_table(HEADER.replace("gamma_max", "gamma_max  dt") +
                         "tiny  -2.0  0  0.05  0.05\ntiny  -2.5  0  0.05  0.05\ntiny  -2.0  0  0.05  5.0\n")
     first = make_sweep(table, "-j2")
-    assert "2 done, 1 failed, 0 missing" in first.stdout, first.stdout + first.stderr
-    assert "failed   tiny_rate-2.0_seed00_dt5  (log runs/" in first.stdout
-    lines = sweep_table.parse_table(table)
+    assert "2 done, 0 short, 1 failed, 0 missing, 0 differs" in first.stdout, first.stdout + first.stderr
+    lines = sweeps.parse_table(table)
+    assert f"failed   {lines[2].name}  (log runs/" in first.stdout
     stamps = [line.done_stamp for line in lines[:2]]
     assert all(stamp.exists() for stamp in stamps)
     mtimes = [stamp.stat().st_mtime for stamp in stamps]
@@ -81,7 +108,7 @@ def test_slurm_array_runs_two_lines(study_table, tmp_path):
     if reason:
         pytest.skip(reason)
     table = study_table(HEADER + "tiny  -2.0  1  0.05\ntiny  -2.5  1  0.05\n")
-    script = sweep_table.write_sbatch(table)
+    script = sweeps.write_sbatch(table)
     cluster = slurm_cluster.LocalCluster(tmp_path / "slurm")
     try:
         cluster.start()
@@ -89,8 +116,8 @@ def test_slurm_array_runs_two_lines(study_table, tmp_path):
     finally:
         cluster.stop()
     assert result.returncode == 0, result.stdout + result.stderr
-    for line in sweep_table.parse_table(table):
-        assert sweep_table.run_status(line) == "done", (line.name, list(line.run_dir.iterdir()))
+    for line in sweeps.parse_table(table):
+        assert sweeps.run_status(line) == "done", (line.name, list(line.run_dir.iterdir()))
 
 
 def test_yade_batch_runs_the_same_table(study_table, tmp_path):
@@ -99,12 +126,34 @@ def test_yade_batch_runs_the_same_table(study_table, tmp_path):
     result = subprocess.run(["yade-batch", "-j", "1", "--log", str(tmp_path / "batch.%.log"), str(table),
                              "yade_scripts/sweep_run.py"], cwd=paths.ROOT, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stdout + result.stderr
-    (line,) = sweep_table.parse_table(table)
-    assert sweep_table.run_status(line) == "done", result.stdout
+    (line,) = sweeps.parse_table(table)
+    assert sweeps.run_status(line) == "done", result.stdout
 
 
 def test_plan_without_a_throughput_prints_the_usage(tmp_path, capsys):
     table = tmp_path / "t.table"
     table.write_text(HEADER + "demo -2.5 0 5\n")
-    assert sweep_table.main(["plan", str(table)]) == 2
+    assert sweeps.main(["plan", str(table)]) == 2
     assert "usage:" in capsys.readouterr().err
+
+
+def test_a_raised_gamma_max_extends_the_finished_run(study_table):
+    """Edit gamma_max in a table: make sweep extends the finished run in its own folder
+    (never 'done' without running, never a new run from gamma 0)."""
+    table = study_table(HEADER + "tiny  -2.0  0  0.02\n")
+    first = make_sweep(table)
+    (short,) = sweeps.parse_table(table)
+    assert sweeps.run_status(short) == "done", first.stdout + first.stderr
+    rows_before = len(RunFolder(short.run_dir).timeseries.read_text().splitlines())
+    table.write_text(HEADER + "tiny  -2.0  0  0.04\n")
+    (longer,) = sweeps.parse_table(table)
+    assert longer.run_dir == short.run_dir
+    assert sweeps.run_status(longer) == "short"
+    second = make_sweep(table)
+    assert "1 done, 0 short" in second.stdout, second.stdout + second.stderr
+    recorded = json.loads(RunFolder(longer.run_dir).run_json.read_text())
+    assert recorded["config"]["gamma_max"] == 0.04 and len(recorded["extensions"]) == 1
+    assert abs(recorded["gamma_reached"] - 0.04) < 1e-9
+    rows = RunFolder(longer.run_dir).timeseries.read_text().splitlines()
+    # the header plus one row per 0.01 of strain from 0: the extension continued the rows
+    assert len(rows) == 1 + 5 and rows_before == 1 + 3, rows

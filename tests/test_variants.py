@@ -9,15 +9,15 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 from yade.wrapper import InsertionSortCollider
 
-import synthetic_scenes
+from yade_scripts.lib import hand_built_scenes as synthetic_scenes
 from materials import params
-from materials.contact_law import SIZE_SMALL, ContactModel
+from yade_scripts.lib.contact_law import SIZE_SMALL, ContactModel
 from postproc.accuracy import ADEQUATE_SIGMAS
 from postproc.figures import speed_accuracy_variants as figure
-from yade_scripts import run_config
-from yade_scripts.pair_checks import PairScene
-from yade_scripts.shear_run import ShearRun
-from yade_scripts.shear_run import steps as run_steps
+from yade_scripts.lib import run_config
+from yade_scripts.lib.pair_checks import PairScene
+from yade_scripts.lib.shear_run import ShearRun
+from yade_scripts.lib.shear_run import steps as run_steps
 
 O = Omega()
 

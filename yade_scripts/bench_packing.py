@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
 from materials import params  # noqa: E402
 from postproc import paths  # noqa: E402
-from yade_scripts import cluster_packing  # noqa: E402
+from yade_scripts.lib import cluster_packing  # noqa: E402
 
 USAGE = "usage: bench_packing.py [N ...] [--seed S]"
 DEFAULT_SIZES = (500, 1000)

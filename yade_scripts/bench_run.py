@@ -21,8 +21,10 @@ sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 import tempfile  # noqa: E402
 
 from materials import params  # noqa: E402
-from postproc import paths, sweep_table  # noqa: E402
-from yade_scripts import benchmarks, sweep_run  # noqa: E402
+from postproc import paths
+from yade_scripts.lib import sweeps  # noqa: E402
+from yade_scripts.lib import scene_builder
+from yade_scripts.lib.bench import benchmarks  # noqa: E402
 
 STEPS = {"demo": 3162, "lite": 1264}  # the start of a run: a few seconds, 0.5 resp. 0.2 in gamma at 10^-2.5
 RATES_FROM = paths.MATERIALS / "sweeps" / "demo.table"
@@ -101,10 +103,10 @@ def describe(preset, label, r):
 def main():
     presets = sys.argv[1:] or ["demo", "lite"]
     defaults = params.read_toml(paths.RUN_DEFAULTS)
-    log_rates = sorted({line.log_rate for line in sweep_table.parse_table(RATES_FROM)}, reverse=True)
+    log_rates = sorted({line.log_rate for line in sweeps.parse_table(RATES_FROM)}, reverse=True)
     report = {}
     for preset in presets:
-        scene = sweep_run.ensure_scene(preset, 0)
+        scene = scene_builder.ensure_scene(preset, 0)
         report[preset] = {}
         events = scheduled_event_costs(scene)
         for log_rate in log_rates:
@@ -118,7 +120,7 @@ def main():
         report[preset][f"whole_run_{log_rates[0]:g}"] = r
         describe_whole_run(preset, r)
         for study in STUDIES:
-            lines = sweep_table.parse_table(paths.MATERIALS / "sweeps" / f"{study}.table")
+            lines = sweeps.parse_table(paths.MATERIALS / "sweeps" / f"{study}.table")
             share = benchmarks.study_overhead(lines, measured, defaults)
             report[preset][f"study_{study}"] = share
             print(f"{preset}: the {study} study ({len(lines)} runs, weighted by their steps) would spend at most "

@@ -15,7 +15,7 @@ sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
 from materials import params  # noqa: E402
 from postproc import paths, plotting  # noqa: E402
-from yade_scripts import scene_builder  # noqa: E402
+from yade_scripts.lib import scene_builder  # noqa: E402
 
 USAGE = "usage: build_scene.py PRESET SEED [n_small N_small n_large N_large]"
 

@@ -11,13 +11,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
 from postproc import paths  # noqa: E402
-from yade_scripts import benchmarks, sweep_run  # noqa: E402
+from yade_scripts.lib import scene_builder
+from yade_scripts.lib.bench import benchmarks  # noqa: E402
 
 PRESET, SEED, GAMMA = "demo", 0, 0.2
 
 
 def main():
-    scene = sweep_run.ensure_scene(PRESET, SEED)
+    scene = scene_builder.ensure_scene(PRESET, SEED)
     folder = Path(tempfile.mkdtemp(prefix="throughput_"))
     seconds, steps, disks, _ = benchmarks.engine_loop(benchmarks.bench_config(scene, folder, GAMMA))
     rate = steps * disks / seconds

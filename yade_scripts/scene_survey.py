@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 
 from materials import params  # noqa: E402
 from postproc import paths  # noqa: E402
-from yade_scripts import scene_builder  # noqa: E402
+from yade_scripts.lib import scene_builder  # noqa: E402
 
 USAGE = "usage: scene_survey.py PRESET SEED [SEED ...]"
 COLUMNS = (  # key in the row, header, format

@@ -24,23 +24,21 @@ import yade  # noqa: E402
 from materials import params  # noqa: E402
 from postproc import paths  # noqa: E402
 from postproc.paths import PAIR_TIME_STEP_RESULTS, STABILITY_RESULTS  # noqa: E402
-from yade_scripts import run_config, stability, sweep_run  # noqa: E402
-from yade_scripts.shear_run import project_commit  # noqa: E402
+from yade_scripts.lib import hand_built_scenes, run_config, scene_builder, stability  # noqa: E402
+from yade_scripts.lib.provenance import project_commit  # noqa: E402
 
 LATTICE_SCENE = paths.SCENES / "stability_lattice.npz"
 
 
 def lattice_scene(material, lattice):
     """Triangular-lattice clusters, built by the tests' hand-built scene generator."""
-    sys.path.insert(0, str(paths.ROOT / "tests"))
-    import synthetic_scenes
-    synthetic_scenes.lattice_cluster_scene(LATTICE_SCENE, material, lattice["clusters_per_side"],
+    hand_built_scenes.lattice_cluster_scene(LATTICE_SCENE, material, lattice["clusters_per_side"],
                                            lattice["cluster_radius"], lattice["spacing"])
     return LATTICE_SCENE
 
 
 def demo_scene(sc):
-    return sweep_run.ensure_scene(sc["demo_preset"], sc["demo_seed"])
+    return scene_builder.ensure_scene(sc["demo_preset"], sc["demo_seed"])
 
 
 def write_json(path, data):

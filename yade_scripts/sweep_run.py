@@ -16,9 +16,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
 from materials import params  # noqa: E402
-from postproc import paths, sweep_table  # noqa: E402
 from postproc.files import write_text_atomic  # noqa: E402
-from yade_scripts import run_config  # noqa: E402
+from yade_scripts.lib import run_config, scene_builder, sweeps  # noqa: E402
 
 
 def table_and_line(argv):
@@ -29,7 +28,7 @@ def table_and_line(argv):
     if ":" in batch:
         table, line = batch.rsplit(":", 1)
         return table, int(line)
-    raise sweep_table.TableError("usage: sweep_run.py TABLE LINE (or run under yade-batch)")
+    raise sweeps.TableError("usage: sweep_run.py TABLE LINE (or run under yade-batch)")
 
 
 def write_config(line):
@@ -38,28 +37,28 @@ def write_config(line):
     return write_text_atomic(line.config_file, f"# {line.table}:{line.lineno}\n" + text)
 
 
-def ensure_scene(preset, seed):
-    """The scene file of (preset, seed), built first if it is missing."""
-    path = paths.scene_file(preset, seed)
-    if path.exists():
-        return path
-    from yade_scripts import scene_builder
-    spec = scene_builder.load_spec(preset, seed)
-    scene = scene_builder.build_preset_scene(spec, progress=lambda m: print(m, file=sys.stderr, flush=True))
-    scene_builder.save_scene(scene, path)
-    return path
+def check_identity(line, config):
+    """The run must be the one the line names: a scene file built from other parameters
+    (an old packing.toml, say) would silently make another run under the line's name."""
+    made = config.physics()
+    if run_config.identity_hash(made) != line.identity:
+        parts = [part for part in made if made[part] != line.physics[part]]
+        raise params.ParameterError(f"{config.scene_path}: this scene file gives the run another identity than "
+                                    f"the table line (differs in: {', '.join(parts)}); it was built from other "
+                                    "parameters: delete it to rebuild it")
 
 
 def main():
     try:
         table, lineno = table_and_line(sys.argv[1:])
-        line = sweep_table.line_by_number(table, lineno)
-        ensure_scene(line.preset, line.seed)
+        line = sweeps.line_by_number(table, lineno)
+        scene_builder.ensure_scene(line.preset, line.seed)
         config = run_config.load_run_config(write_config(line))
-    except (sweep_table.TableError, params.ParameterError, RuntimeError, ValueError) as error:
+        check_identity(line, config)
+    except (sweeps.TableError, params.ParameterError, RuntimeError, ValueError) as error:
         print(f"sweep_run: {error}", file=sys.stderr)
         sys.exit(2)
-    from yade_scripts import shear_run
+    from yade_scripts.lib import shear_run
     shear_run.execute_or_exit(shear_run.prepare(config, "sweep_run"), "sweep_run")
     line.done_stamp.touch()
     sys.exit(0)

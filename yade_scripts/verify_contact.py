@@ -14,7 +14,7 @@ sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 from materials import params  # noqa: E402
 from postproc import paths  # noqa: E402
 from postproc.files import write_text_atomic  # noqa: E402
-from yade_scripts import pair_checks  # noqa: E402
+from yade_scripts.lib import pair_checks  # noqa: E402
 
 
 def run_checks(variant_names):

@@ -38,12 +38,12 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 
 from materials import params
-from materials.contact_law import SIZE_SMALL, ContactModel
+from yade_scripts.lib.contact_law import SIZE_SMALL, ContactModel
 from postproc import paths, reference_contact
-from yade_scripts import pair_checks, run_config, scene_builder
-from yade_scripts.bond_network import bond_network_critical_dt, bond_network_dynamical_matrix
-from yade_scripts.pair_checks import PairScene
-from yade_scripts.shear_run import RunError, ShearRun
+from yade_scripts.lib import pair_checks, run_config, scene_builder
+from yade_scripts.lib.bond_network import bond_network_critical_dt, bond_network_dynamical_matrix
+from yade_scripts.lib.pair_checks import PairScene
+from yade_scripts.lib.shear_run import RunError, ShearRun
 
 O = Omega()
 STABILITY_CONFIG = paths.STABILITY_CONFIG

@@ -7,11 +7,10 @@ rectangular. gamma is gamma_dot times the time since the start.
 All events (records, broken-bond checks, end) are counted in steps from the
 start, so that a resumed run repeats exactly what an uninterrupted one does.
 """
-import datetime
+import dataclasses
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -21,13 +20,17 @@ from yade import Omega
 from yade.minieigenHP import Matrix3, Vector3
 
 from materials import params
-from materials.contact_law import BondRegistry, ContactModel, scan_bonds
+from yade_scripts.lib.bond_registry import BondRegistry, scan_bonds
+from yade_scripts.lib.contact_law import ContactModel
 from postproc import paths
 from postproc.files import write_text_atomic
 from postproc.fragments import fragment_stats
-from yade_scripts import scene_builder, shear_state
-from yade_scripts.energy_balance import CHECKED_LAWS, EnergyBalance
-from yade_scripts.run_config import resolve, same_run
+from postproc.vtk_files import write_vtk
+from postproc.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
+from yade_scripts.lib import scene_builder, shear_state
+from yade_scripts.lib.energy_balance import CHECKED_LAWS, EnergyBalance
+from yade_scripts.lib.provenance import now, project_commit
+from yade_scripts.lib.run_config import BOOKKEEPING_KEYS, identity_hash, resolve, same_run
 
 O = Omega()
 CELL_DEPTH = 10.0  # in d: the periodic cell must be deeper than twice the largest Aabb
@@ -37,6 +40,9 @@ CELL_DEPTH = 10.0  # in d: the periodic cell must be deeper than twice the large
 HEALTH_CHECK_EVERY = 10
 KICK_STEP_FRACTION = 1e-9  # length of the step that switches the shear on, relative to dt
 SYNC_SLOT = "shear_run_sync"
+# A resumed or extended run keeps its folder's values of these (its own reload points and limits);
+# the wall-clock intervals of checkpoints and progress lines are the run file's.
+KEPT_ON_RESUME = tuple(k for k in BOOKKEEPING_KEYS if k not in ("checkpoint_interval_s", "progress_interval_s"))
 
 
 def steps(n):
@@ -50,27 +56,14 @@ class RunError(RuntimeError):
     """The run cannot start, or stopped on a numerical failure."""
 
 
-def project_commit():
-    try:
-        commit = subprocess.run(["git", "-C", str(paths.ROOT), "rev-parse", "HEAD"], capture_output=True,
-                                text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(paths.ROOT), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-        return commit + ("-dirty" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
-def now():
-    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
-
-
-
 class ShearRun:
     def __init__(self, config, log=sys.stderr):
         self.config = config
         self.log = log
         self.out = config.output_dir
+        self.physics = config.physics()
+        self.identity = identity_hash(self.physics)
+        self.folder = RunFolder(self.out)
         self.material = params.load_material(resolve(config.material))
         self.variant = params.load_variant(config.variant)
         self.steps_total = int(round(config.gamma_max / (config.shear_rate * config.dt)))
@@ -93,31 +86,40 @@ class ShearRun:
     # -- files ---------------------------------------------------------------
     @property
     def run_json(self):
-        return self.out / "run.json"
+        return self.folder.run_json
 
     @property
     def timeseries(self):
-        return self.out / "timeseries.csv"
+        return self.folder.timeseries
 
     @property
     def checkpoint_json(self):
-        return self.out / "checkpoint.json"
+        return self.folder.checkpoint_json
 
     def snapshot_path(self, gamma):
-        return self.out / "snapshots" / f"gamma_{gamma:g}.npz"
+        return self.folder.snapshot(gamma)
 
     def status(self):
-        """'new', 'resume' or 'finished'; refuses a folder that holds a different run."""
+        """'new', 'resume', 'extend' (finished, now asked for a larger gamma_max) or 'finished';
+        refuses a folder that holds a different run."""
         if not self.run_json.exists():
             if self.out.exists() and any(self.out.iterdir()):
                 raise RunError(f"output folder {self.out} is not empty and holds no run.json")
             return "new"
         recorded = json.loads(self.run_json.read_text())
         changed = same_run(recorded.get("config", {}), self.config.as_dict())
+        if recorded.get("identity") != self.identity:
+            changed.insert(0, "identity: material, variant or scene parameters (recorded "
+                              f"{recorded.get('identity', 'none')}, now {self.identity})")
         if changed:
             raise RunError(f"output folder {self.out} holds a different run (differs in: {', '.join(changed)})")
         if recorded.get("status") == "finished":
-            return "finished"
+            if recorded.get("steps_done", self.steps_total) >= self.steps_total:
+                return "finished"
+            if not self.checkpoint_json.exists():
+                raise RunError(f"output folder {self.out}: finished to gamma {recorded.get('gamma_reached')} "
+                               f"without a final checkpoint, cannot extend it to {self.config.gamma_max}")
+            return "extend"
         return "resume" if self.checkpoint_json.exists() else "new"
 
     # -- building ------------------------------------------------------------
@@ -205,14 +207,14 @@ class ShearRun:
 
     def save_checkpoint(self):
         """Write checkpoint_<iter>.yade.gz, then reload the scene from it (see sync)."""
-        name = f"checkpoint_{O.iter}.yade.gz"
-        target = self.out / name
+        target = self.folder.checkpoint(O.iter)
+        name = target.name
         tmp = self.out / (name + ".tmp.yade.gz")
         O.save(str(tmp))
         os.replace(tmp, target)
         O.load(str(target))
         previous = json.loads(self.checkpoint_json.read_text())["file"] if self.checkpoint_json.exists() else None
-        state = dict(self.state, file=name, iter=O.iter, cluster_id_file="cluster_id.npy")
+        state = dict(self.state, file=name, iter=O.iter, cluster_id_file=self.folder.cluster_id.name)
         write_text_atomic(self.checkpoint_json, json.dumps(state, indent=1))  # the commit point
         if previous and previous != name:
             (self.out / previous).unlink(missing_ok=True)
@@ -280,9 +282,7 @@ class ShearRun:
         np.savez_compressed(tmp, target_gamma=target, **arrays)
         os.replace(tmp, path)
         if self.config.vtk:
-            from yade.export import VTKExporter
-            VTKExporter(str(self.out / "vtk" / f"gamma_{target:g}")).exportSpheres(what=dict(
-                velocity="b.state.vel", cluster="b.id"))
+            write_vtk(self.folder.vtk_file(target), arrays, f"{self.out.name} gamma {gamma:.6g}")
 
     def check_health(self, gamma, finite, overlap, kinetic_energy):
         """Stop on a numerical failure; the failing state is not written as a row."""
@@ -317,24 +317,36 @@ class ShearRun:
         self.out.mkdir(parents=True, exist_ok=True)
         wall_start = time.time()
         if status == "new":
-            for stale in self.out.glob("checkpoint_*"):
+            for stale in self.out.glob(CHECKPOINT_GLOB):
                 stale.unlink()
             self.build()
-            np.save(self.out / "cluster_id.npy", self.cluster_id)
-            self.write_run_json(config=self.config.as_dict(), seed=self.config.seed, status="running",
+            np.save(self.folder.cluster_id, self.cluster_id)
+            self.write_run_json(config=self.config.as_dict(), identity=self.identity, physics=self.physics,
+                                seed=self.config.seed, status="running",
                                 yade_version=yade.config.version, project_commit=project_commit(),
                                 started=now(), threads=O.numThreads, steps_total=self.steps_total, scene_info=self.scene_info,
                                 snapshot_strains_kept=list(self.config.kept_snapshot_strains),
                                 steps_per_record=self.steps_per_record, wall_time_s=0.0, resumes=[])
-            self.timeseries.write_text(",".join(shear_state.TIMESERIES_COLUMNS) + "\n")
+            self.timeseries.write_text(",".join(TIMESERIES_COLUMNS) + "\n")
         else:
             self.resume()
             recorded = json.loads(self.run_json.read_text())
-            # the folder's sync points, not the run file's: see run_config.BOOKKEEPING_KEYS
-            self.sync_steps = self.sync_points_every(recorded["config"].get("sync_steps", self.config.sync_steps))
+            # the folder's sync points and limits, not the run file's: see run_config.BOOKKEEPING_KEYS
+            kept = {k: v for k, v in recorded["config"].items() if k in KEPT_ON_RESUME}
+            self.config = dataclasses.replace(self.config, **kept)
+            self.sync_steps = self.sync_points_every(self.config.sync_steps)
             self.write_run_json(resumes=recorded.get("resumes", []) + [{"at": now(), "step": self.steps_done()}],
                                 project_commit_on_resume=project_commit())
-            print(f"{self.out}: resuming at gamma = {self.gamma():.4f}", file=self.log)
+            if status == "extend":
+                config = dict(recorded["config"], gamma_max=self.config.gamma_max,
+                              snapshot_strains=list(self.config.snapshot_strains))
+                self.write_run_json(config=config, status="running", steps_total=self.steps_total,
+                                    snapshot_strains_kept=list(self.config.kept_snapshot_strains),
+                                    extensions=recorded.get("extensions", []) + [
+                                        {"at": now(), "from_gamma": recorded.get("gamma_reached"),
+                                         "to_gamma_max": self.config.gamma_max}])
+            print(f"{self.out}: {'extending' if status == 'extend' else 'resuming'} at gamma = {self.gamma():.4f}"
+                  f" (to {self.config.gamma_max:g})", file=self.log)
         previous_wall = json.loads(self.run_json.read_text()).get("wall_time_s", 0.0)
         self.wall_time = lambda: previous_wall + time.time() - wall_start
         try:

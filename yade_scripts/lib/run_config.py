@@ -1,23 +1,73 @@
-"""A shear run's configuration: one TOML file, checked in full before anything runs.
+"""A shear run's configuration: one TOML file, checked in full before anything runs, and its identity.
 
 Importable without YADE, so that bad input is refused before the engine starts.
+
+A run's identity is everything that changes its results: the run keys of
+IDENTITY_KEYS, the material's and the variant's resolved values and the
+parameters that made the scene. Its hash names the run folder (sweeps) and is
+recorded in run.json, so that a changed default gives a new folder and never
+renames, reuses or orphans an old one. gamma_max is not part of it: a run to a
+larger strain continues the same trajectory (the folder is extended).
 """
+import hashlib
+import json
 import math
+import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+import numpy as np
+
 from materials import params
 from postproc import paths
-from yade_scripts.bond_network import bond_network_critical_dt, load_scene_arrays
+from yade_scripts.lib.bond_network import bond_network_critical_dt, load_scene_arrays
 
 STARTS = ("affine", "rest", "rigid_clusters")
 REQUIRED = ("scene", "shear_rate", "gamma_max", "output")
 DEFAULTS_FILE = paths.RUN_DEFAULTS
+# Keys that change the trajectory (record_interval too: each record makes the bond list exact).
+IDENTITY_KEYS = ("shear_rate", "dt", "start", "record_interval", "seed")
 # Keys that change neither the physics nor what a run records (sync_steps moves
-# the reloads, which reorder force sums: round-off only). A folder recorded with
-# other values holds the same run, and a resumed run keeps the folder's
-# sync_steps, so that it still repeats its uninterrupted self exactly.
-BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "sync_steps")
+# the reloads, which reorder force sums: round-off only; the limits only stop a
+# failing run). A folder recorded with other values holds the same run, and a
+# resumed run keeps the folder's values, so that it still repeats its
+# uninterrupted self exactly.
+BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "sync_steps", "max_overlap",
+                    "max_kinetic_energy_per_disk", "max_energy_gain", "energy_check_steps", "stability_fraction")
+# Keys a finished run may be asked to go beyond: it is extended (resumed), never redone.
+EXTENDABLE_KEYS = ("gamma_max", "snapshot_strains")
+HASH_LENGTH = 8
+# Errors numpy raises on a scene file that is not one (random bytes, truncated, wrong arrays).
+SCENE_READ_ERRORS = (OSError, EOFError, ValueError, KeyError, zipfile.BadZipFile)
+
+
+def _material_values(material_dict):
+    return {k: v for k, v in material_dict.items() if k != "source"}
+
+
+def physics(run_keys, material, variant, scene_metadata):
+    """Everything that changes a run's results, as plain data (see the module's note)."""
+    return {
+        "run": {key: run_keys[key] for key in IDENTITY_KEYS},
+        "material": _material_values(material.as_dict()),
+        "variant": {k: v for k, v in variant.as_dict().items() if k != "name"},
+        "scene": {"spec": scene_metadata.get("spec"), "packing": scene_metadata.get("packing"),
+                  "material": _material_values(scene_metadata.get("material", {}))},
+    }
+
+
+def identity_hash(physics_dict):
+    text = json.dumps(physics_dict, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:HASH_LENGTH]
+
+
+def scene_metadata(path):
+    """The parameters a scene file was made from (its metadata), without loading its arrays."""
+    try:
+        with np.load(path) as data:
+            return json.loads(str(data["metadata"]))
+    except SCENE_READ_ERRORS + (json.JSONDecodeError,) as error:
+        raise params.ParameterError(f"{path}: not a readable scene file ({type(error).__name__}: {error})") from None
 
 
 @dataclass(frozen=True)
@@ -56,23 +106,29 @@ class RunConfig:
     def scene_path(self):
         return resolve(self.scene)
 
+    def physics(self):
+        """This run's identity (see physics), from its material, variant and scene files."""
+        material = params.load_material(resolve(self.material))
+        return physics(self.as_dict(), material, params.load_variant(self.variant), scene_metadata(self.scene_path))
+
     @property
     def kept_snapshot_strains(self):
         return tuple(g for g in self.snapshot_strains if g <= self.gamma_max + 1e-12)
 
 
 def same_run(recorded, current):
-    """Keys in which a run folder's recorded configuration differs from the current one.
+    """Keys in which a run folder's recorded configuration differs from the current one,
+    leaving out BOOKKEEPING_KEYS and EXTENDABLE_KEYS (see resume and extension in shear_run).
 
     A key the recorded run did not have yet (it predates the key) counts as
     equal when the current value is the key's default: the run was made with
-    the behaviour that default keeps. BOOKKEEPING_KEYS never differ.
+    the behaviour that default keeps.
     """
     defaults = params.read_toml(DEFAULTS_FILE)
     missing = object()
     differ = []
     for key, value in current.items():
-        if key in BOOKKEEPING_KEYS:
+        if key in BOOKKEEPING_KEYS or key in EXTENDABLE_KEYS:
             continue
         old = recorded.get(key, missing)
         if old is missing:
@@ -108,7 +164,11 @@ def stability_limit(material, scene_path, fraction):
     """The largest dt a run accepts on this scene, with the two critical steps it comes from:
     fraction x min(one contact, the scene's bond network)."""
     one_contact = critical_time_step(material)
-    network = bond_network_critical_dt(load_scene_arrays(scene_path), material)["dt"]
+    try:
+        arrays = load_scene_arrays(scene_path)
+    except SCENE_READ_ERRORS as error:
+        raise params.ParameterError(f"{scene_path}: not a readable scene file ({type(error).__name__}: {error})") from None
+    network = bond_network_critical_dt(arrays, material)["dt"]
     return fraction * min(one_contact, network), one_contact, network
 
 

@@ -4,19 +4,16 @@ Bonds are CohFrictPhys (Law2_ScGeom6D_CohFrictPhys_CohesionMoment) with
 normalAdhesion = Fn0, shearAdhesion = Ft0 and a friction slope Ft0/Fn0 while
 intact, which is exactly the paper's envelope |Ft| >= Ft0 (1 + Fn/Fn0).
 Every other contact gets the variant's unbonded law (see variants.toml).
-A BondRegistry finds broken bonds and erases their interactions, so that a
-broken pair still in contact comes back as an ordinary unbonded contact (mu,
-dashpot) instead of sliding on the bond's slope Ft0/Fn0.
+The bond registry (bond_registry.py) finds broken bonds and erases their
+interactions, so that a broken pair still in contact comes back as an ordinary
+unbonded contact (mu, dashpot) instead of sliding on the bond's slope Ft0/Fn0.
 """
 import math
-from itertools import compress
-from operator import attrgetter
 
 import numpy as np
 from yade import Omega, utils
 from yade.wrapper import (
     CohFrictMat,
-    CohFrictPhys,
     ForceResetter,
     FrictViscoMat,
     Bo1_Sphere_Aabb,
@@ -36,8 +33,6 @@ from yade.wrapper import (
 from yade.minieigenHP import Vector3
 
 O = Omega()
-_MADE_REAL = attrgetter("iterMadeReal")
-_COHESION_BROKEN = attrgetter("cohesionBroken")
 
 # Cohesion used only during the bonding step, so that no bond breaks before
 # the per-bond thresholds are written (they replace it right after).
@@ -254,151 +249,3 @@ class ContactModel:
                 raise RuntimeError(f"{len(missing)} listed bonds were not detected by YADE, e.g. {sorted(missing)[0]}")
         self.use_unbonded_materials()
         return np.array(sorted(bonds), dtype=np.int64).reshape(-1, 2)
-
-
-def bond_is_intact(interaction):
-    phys = interaction.phys
-    return isinstance(phys, CohFrictPhys) and not phys.cohesionBroken
-
-
-def scan_bonds(bond_slope):
-    """One pass over the interactions: intact bonds (sorted (n, 2) array, id1 < id2),
-    and broken bonds still in contact (list of pairs).
-
-    A broken bond is a CohFrictPhys flagged cohesionBroken that still has the
-    bond's friction slope; in the cohfrict variant ordinary contacts are
-    CohFrictPhys too, but with the slope mu.
-    """
-    ids, broken = [], []
-    for inter in O.interactions:
-        if not inter.isReal:
-            continue
-        phys = inter.phys
-        if type(phys) is CohFrictPhys:
-            if not phys.cohesionBroken:
-                ids.append(inter.id1)
-                ids.append(inter.id2)
-            elif abs(phys.tangensOfFrictionAngle - bond_slope) <= 1e-9 * bond_slope:
-                broken.append((min(inter.id1, inter.id2), max(inter.id1, inter.id2)))
-    return _sorted_pairs(np.array(ids, dtype=np.int64).reshape(-1, 2)), broken
-
-
-def _sorted_pairs(pairs):
-    pairs = np.sort(pairs, axis=1)
-    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
-
-
-def cohesive_law():
-    """The CohFrictPhys law functor of the running scene's InteractionLoop."""
-    for engine in O.engines:
-        if isinstance(engine, InteractionLoop):
-            for functor in engine.lawDispatcher.functors:
-                if isinstance(functor, Law2_ScGeom6D_CohFrictPhys_CohesionMoment):
-                    return functor
-    raise RuntimeError("the scene has no Law2_ScGeom6D_CohFrictPhys_CohesionMoment")
-
-
-class _Gone:
-    """Stands for a listed bond whose interaction or bond phys a loaded scene no longer has."""
-    iterMadeReal = -1
-    cohesionBroken = True
-    isReal = False
-
-
-_GONE = _Gone()
-
-
-def _bond_phys(interaction):
-    phys = interaction.phys if interaction.isReal else None
-    return phys if type(phys) is CohFrictPhys else _GONE
-
-
-class BondRegistry:
-    """The list of intact bonds, kept up to date from YADE's interactions.
-
-    A bond is broken when its interaction is gone (tension) or flagged
-    cohesionBroken (shear). A broken bond still in contact is erased, so the
-    collider gives the pair the unbonded law at the next step.
-
-    The registry holds each listed bond's Interaction and CohFrictPhys objects,
-    so that a refresh reads two plain fields per bond (~0.07 us each through
-    attrgetter) instead of asking the container for every interaction:
-    - the law resets the Interaction of a bond broken in tension (iterMadeReal
-      becomes -1), and if the pair touches again the collider reuses that object
-      as an ordinary contact, made real after the bond was made;
-    - a bond broken in shear keeps its Interaction, and its CohFrictPhys says
-      cohesionBroken.
-    A loaded scene (sync, resume) has new objects: the registry binds again
-    when the scene's first body is no longer the one it bound to.
-    """
-
-    def __init__(self, bonds, bond_slope):
-        self.bond_slope = bond_slope
-        self._dissipation_seen = None
-        # Bonds are made before the registry: a younger interaction is an ordinary contact.
-        self.made_before = O.iter
-        self._set_bonds(np.asarray(bonds, dtype=np.int64).reshape(-1, 2))
-        self.initial_count = len(self.bonds)
-        self.version = 0  # grows whenever the bond list changes (callers cache on it)
-
-    def _set_bonds(self, bonds):
-        self.bonds = bonds
-        self._bind()
-
-    def _bind(self):
-        """Hold the Interaction and CohFrictPhys of every listed bond in the current scene."""
-        # a held Body keeps its address taken, so a loaded scene's first body cannot reuse it
-        self._bound_to = O.bodies[0] if len(O.bodies) else None
-        self._bound_repr = repr(self._bound_to)
-        has, interactions = O.interactions.has, O.interactions
-        self._interactions = [interactions[a, b] if has(a, b) else _GONE for a, b in self.bonds.tolist()]
-        self._phys = [_bond_phys(inter) for inter in self._interactions]
-
-    def _bound_to_this_scene(self):
-        return repr(O.bodies[0] if len(O.bodies) else None) == self._bound_repr
-
-    def update_if_sheared(self):
-        """Update only if a bond broke in shear since the last update (cheap test, every few steps).
-
-        A bond that breaks in shear stays a CohFrictPhys contact sliding on the
-        bond's slope; the law's plastic dissipation grows while it slides.
-        Bonds broken in tension are erased by the law itself and need no hurry.
-        """
-        if cohesive_law().plasticDissipation() == self._dissipation_seen:
-            return 0
-        return self.refresh()
-
-    def refresh(self):
-        """Make the bond list exact at this step; return how many broke since the last call."""
-        self._dissipation_seen = cohesive_law().plasticDissipation()
-        if not self._bound_to_this_scene():
-            self._bind()
-        count = len(self._interactions)
-        made = np.fromiter(map(_MADE_REAL, self._interactions), dtype=np.int64, count=count)
-        flagged = np.fromiter(map(_COHESION_BROKEN, self._phys), dtype=bool, count=count)
-        gone = (made < 0) | (made >= self.made_before)  # reset by the law, or an ordinary contact since
-        sheared = flagged & ~gone  # broken in shear, still touching
-        lost = gone | sheared
-        broken = int(np.count_nonzero(lost))
-        if broken == 0:
-            return 0
-        for id1, id2 in self.bonds[sheared].tolist():
-            O.interactions.erase(id1, id2)
-        kept = (~lost).tolist()
-        self.bonds = self.bonds[~lost]
-        self._interactions = list(compress(self._interactions, kept))
-        self._phys = list(compress(self._phys, kept))
-        self.version += 1
-        return broken
-
-    def update(self):
-        """Full scan: drop broken bonds, erase those still in contact; return how many broke."""
-        intact, broken_in_contact = scan_bonds(self.bond_slope)
-        for id1, id2 in broken_in_contact:
-            O.interactions.erase(id1, id2)
-        broken = len(self.bonds) - len(intact)
-        if broken or not np.array_equal(intact, self.bonds):
-            self.version += 1
-        self._set_bonds(intact)
-        self._dissipation_seen = cohesive_law().plasticDissipation()
-        return broken

@@ -1,4 +1,4 @@
-"""Parallel sweep against serial: python3 -m postproc.bench_sweep (make bench-sweep)
+"""Parallel sweep against serial (make bench-sweep, yade_scripts/bench_sweep.py).
 
 Writes two copies of a four-run demo table (gamma_dot* = 10^-2.5, gamma = 0.5,
 seeds 0-3), runs `make sweep` on one with -j1 and on the other with -j2, in
@@ -8,10 +8,10 @@ so that both time the shear runs only. Study folders are removed afterwards.
 import json
 import shutil
 import subprocess
-import sys
 import time
 
-from postproc import paths, sweep_table
+from postproc import paths
+from yade_scripts.lib import sweeps
 
 LINES = "preset  log_rate  seed  gamma_max\n" + "".join(f"demo  -2.5  {seed}  0.5\n" for seed in range(4))
 
@@ -31,7 +31,7 @@ def main():
         table.write_text(LINES)
         tables[jobs] = table
     try:
-        for line in sweep_table.parse_table(tables[1]):
+        for line in sweeps.parse_table(tables[1]):
             if not line.scene.exists():
                 subprocess.run(["yade", "-n", "-x", "yade_scripts/build_scene.py", line.preset, str(line.seed)],
                                cwd=paths.ROOT, check=True, capture_output=True)
@@ -39,7 +39,7 @@ def main():
         parallel = timed_sweep(tables[2], 2)
     finally:
         for table in tables.values():
-            shutil.rmtree(sweep_table.study_dir(table), ignore_errors=True)
+            shutil.rmtree(sweeps.study_dir(table), ignore_errors=True)
             table.unlink(missing_ok=True)
     ratio = parallel / serial
     result = {"serial_s": serial, "parallel_j2_s": parallel, "ratio": ratio, "runs": 4}
@@ -47,6 +47,3 @@ def main():
     print(f"four demo runs: serial {serial:.1f} s, make -j2 {parallel:.1f} s, ratio {ratio:.2f} (target <= 0.55)")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

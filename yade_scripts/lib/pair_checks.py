@@ -12,7 +12,8 @@ import numpy as np
 from yade import Omega
 from yade.minieigenHP import Vector3
 
-from materials.contact_law import BondRegistry, ContactModel, SIZE_LARGE, SIZE_SMALL, bond_is_intact
+from yade_scripts.lib.bond_registry import BondRegistry, bond_is_intact
+from yade_scripts.lib.contact_law import ContactModel, SIZE_LARGE, SIZE_SMALL
 from postproc import reference_contact
 
 O = Omega()

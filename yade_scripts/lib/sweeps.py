@@ -1,13 +1,17 @@
 """Sweep tables: one run per line, in YADE's batch-table format, for three executors.
 
-    python3 -m postproc.sweep_table makefile TABLE   # runs/<study>/sweep.mk for make -j
-    python3 -m postproc.sweep_table sbatch TABLE     # runs/<study>/sweep.sbatch, a SLURM job array
-    python3 -m postproc.sweep_table summary TABLE    # done / failed / missing, exit 1 unless all done
-    python3 -m postproc.sweep_table plan TABLE       # runs, steps, core-hours and disk before starting
+    python3 yade_scripts/sweep.py makefile TABLE   # runs/<study>/sweep.mk for make -j
+    python3 yade_scripts/sweep.py sbatch TABLE     # runs/<study>/sweep.sbatch, a SLURM job array
+    python3 yade_scripts/sweep.py summary TABLE    # done / failed / missing, exit 1 unless all done
+    python3 yade_scripts/sweep.py plan TABLE       # runs, steps, core-hours and disk before starting
 
 The study is the table's file name without suffix; run folders are
-runs/<study>/<preset>_rate<log_rate>_seed<NN>[_<variant>][_dt<dt>][_<start>]
-(suffixes only where a line differs from materials/run_defaults.toml).
+runs/<study>/<preset>_rate<log_rate>_seed<NN>_<variant>_dt<dt>_<start>_<hash>,
+the hash of the run's identity (yade_scripts/lib/run_config.py: the resolved
+material, variant, scene parameters and run keys), so that a changed default
+gives new folders and never renames or reuses old ones. A line's make target
+is its folder's stamp .done-gamma<gamma_max>: a raised gamma_max is a new
+target, and the run it starts extends the finished one.
 yade-batch reads the same file: `yade-batch TABLE yade_scripts/sweep_run.py`.
 """
 import json
@@ -16,10 +20,14 @@ import re
 import shlex
 import sys
 import tomllib
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from functools import cached_property
 from pathlib import Path
 
+from materials import params
 from postproc import paths
+from postproc.runfolder import RunFolder
+from yade_scripts.lib import run_config, scene_builder
 
 REQUIRED = ("preset", "log_rate", "seed", "gamma_max")
 OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem")
@@ -55,17 +63,24 @@ class SweepLine:
     def shear_rate(self):
         return 10.0 ** self.log_rate
 
+    @cached_property
+    def physics(self):
+        """The identity of this line's run, as the run will compute it from its files."""
+        defaults = run_defaults()
+        keys = {"shear_rate": self.shear_rate, "dt": self.dt, "start": self.start,
+                "record_interval": defaults["record_interval"], "seed": self.seed}
+        material = params.load_material(run_config.resolve(defaults["material"]))
+        return run_config.physics(keys, material, params.load_variant(self.variant),
+                                  scene_builder.preset_scene_parameters(self.preset, self.seed))
+
+    @cached_property
+    def identity(self):
+        return run_config.identity_hash(self.physics)
+
     @property
     def name(self):
-        defaults = run_defaults()
-        name = f"{self.preset}_rate{self.log_rate:+.1f}_seed{self.seed:02d}"
-        if self.variant != defaults["variant"]:
-            name += f"_{self.variant}"
-        if self.dt != defaults["dt"]:
-            name += f"_dt{self.dt:g}"
-        if self.start != defaults["start"]:
-            name += f"_{self.start}"
-        return name
+        return (f"{self.preset}_rate{self.log_rate:+.1f}_seed{self.seed:02d}_{self.variant}_dt{self.dt:g}"
+                f"_{self.start}_{self.identity}")
 
     @property
     def run_dir(self):
@@ -81,7 +96,7 @@ class SweepLine:
 
     @property
     def done_stamp(self):
-        return self.run_dir / ".done"
+        return RunFolder(self.run_dir).done_stamp(self.gamma_max)
 
     @property
     def scene(self):
@@ -143,7 +158,6 @@ def parse_table(table):
         raise TableError(f"{table}:{header_line}: missing column '{missing[0]}'")
     defaults = run_defaults()
     known_presets = presets()
-    from materials import params  # deferred: keeps `plan` and `summary` light
     variants = params.variant_names()
     lines, previous, names = [], None, {}
     for lineno, fields in cleaned[1:]:
@@ -209,7 +223,7 @@ def write_makefile(table):
     target.parent.mkdir(parents=True, exist_ok=True)
     (study_dir(table) / paths.STUDY_LOGS).mkdir(exist_ok=True)
     table_arg = relative(Path(table).resolve())
-    out = [f"# Written by postproc/sweep_table.py from {table_arg}; run from the repository root.",
+    out = [f"# Written by yade_scripts/sweep.py from {table_arg}; run from the repository root.",
            "YADE ?= yade", "SHELL := /bin/bash", ".SHELLFLAGS := -o pipefail -c", "",
            "all: " + " ".join(relative(l.done_stamp) for l in lines), ""]
     for line in lines:
@@ -238,7 +252,7 @@ def write_sbatch(table):
     numbers = " ".join(str(l.lineno) for l in lines)
     resources = " ".join(f"{l.cpus}:{l.time}:{l.mem}" for l in lines)
     text = f"""#!/bin/bash
-# Written by postproc/sweep_table.py from {table_path}. Submit: sbatch {shlex.quote(str(target))}
+# Written by yade_scripts/sweep.py from {table_path}. Submit: sbatch {shlex.quote(str(target))}
 #SBATCH --job-name={first.study}
 #SBATCH --array=0-{len(lines) - 1}
 #SBATCH --cpus-per-task={max(l.cpus for l in lines)}
@@ -262,13 +276,25 @@ exec yade -n -j "$THREADS" -x yade_scripts/sweep_run.py {table_path} "$LINE"
     return target
 
 
+STATUSES = ("done", "short", "failed", "missing", "differs")
+
+
 def run_status(line):
-    run_json = line.run_dir / "run.json"
-    if not run_json.exists():
+    """The line's run as its folder records it, compared with the table line:
+    done (finished to the line's gamma_max), short (finished to a smaller strain:
+    the next sweep extends it), failed, missing, or differs (the folder holds
+    another run: its identity or recorded configuration is not the line's)."""
+    folder = RunFolder(line.run_dir)
+    if not folder.run_json.exists():
         return "failed" if line.log_file.exists() and line.log_file.stat().st_size else "missing"
-    status = json.loads(run_json.read_text()).get("status", "")
+    recorded = json.loads(folder.run_json.read_text())
+    current = dict(run_defaults(), **line.run_config())
+    if recorded.get("identity") != line.identity or run_config.same_run(recorded.get("config", {}), current):
+        return "differs"
+    status = recorded.get("status", "")
     if status == "finished":
-        return "done"
+        half_step = 0.5 * line.shear_rate * line.dt
+        return "done" if recorded.get("gamma_reached", 0.0) >= line.gamma_max - half_step else "short"
     return "failed" if status.startswith("failed") or line.log_file.exists() else "missing"
 
 
@@ -277,8 +303,8 @@ def summary(table):
     for line, status in rows:
         where = f"  (log {relative(line.log_file)})" if status == "failed" and line.log_file.exists() else ""
         print(f"{status:8s} {line.name}{where}")
-    counts = {s: sum(1 for _, st in rows if st == s) for s in ("done", "failed", "missing")}
-    print(f"{Path(table).name}: {counts['done']} done, {counts['failed']} failed, {counts['missing']} missing")
+    counts = {s: sum(1 for _, st in rows if st == s) for s in STATUSES}
+    print(f"{Path(table).name}: " + ", ".join(f"{counts[s]} {s}" for s in STATUSES))
     return counts["done"] == len(rows)
 
 
@@ -314,7 +340,7 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     commands = ("makefile", "sbatch", "summary", "plan")
     if len(argv) < 2 or argv[0] not in commands or (argv[0] == "plan" and len(argv) < 3):
-        print(f"usage: python3 -m postproc.sweep_table {{{','.join(commands)}}} TABLE [disk-steps/s]", file=sys.stderr)
+        print(f"usage: python3 yade_scripts/sweep.py {{{','.join(commands)}}} TABLE [disk-steps/s]", file=sys.stderr)
         return 2
     command, table = argv[0], argv[1]
     try:
@@ -327,10 +353,7 @@ def main(argv=None):
         else:
             plan(table, float(argv[2]))
     except TableError as error:
-        print(f"sweep_table: {error}", file=sys.stderr)
+        print(f"sweep: {error}", file=sys.stderr)
         return 2
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -9,16 +9,11 @@ import math
 import numpy as np
 from yade import Omega, utils
 
-from materials.contact_law import cohesive_law
+from yade_scripts.lib.bond_registry import cohesive_law
 from postproc.fragments import fragment_labels
+from postproc.runfolder import TIMESERIES_COLUMNS
 
 O = Omega()
-
-TIMESERIES_COLUMNS = (
-    "step", "gamma", "time", "Pxx", "Pyy", "Pxy", "Pxy_kinetic", "intact_bonds", "fragments", "mean_fragment_size",
-    "largest_fragment", "kinetic_energy", "contact_number", "bonds_broken", "max_overlap",
-)
-
 
 def cell_depth():
     return O.cell.hSize[2, 2]

@@ -12,8 +12,8 @@ from pathlib import Path
 from yade import Omega
 
 from postproc import paths
-from yade_scripts import run_config, shear_run
-from yade_scripts.shear_run import ShearRun
+from yade_scripts.lib import run_config, shear_run
+from yade_scripts.lib.shear_run import ShearRun
 
 O = Omega()
 BENCH_RATE = 10 ** -2.5

@@ -8,6 +8,7 @@ minimising their overlap energy; no bond joins two clusters.
 import json
 import math
 import os
+import sys
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -16,7 +17,7 @@ from scipy.optimize import minimize
 from materials import params
 from postproc import paths
 from postproc.fragments import fragment_stats
-from yade_scripts import cluster_packing
+from yade_scripts.lib import cluster_packing
 
 # Bidisperse disks (size ratio ~1.4) jam near 0.84 in 2D; random placement
 # with overlap removal cannot go beyond it.
@@ -197,6 +198,13 @@ def build_preset_scene(spec, progress=print):
     return build_scene(spec, params.load_material(), params.read_toml(paths.PACKING), progress=progress)
 
 
+def preset_scene_parameters(preset, seed):
+    """What a scene built by build_preset_scene records of the parameters that made it
+    (its metadata's spec, packing and material), without building it."""
+    return json.loads(json.dumps({"spec": asdict(load_spec(preset, seed)), "packing": params.read_toml(paths.PACKING),
+                                  "material": params.load_material().as_dict()}))
+
+
 def scene_summary(scene):
     stats = fragment_stats(len(scene.radii), scene.bonds)
     degree = np.bincount(scene.bonds.ravel(), minlength=len(scene.radii))
@@ -225,3 +233,14 @@ def load_scene(path):
     with np.load(path) as data:
         return Scene(data["positions"], data["radii"], data["masses"], data["cluster_id"], data["bonds"],
                      float(data["L"]), json.loads(str(data["metadata"])))
+
+
+def ensure_scene(preset, seed, progress=lambda message: print(message, file=sys.stderr, flush=True)):
+    """The scene file of (preset, seed), built first if it is missing."""
+    path = paths.scene_file(preset, seed)
+    if path.exists():
+        return path
+    spec = load_spec(preset, seed)
+    scene = build_preset_scene(spec, progress=progress)
+    save_scene(scene, path)
+    return path

@@ -1,0 +1,1 @@
+"""Benchmarks of the YADE side (timed, never part of make test)."""
