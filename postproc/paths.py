@@ -22,10 +22,16 @@ CLUSTER_LIBRARY = ROOT / "library" / "clusters"
 SCENES = ROOT / "scenes"
 RUNS = ROOT / "runs"
 FIGURES = ROOT / "figures"
-REPORT = ROOT / "REPORT.md"
+# one report per study: reports/<study>.md, beside figures/<study>/
+REPORTS = ROOT / "reports"
 # A study folder (runs/<study>/) holds its run folders and these two of the sweep's.
 STUDY_CONFIGS = "configs"
 STUDY_LOGS = "logs"
+
+
+def report_file(study):
+    """The report of a study: reports/<study>.md."""
+    return REPORTS / f"{study}.md"
 
 
 def scene_file(preset, seed):

@@ -1,9 +1,10 @@
 """Reading a study: the run folders written by yade_scripts/shear_run.py.
 
 A study is a folder (runs/<study>/) whose sub-folders are runs; each run folder
-holds run.json (frozen configuration and status), timeseries.csv (one row per
-0.01 of strain) and snapshots/gamma_<g>.npz. Nothing here writes into a run
-folder: raw outputs are only read.
+is in the format of postproc/runfolder.py (run.json: frozen configuration and
+status; timeseries.csv: one row per 0.01 of strain; snapshots/gamma_<g>.npz),
+whose names are taken from there. Nothing here writes into a run folder: raw
+outputs are only read.
 
 Which runs a figure may use (see Run.usable):
 - status "finished": used;
@@ -24,13 +25,7 @@ import numpy as np
 import pandas as pd
 
 from postproc import paths
-
-TIMESERIES_COLUMNS = (
-    "step", "gamma", "time", "Pxx", "Pyy", "Pxy", "Pxy_kinetic", "intact_bonds", "fragments",
-    "mean_fragment_size", "largest_fragment", "kinetic_energy", "contact_number", "bonds_broken",
-    "max_overlap",
-)
-SNAPSHOT_NAME = re.compile(r"^gamma_(?P<gamma>[0-9.eE+-]+)\.npz$")
+from postproc.runfolder import RUN_JSON, SNAPSHOT_NAME, TIMESERIES, TIMESERIES_COLUMNS, RunFolder
 # a snapshot file is named after its target strain; a request matches it when
 # closer than this (the targets of one run are at least 0.1 apart)
 SNAPSHOT_TOLERANCE = 0.05
@@ -132,10 +127,15 @@ class Run:
         """A time-series column as a float array."""
         return self.timeseries[name].to_numpy(dtype=float)
 
+    @property
+    def folder(self):
+        """The paths of the run folder (postproc/runfolder.py)."""
+        return RunFolder(self.path)
+
     @cached_property
     def cluster_id(self):
         """Initial cluster of each disk (cluster_id.npy, else from the first snapshot)."""
-        path = self.path / "cluster_id.npy"
+        path = self.folder.cluster_id
         if path.exists():
             return np.load(path)
         strains = self.snapshot_strains()
@@ -155,7 +155,7 @@ class Run:
 
     def snapshot_files(self):
         """{target strain: path} of the complete snapshot files (temporary files ignored)."""
-        folder = self.path / "snapshots"
+        folder = self.folder.snapshots
         found = {}
         if folder.is_dir():
             for path in folder.iterdir():
@@ -243,18 +243,19 @@ def read_timeseries(path):
 def read_run(folder):
     """A Run from a folder, or a SkippedFolder saying why it cannot be read."""
     folder = Path(folder)
-    absent = [n for n in ("run.json", "timeseries.csv") if not (folder / n).is_file()]
+    files = RunFolder(folder)
+    absent = [p.name for p in (files.run_json, files.timeseries) if not p.is_file()]
     if absent:
         return SkippedFolder(folder, "no " + " and no ".join(absent))
     try:
-        info = json.loads((folder / "run.json").read_text())
+        info = json.loads(files.run_json.read_text())
         float(info["config"]["shear_rate"])
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as error:
-        return SkippedFolder(folder, f"run.json unreadable ({type(error).__name__}: {error})")
+        return SkippedFolder(folder, f"{RUN_JSON} unreadable ({type(error).__name__}: {error})")
     try:
-        frame, notes = read_timeseries(folder / "timeseries.csv")
+        frame, notes = read_timeseries(files.timeseries)
     except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        return SkippedFolder(folder, f"timeseries.csv unreadable ({error})")
+        return SkippedFolder(folder, f"{TIMESERIES} unreadable ({error})")
     return Run(folder.name, folder, info, frame, notes)
 
 
