@@ -13,8 +13,7 @@ import math
 
 import numpy as np
 
-from postproc.figures import common
-from postproc.fragments import fragment_stats
+from postproc import estimates
 from postproc.powerlaw import bootstrap_exponent
 
 GAMMA_FROM = 0.5
@@ -30,18 +29,15 @@ def transient_mean(run, values, gamma_from=GAMMA_FROM):
 
 def alpha_at_last_snapshot(runs):
     strain = min(max(r.snapshot_strains()) for r in runs)
-    sizes = []
-    for run in runs:
-        snap = run.snapshot(strain, keys=("radii", "bonds"))
-        sizes.append(fragment_stats(len(snap["radii"]), snap["bonds"]).sizes())
-    fit = bootstrap_exponent(sizes, common.K_MIN, common.K_MAX, n_boot=common.N_BOOTSTRAP)
+    sizes = [estimates.snapshot_fragment_sizes(run, strain) for run in runs]
+    fit = bootstrap_exponent(sizes, estimates.K_MIN, estimates.K_MAX, n_boot=estimates.N_BOOTSTRAP)
     return fit.alpha, 0.5 * (fit.high - fit.low) / 1.96, strain
 
 
 def observables(runs):
     """Per observable: (mean, SE) over the runs of one configuration; its wall time per strain."""
-    log_k = common.estimate_over_runs([transient_mean(r, np.log(common.mean_fragment_size(r))) for r in runs])
-    stress = common.estimate_over_runs([transient_mean(r, common.shear_stress(r)) for r in runs])
+    log_k = estimates.estimate_over_runs([transient_mean(r, np.log(estimates.mean_fragment_size(r))) for r in runs])
+    stress = estimates.estimate_over_runs([transient_mean(r, estimates.shear_stress(r)) for r in runs])
     alpha, alpha_se, strain = alpha_at_last_snapshot(runs)
     wall = float(np.mean([r.wall_time_s / r.gamma_reached for r in runs]))
     return {"ln_k": (log_k.value, log_k.stderr), "shear_stress": (stress.value, stress.stderr),

@@ -37,3 +37,9 @@ def report_file(study):
 def scene_file(preset, seed):
     """The scene file built from a preset and a seed."""
     return SCENES / f"{preset}_seed{seed:02d}.npz"
+
+
+def display(path):
+    """A path as reports show it: relative to the repository root when inside it."""
+    path = Path(path)
+    return path.relative_to(ROOT) if path.is_absolute() and path.is_relative_to(ROOT) else path

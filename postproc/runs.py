@@ -302,3 +302,32 @@ def group_by_rate(runs):
     for run in sorted(runs, key=lambda r: (r.rate, r.seed, r.name)):
         groups.setdefault(run.log_rate, []).append(run)
     return dict(sorted(groups.items()))
+
+
+@dataclass
+class Study:
+    """A study folder read for analysis: all runs, the skipped folders, the used runs by rate."""
+    path: Path
+    runs: list
+    skipped: list
+    used: list
+    by_rate: dict
+    finished_only: bool = False
+
+    @property
+    def name(self):
+        return study_name(self.path)
+
+
+def study_name(study_dir):
+    """The study's name: its folder's name (runs/demo -> demo)."""
+    return Path(study_dir).resolve().name
+
+
+def open_study(study_dir, finished_only=False):
+    """The study's runs and the usable ones grouped by rate (see usable_runs); skipped folders printed."""
+    runs, skipped = scan_study(study_dir)
+    for s in skipped:
+        print(f"warning: {s.path} skipped: {s.reason}")
+    used = usable_runs(runs, finished_only)
+    return Study(Path(study_dir), runs, skipped, used, group_by_rate(used), finished_only)

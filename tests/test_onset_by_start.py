@@ -1,6 +1,6 @@
-"""The start-of-shear comparison (postproc/figures/onset_by_start.py) on synthetic runs with known answers.
+"""The start-of-shear comparison (postproc/studies/onset.py and its figure) on synthetic runs with known answers.
 
-Synthetic runs (postproc.bench_figures) keep <k> at <k>(0) up to gamma = 0.5 and
+Synthetic runs (tests/synthetic_study.py) keep <k> at <k>(0) up to gamma = 0.5 and
 then follow <k>(0) 0.5 / gamma, intact bonds in proportion. Runs relabelled
 `affine` here follow <k>(0) min(1, 0.25 / gamma) instead.
 """
@@ -14,8 +14,12 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from postproc.bench_figures import write_synthetic_study  # noqa: E402
-from postproc.figures import common, onset_by_start  # noqa: E402
+from synthetic_study import write_synthetic_study  # noqa: E402
+
+from postproc.figures import onset_by_start as onset_figure  # noqa: E402
+from postproc.runfolder import RunFolder  # noqa: E402
+from postproc.runs import open_study  # noqa: E402
+from postproc.studies import onset as onset_by_start  # noqa: E402
 
 N_ROWS, GAMMA_MAX = 201, 1.0
 GRID = GAMMA_MAX / (N_ROWS - 1)  # the onset is the first row past the threshold: exact to one row
@@ -23,14 +27,15 @@ GRID = GAMMA_MAX / (N_ROWS - 1)  # the onset is the first row past the threshold
 
 def relabel_as_affine(folder, knee):
     """Give a synthetic run the start `affine` and <k>, intact bonds proportional to min(1, knee / gamma)."""
-    info = json.loads((folder / "run.json").read_text())
+    files = RunFolder(folder)
+    info = json.loads(files.run_json.read_text())
     info["config"]["start"] = "affine"
-    (folder / "run.json").write_text(json.dumps(info))
-    rows = pd.read_csv(folder / "timeseries.csv")
+    files.run_json.write_text(json.dumps(info))
+    rows = pd.read_csv(files.timeseries)
     shape = np.minimum(1.0, knee / np.maximum(rows.gamma.to_numpy(), 1e-12))
     rows["mean_fragment_size"] = rows.mean_fragment_size.iloc[0] * shape
     rows["intact_bonds"] = np.round(rows.intact_bonds.iloc[0] * shape).astype(np.int64)
-    rows.to_csv(folder / "timeseries.csv", index=False)
+    rows.to_csv(files.timeseries, index=False)
     folder.rename(folder.with_name(folder.name + "_affine"))
 
 
@@ -44,11 +49,11 @@ def test_onset_ratio_and_breakage_per_start(tmp_path):
     for run in sorted((tmp_path / "other").iterdir()):
         run.rename(folder / run.name)
     failed = folder / "synthetic_rate-3_seed03_affine"
-    info = json.loads((failed / "run.json").read_text())
+    info = json.loads(RunFolder(failed).run_json.read_text())
     info["status"] = "failed: overlap 0.5 d"
-    (failed / "run.json").write_text(json.dumps(info))
+    RunFolder(failed).run_json.write_text(json.dumps(info))
 
-    data = onset_by_start.measure(common.load(folder))
+    data = onset_by_start.measure(open_study(folder))
     rigid, affine = (data["rates"]["-3.0"][s] for s in ("rigid_clusters", "affine"))
     assert (rigid["runs"], rigid["failed"], affine["runs"], affine["failed"]) == (3, 0, 3, 1)
     # <k>/<k>(0) first below 0.9 where knee / gamma < 0.9
@@ -61,6 +66,7 @@ def test_onset_ratio_and_breakage_per_start(tmp_path):
     assert affine["broken_by_early_strain"][0] == pytest.approx(1 - 0.25 / 0.3, abs=1.5 / 400)
 
     assert onset_by_start.main([str(folder), "--figures", str(tmp_path / "figures")]) == 0
+    assert onset_figure.main([str(folder), "--figures", str(tmp_path / "figures")]) == 0
     assert json.loads((tmp_path / "figures" / "onset_by_start.json").read_text()) == json.loads(json.dumps(data))
     assert (tmp_path / "figures" / "onset_by_start.png").stat().st_size > 0
 

@@ -1,6 +1,6 @@
 """Run-folder reading, figure scripts and the report on tiny synthetic studies with known answers.
 
-The studies come from postproc.bench_figures.write_synthetic_study: <k> is
+The studies come from tests/synthetic_study.py (write_synthetic_study): <k> is
 constant to gamma = 0.5 and then exactly (n_disks / n_clusters) * c_seed *
 0.5 / gamma, so beta = 1 for every run and for their mean; -Pxy =
 1e-3 rate^0.5 c_seed (noise-free here) so its log-log slope against the rate
@@ -16,10 +16,12 @@ os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from postproc import report  # noqa: E402
-from postproc.bench_figures import STRESS_RATE_EXPONENT, write_synthetic_study  # noqa: E402
-from postproc.figures import common, fig3_mean_fragment_size, fig6_shear_stress  # noqa: E402
-from postproc.runs import RunFolderWarning, group_by_rate, load_study  # noqa: E402
+from synthetic_study import STRESS_RATE_EXPONENT, write_synthetic_study  # noqa: E402
+
+from postproc import estimates, paper, report, text  # noqa: E402
+from postproc.figures import fig3_mean_fragment_size, fig6_shear_stress  # noqa: E402
+from postproc.runfolder import RunFolder  # noqa: E402
+from postproc.runs import RunFolderWarning, group_by_rate, load_study, open_study  # noqa: E402
 
 RATES = (-3.0, -2.5)
 SEEDS = (0, 1)
@@ -39,7 +41,7 @@ def study_dir(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def study(study_dir):
-    return common.load(study_dir)
+    return open_study(study_dir)
 
 
 def test_load_study_finds_every_run_with_its_parameters(study_dir):
@@ -70,7 +72,7 @@ def test_snapshot_is_the_nearest_within_tolerance_or_none(study_dir):
 def test_malformed_folders_are_skipped_with_a_warning(tmp_path):
     write_synthetic_study(tmp_path, **{**SMALL, "log_rates": (-3.0,), "seeds": (0,)})
     (tmp_path / "no_timeseries").mkdir()
-    (tmp_path / "no_timeseries" / "run.json").write_text(json.dumps({"config": {"shear_rate": 1e-3}}))
+    RunFolder(tmp_path / "no_timeseries").run_json.write_text(json.dumps({"config": {"shear_rate": 1e-3}}))
     (tmp_path / "empty").mkdir()
     (tmp_path / "notes.toml").write_text("files beside the runs are not runs\n")
     with pytest.warns(RunFolderWarning) as caught:
@@ -85,25 +87,25 @@ def test_partial_and_failed_runs(tmp_path):
     write_synthetic_study(tmp_path, **{**SMALL, "log_rates": (-3.0,), "seeds": (0, 1, 2)})
     folders = sorted(p for p in tmp_path.iterdir() if p.is_dir())
     for folder, status in zip(folders[1:], ("running", "failed: overlap 0.9")):
-        info = json.loads((folder / "run.json").read_text())
+        info = json.loads(RunFolder(folder).run_json.read_text())
         info["status"] = status
-        (folder / "run.json").write_text(json.dumps(info))
+        RunFolder(folder).run_json.write_text(json.dumps(info))
     # a half-written last line, as in a run being written
-    with open(folders[1] / "timeseries.csv", "a") as handle:
+    with open(RunFolder(folders[1]).timeseries, "a") as handle:
         handle.write("99999,5.01,12")
-    s = common.load(tmp_path)
+    s = open_study(tmp_path)
     assert [r.status.split(":")[0] for r in s.runs] == ["finished", "running", "failed"]
     assert [r.name for r in s.used] == [f.name for f in folders[:2]]
     assert s.used[1].partial and s.used[1].timeseries_notes == ["1 incomplete row(s) dropped"]
     assert len(s.used[1].timeseries) == SMALL["n_rows"]
-    assert "(1 partial)" in common.runs_per_rate_text(s.by_rate)
-    assert [r.name for r in common.load(tmp_path, finished_only=True).used] == [folders[0].name]
+    assert "(1 partial)" in text.runs_per_rate_text(s.by_rate)
+    assert [r.name for r in open_study(tmp_path, finished_only=True).used] == [folders[0].name]
 
 
 def test_block_and_window_averages():
     gamma = np.arange(0, 101) * 0.01                        # 0 .. 1 every 0.01
     values = gamma.copy()
-    centres, means = common.block_average(gamma, values, 0.1)
+    centres, means = estimates.block_average(gamma, values, 0.1)
     assert len(centres) == 10                              # the last block closes at 1.0
     np.testing.assert_allclose(means, centres, atol=1e-12)  # a linear function: block mean = its centre
     np.testing.assert_allclose(centres[:9], 0.045 + 0.1 * np.arange(9), atol=1e-12)
@@ -111,12 +113,12 @@ def test_block_and_window_averages():
 
 def test_verdict_rule():
     allowed = (0.0, 2.0)
-    assert report.verdict(1.0, (0.5, 1.5), allowed) == report.AGREES
-    assert report.verdict(3.0, (2.5, 3.5), allowed) == report.DISAGREES
-    assert report.verdict(1.9, (1.5, 2.5), allowed) == report.INCONCLUSIVE
-    assert report.verdict(1.0, (np.nan, np.nan), allowed).startswith(report.INCONCLUSIVE)
-    assert report.verdict(np.nan, (np.nan, np.nan), allowed) == report.NOT_MEASURED
-    assert report.verdict(2.0, (1.9, 2.1), (11 / 6, np.inf)) == report.AGREES
+    assert paper.verdict(1.0, (0.5, 1.5), allowed) == paper.AGREES
+    assert paper.verdict(3.0, (2.5, 3.5), allowed) == paper.DISAGREES
+    assert paper.verdict(1.9, (1.5, 2.5), allowed) == paper.INCONCLUSIVE
+    assert paper.verdict(1.0, (np.nan, np.nan), allowed).startswith(paper.INCONCLUSIVE)
+    assert paper.verdict(np.nan, (np.nan, np.nan), allowed) == paper.NOT_MEASURED
+    assert paper.verdict(2.0, (1.9, 2.1), (11 / 6, np.inf)) == paper.AGREES
 
 
 def test_fig3_and_fig6_write_their_files(study_dir, tmp_path):
@@ -139,17 +141,17 @@ def test_report_beta_and_verdicts(study_dir, study, tmp_path):
     assert len(betas) == len(RATES)
     for c in betas:
         assert abs(c.value - 1.0) < EXACT
-        assert c.verdict == report.AGREES                   # [1, 1] inside the paper's [0, 2]
+        assert c.verdict == paper.AGREES                   # [1, 1] inside the paper's [0, 2]
     # <k>(0) = disks per cluster, not the paper's 2/3 of it: outside its +-10 %
-    assert by_key["initial_size"][0].verdict == report.DISAGREES
+    assert by_key["initial_size"][0].verdict == paper.DISAGREES
     assert by_key["initial_size"][0].value == pytest.approx(N_DISKS / N_CLUSTERS * np.mean(
         [1.0 + 0.02 * (s % 5 - 2) for s in SEEDS]), rel=1e-12)
     slope_05 = by_key["stress_rate"][0]
     assert abs(slope_05.value - STRESS_RATE_EXPONENT) < EXACT
-    assert slope_05.verdict == report.AGREES
+    assert slope_05.verdict == paper.AGREES
     for c in by_key["stress_strain"]:
         assert abs(c.value) < EXACT                         # noise-free and constant in gamma
-    assert all(not c.verdict.startswith(report.NOT_MEASURED) for c in by_key["alpha"])
+    assert all(not c.verdict.startswith(paper.NOT_MEASURED) for c in by_key["alpha"])
     # <k> stays at <k>(0) up to gamma = 0.5 in the synthetic runs, so the onset's context is exactly 1
     assert all(re.search(r"at gamma = 0\.5 <k>/<k>\(0\) = 1 ± 0(;|$)", c.ours) for c in by_key["onset"]), \
         [c.ours for c in by_key["onset"]]
@@ -168,6 +170,6 @@ def test_report_on_a_study_short_of_gamma_5(tmp_path):
                              "--n-boot", "20"])
     for c in claims:
         if c.key == "alpha" or (c.key == "stress_rate" and "gamma = 5" in c.claim):
-            assert c.verdict.startswith(report.NOT_MEASURED), c
-    strain, note = common.distribution_strain(common.load(folder).used)
+            assert c.verdict.startswith(paper.NOT_MEASURED), c
+    strain, note = estimates.distribution_strain(open_study(folder).used)
     assert strain == 1.0 and "largest snapshot strain common" in note

@@ -1,7 +1,7 @@
-"""The scene-size comparison (postproc/figures/speed_accuracy_scene.py) on inputs with exact answers.
+"""The scene-size comparison (postproc/studies/accuracy_scene.py and its chart) on inputs with exact answers.
 
-Pure comparisons on hand-made observables, and one synthetic study (postproc.
-bench_figures.write_synthetic_study) of two presets whose <k> curves differ
+Pure comparisons on hand-made observables, and one synthetic study (tests/
+synthetic_study.py) of two presets whose <k> curves differ
 by an exact factor 2 at the start and have the same shape and stress.
 """
 import json
@@ -13,9 +13,11 @@ os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
 
 import pytest  # noqa: E402
 
+from synthetic_study import write_synthetic_study  # noqa: E402
+
 from postproc.accuracy import ADEQUATE_SIGMAS  # noqa: E402
-from postproc.bench_figures import write_synthetic_study  # noqa: E402
-from postproc.figures import speed_accuracy_scene as scene  # noqa: E402
+from postproc.figures import speed_accuracy_scene as scene_figure  # noqa: E402
+from postproc.studies import accuracy_scene as scene  # noqa: E402
 
 SE = 0.01
 # rounding of means over runs and of logs: far below any SE used here
@@ -76,6 +78,7 @@ def two_presets(tmp_path_factory):
     write_synthetic_study(study, preset="large", n_disks=800, n_clusters=16, **shared)
     figures = tmp_path_factory.mktemp("figures")
     scene.main([str(study), "--figures", str(figures)])
+    scene_figure.main([str(study), "--figures", str(figures)])
     return study, figures
 
 

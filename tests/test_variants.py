@@ -1,5 +1,5 @@
 """The variant options of the ablation (rotations, collider skin) in real YADE runs, and the
-comparison logic of postproc/figures/speed_accuracy_variants.py on exact inputs."""
+comparison logic of postproc/studies/accuracy_variants.py on exact inputs."""
 import dataclasses
 import json
 
@@ -13,7 +13,7 @@ import synthetic_scenes
 from materials import params
 from materials.contact_law import SIZE_SMALL, ContactModel
 from postproc.accuracy import ADEQUATE_SIGMAS
-from postproc.figures import speed_accuracy_variants as figure
+from postproc.studies import accuracy_variants as figure
 from yade_scripts import run_config
 from yade_scripts.pair_checks import PairScene
 from yade_scripts.shear_run import ShearRun

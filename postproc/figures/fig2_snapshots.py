@@ -10,6 +10,7 @@ import math
 
 import matplotlib.pyplot as plt
 
+from postproc import text
 from postproc.figures import common
 from postproc.plotting import cluster_colours, draw_disks
 
@@ -47,11 +48,11 @@ def main(argv=None):
             target, keys=("positions", "radii", "cluster_id", "L", "gamma"), tolerance=math.inf)
         if snap is None:
             ax.set_axis_off()
-            ax.set_title(f"({letter}) {common.rate_label(log_rate)}: no snapshot at $\\gamma = {target:g}$",
+            ax.set_title(f"({letter}) {text.rate_label(log_rate)}: no snapshot at $\\gamma = {target:g}$",
                          fontsize=8)
             continue
         draw_disks(ax, snap["positions"], snap["radii"], cluster_colours(snap["cluster_id"]), snap["L"],
-                   title=f"({letter}) {common.rate_label(log_rate)}, $\\gamma = {snap['gamma']:.2f}$")
+                   title=f"({letter}) {text.rate_label(log_rate)}, $\\gamma = {snap['gamma']:.2f}$")
         ax.collections[-1].set_rasterized(True)  # tens of thousands of disks: keep the PDF small
         ax.title.set_fontsize(8)
         ax.set_xlabel(r"$x / d$")
@@ -60,7 +61,7 @@ def main(argv=None):
     last = panels_list[-1]
     note = (None if last[2] is None or last[3] == PAPER_LAST_STRAIN else
             f"(d) is the last snapshot: no run of the fastest rate has one at gamma = {PAPER_LAST_STRAIN:g}")
-    common.add_caption(fig, common.caption(
+    common.add_caption(fig, text.caption(
         study, "panels: " + ", ".join(shown) + "; colour = initial cluster", extra=note))
     fig.tight_layout()
     return common.save(fig, study.path, STEM, args.figures)

@@ -11,6 +11,7 @@ Run: python3 -m postproc.figures.fig5_stress_field runs/demo
 import matplotlib.pyplot as plt
 import numpy as np
 
+from postproc import estimates, text
 from postproc.figures import common
 from postproc.stress_field import global_stress, smoothed_field
 
@@ -19,8 +20,8 @@ MISMATCH_TOLERANCE = 0.01
 
 
 def add_arguments(p):
-    p.add_argument("--strain", type=float, default=common.FIELD_STRAIN)
-    p.add_argument("--rate", type=float, default=common.FIELD_RATE,
+    p.add_argument("--strain", type=float, default=estimates.FIELD_STRAIN)
+    p.add_argument("--rate", type=float, default=estimates.FIELD_RATE,
                    help="log10 of the wanted rate; the closest one is used (default %(default)s)")
     p.add_argument("--cell-size", type=float, default=3.0,
                    help="grid cell side in d, rounded to divide L (default %(default)s)")
@@ -38,16 +39,16 @@ def shear_field(snap, cell_size, sigma):
 
 def main(argv=None):
     args, study = common.start(argv, __doc__.splitlines()[0], add_arguments)
-    log_rate = common.field_rate(study.by_rate, args.rate)
+    log_rate = estimates.field_rate(study.by_rate, args.rate)
     runs = study.by_rate[log_rate]
     run = next((r for r in runs if r.nearest_snapshot_strain(args.strain) is not None), None)
     if run is None:
-        raise SystemExit(f"{STEM}: no run of rate {common.rate_text(log_rate)} has a snapshot "
+        raise SystemExit(f"{STEM}: no run of rate {text.rate_text(log_rate)} has a snapshot "
                          f"at gamma = {args.strain:g}")
     snap = run.snapshot(args.strain, keys=("positions", "disk_stress", "L", "gamma"))
     field, n_cells, global_value = shear_field(snap, args.cell_size, args.sigma)
     row = int(np.argmin(np.abs(run.column("gamma") - snap["gamma"])))
-    row_value = common.shear_stress(run)[row]
+    row_value = estimates.shear_stress(run)[row]
     print(f"{STEM}: {run.name} gamma {snap['gamma']:.4g}: -Pxy field mean {field.mean():.6g}, "
           f"global sum(disk_stress)/L^2 {global_value:.6g}, time series row "
           f"{row_value:.6g} (kn)")
@@ -62,9 +63,9 @@ def main(argv=None):
     fig.colorbar(image, ax=ax, label=r"$-P^*_{xy} = -P_{xy}/k_n$")
     ax.set_xlabel(r"$x / d$")
     ax.set_ylabel(r"$y / d$")
-    ax.set_title(f"{common.rate_label(log_rate)}, $\\gamma = {snap['gamma']:.2f}$", fontsize=8)
+    ax.set_title(f"{text.rate_label(log_rate)}, $\\gamma = {snap['gamma']:.2f}$", fontsize=8)
     sigma_text = f", Gaussian smoothing {args.sigma:g} cells" if args.sigma > 0 else ""
-    common.add_caption(fig, common.caption(
+    common.add_caption(fig, text.caption(
         study, f"gamma = {snap['gamma']:.3g}; one run ({run.name}); {n_cells} x {n_cells} cells of "
                f"{L / n_cells:.3g} d{sigma_text}; field mean {field.mean():.3g} = global "
                f"{global_value:.3g} kn", by_rate={log_rate: runs}, extra=mismatch))

@@ -2,9 +2,9 @@
 
 The rows (every 0.01 of strain) fluctuate by more than their mean, so
 (a) shows each run's -Pxy averaged over consecutive blocks of --window in
-gamma (common.block_average), then the mean over the rate's runs with SE
+gamma (estimates.block_average), then the mean over the rate's runs with SE
 error bars. (b) averages each run over |gamma - gamma_0| <= window/2 around
-gamma_0 = 0.5 and 5 (common.window_mean; a run counts only if it reaches
+gamma_0 = 0.5 and 5 (estimates.window_mean; a run counts only if it reaches
 gamma_0), error bars = SE over runs; the dotted Bagnold guide ~ gamma_dot^2
 passes through the fastest rate's gamma = 0.5 point, and the legend gives
 the fitted log-log slope. A strain that no run reaches is skipped and the
@@ -14,6 +14,7 @@ Run: python3 -m postproc.figures.fig6_shear_stress runs/demo
 import matplotlib.pyplot as plt
 import numpy as np
 
+from postproc import estimates, text
 from postproc.ensemble import mean_and_sem
 from postproc.figures import common
 
@@ -22,20 +23,20 @@ BAGNOLD_EXPONENT = 2.0
 
 
 def add_arguments(p):
-    p.add_argument("--window", type=float, default=common.STRESS_WINDOW,
+    p.add_argument("--window", type=float, default=estimates.STRESS_WINDOW,
                    help="strain width of the averaging blocks and windows (default %(default)s)")
-    p.add_argument("--strains", type=float, nargs="+", default=list(common.STRESS_STRAINS),
+    p.add_argument("--strains", type=float, nargs="+", default=list(estimates.STRESS_STRAINS),
                    help="strains of panel (b) (default %(default)s)")
 
 
 def panel_a(ax, study, window):
     for colour, (log_rate, runs) in zip(plt.cm.viridis(np.linspace(0, 0.85, len(study.by_rate))),
                                         study.by_rate.items()):
-        curve = common.ensemble(runs, common.shear_stress)
-        centres, blocks = common.block_average(curve.gamma, curve.per_run, window)
+        curve = estimates.ensemble(runs, estimates.shear_stress)
+        centres, blocks = estimates.block_average(curve.gamma, curve.per_run, window)
         mean, sem = mean_and_sem(blocks)
         ax.errorbar(centres, mean, yerr=np.where(np.isfinite(sem), sem, 0), color=colour, marker="o",
-                    ms=3, mfc="none", capsize=2, lw=1, label=f"{common.rate_label(log_rate)} ({len(runs)} runs)")
+                    ms=3, mfc="none", capsize=2, lw=1, label=f"{text.rate_label(log_rate)} ({len(runs)} runs)")
     ax.set_xlabel(r"shear strain $\gamma$")
     ax.set_ylabel(r"shear stress $-P^*_{xy} = -P_{xy}/k_n$")
     ax.axhline(0, color="0.7", lw=0.5)
@@ -54,7 +55,7 @@ def panel_b(ax, study, strains, window):
     """Points per strain; returns the notes on skipped strains."""
     notes, anchor = [], None
     for marker, strain in zip("osD^", strains):
-        points, fit = common.stress_vs_rate(study.by_rate, strain, window)
+        points, fit = estimates.stress_vs_rate(study.by_rate, strain, window)
         if not points:
             notes.append(f"no run reached gamma = {strain:g}: that series is skipped")
             continue
@@ -66,7 +67,7 @@ def panel_b(ax, study, strains, window):
         if anchor is None and values[-1] > 0:
             anchor = (rates[-1], values[-1])
         print(f"{STEM}: gamma {strain:g}: " + ", ".join(
-            f"{common.rate_text(lr)}: {e.value:.4g} +- {e.stderr:.2g} ({e.n} runs)" for lr, e in points.items())
+            f"{text.rate_text(lr)}: {e.value:.4g} +- {e.stderr:.2g} ({e.n} runs)" for lr, e in points.items())
             + f"; log-log slope {fit.slope:.3g} +- {fit.stderr:.2g}")
         if np.any(values <= 0):
             notes.append(f"non-positive mean stress at gamma = {strain:g} not drawn on log axes")
@@ -90,7 +91,7 @@ def main(argv=None):
     panel_a(ax_a, study, args.window)
     notes = panel_b(ax_b, study, args.strains, args.window)
     end = max(r.gamma_end for r in study.used)
-    common.add_caption(fig, common.caption(
+    common.add_caption(fig, text.caption(
         study, f"gamma up to {end:.3g}; error bars = SE over runs",
         extra="; ".join(notes) if notes else None), width_chars=150)
     fig.tight_layout()

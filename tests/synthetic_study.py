@@ -1,23 +1,19 @@
-"""Benchmark of every figure and the report on a synthetic study of paper-sized runs.
+"""A synthetic study with exactly known values, in the run-folder format (postproc/runfolder.py).
 
-Run: python3 -m postproc.bench_figures [--runs-per-rate 10] [--disks 30000] [--rows 1000] [--keep DIR]
-Builds, in a temporary folder, 3 rates x 10 seeds = 30 run folders in the
-format of yade_scripts/shear_run.py (run.json, timeseries.csv of 1000 rows to
-gamma = 10, five compressed snapshots of 30 000 disks at gamma = 0, 0.5, 1, 5
-and 10), then times postproc.figures.all and postproc.report on it. The
-target is under 60 s. write_synthetic_study also serves the tests: its
-values are known exactly (see its docstring).
+write_synthetic_study writes run folders as yade_scripts/shear_run.py does
+(run.json, timeseries.csv, snapshots/gamma_<g>.npz, cluster_id.npy), every
+name taken from postproc.runfolder, with curves whose beta, stress slope and
+fragment exponent are known (see its docstring). The tests build their small
+studies with it; tests/bench_figures.py (make bench-figures) builds a
+paper-sized one.
 """
-import argparse
 import json
-import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
 from postproc.powerlaw import sample_discrete_powerlaw
-from postproc.runs import TIMESERIES_COLUMNS
+from postproc.runfolder import SNAPSHOT_KEYS, TIMESERIES_COLUMNS, RunFolder
 
 MEAN_DISK_AREA = 1.162       # d^2, disks of d and 1.4 d in number ratio 1:1 (DESIGN.md section 2)
 AREA_FRACTION = 0.64         # disk area / cell area: 0.8 inside clusters x 0.8 of clusters
@@ -85,13 +81,15 @@ def synthetic_snapshot(gamma, row, n_disks, n_clusters, L, rng):
     target = np.array([row["Pxx"], row["Pyy"], row["Pxy"]]) * L ** 2
     stress += (target - stress.sum(axis=0)) / n_disks    # columns sum to S P exactly (up to rounding)
     velocities = 1e-3 * rng.standard_normal((n_disks, 2))
-    return {
+    snapshot = {
         "target_gamma": gamma, "gamma": gamma, "time": row["time"], "L": L, "cell_shear": 0.0,
         "positions": positions, "positions_raw": positions, "radii": radii, "masses": (2 * radii) ** 2,
         "cluster_id": (np.arange(n_disks) * n_clusters // n_disks).astype(np.int64),
         "fragment_id": fragment_id, "velocities": velocities, "fluctuation_velocities": velocities,
         "angular_velocities": 1e-3 * rng.standard_normal(n_disks), "disk_stress": stress, "bonds": bonds,
     }
+    assert set(snapshot) == set(SNAPSHOT_KEYS), "a snapshot holds the format's arrays, no more, no fewer"
+    return snapshot
 
 
 def write_synthetic_study(study_dir, log_rates=(-3.5, -3.0, -2.5), seeds=range(10), n_disks=30_000,
@@ -115,17 +113,17 @@ def write_synthetic_study(study_dir, log_rates=(-3.5, -3.0, -2.5), seeds=range(1
         for seed in seeds:
             rng = np.random.default_rng([int(round(-100 * log_rate)), seed])
             folder = study_dir / f"{preset}_rate{log_rate:g}_seed{seed:02d}"
-            (folder / "snapshots").mkdir(parents=True, exist_ok=True)
+            files = RunFolder(folder)
+            files.snapshots.mkdir(parents=True, exist_ok=True)
             columns = synthetic_timeseries(rate, seed, n_rows, gamma_max, n_disks, n_clusters, rng, stress_noise)
-            write_timeseries(folder / "timeseries.csv", columns)
+            write_timeseries(files.timeseries, columns)
             for strain in snapshot_strains:
                 if strain > gamma_max:
                     continue
                 i = int(np.argmin(np.abs(columns["gamma"] - strain)))
                 row = {k: columns[k][i] for k in ("Pxx", "Pyy", "Pxy", "time")}
-                np.savez_compressed(folder / "snapshots" / f"gamma_{strain:g}.npz",
-                                    **synthetic_snapshot(strain, row, n_disks, n_clusters, L, rng))
-            np.save(folder / "cluster_id.npy", (np.arange(n_disks) * n_clusters // n_disks).astype(np.int64))
+                np.savez_compressed(files.snapshot(strain), **synthetic_snapshot(strain, row, n_disks, n_clusters, L, rng))
+            np.save(files.cluster_id, (np.arange(n_disks) * n_clusters // n_disks).astype(np.int64))
             info = {
                 "config": {"scene": f"scenes/{preset}_seed{seed:02d}.npz", "shear_rate": rate,
                            "gamma_max": gamma_max, "output": str(folder), "seed": seed,
@@ -137,37 +135,6 @@ def write_synthetic_study(study_dir, log_rates=(-3.5, -3.0, -2.5), seeds=range(1
                 "wall_time_s": 60.0 * (1 + seed), "steps_total": int(columns["step"][-1]),
                 "steps_done": int(columns["step"][-1]), "gamma_reached": gamma_max,
             }
-            (folder / "run.json").write_text(json.dumps(info, indent=1))
+            files.run_json.write_text(json.dumps(info, indent=1))
             folders.append(folder)
     return folders
-
-
-def main(argv=None):
-    from postproc import report
-    from postproc.figures import all as all_figures
-
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--runs-per-rate", type=int, default=10)
-    p.add_argument("--disks", type=int, default=30_000)
-    p.add_argument("--rows", type=int, default=1000)
-    p.add_argument("--keep", default=None, help="build the study here and keep it (default: a temp folder)")
-    args = p.parse_args(argv)
-    with tempfile.TemporaryDirectory() as tmp:
-        base = Path(args.keep) if args.keep else Path(tmp)
-        study = base / "bench"
-        start = time.perf_counter()
-        folders = write_synthetic_study(study, seeds=range(args.runs_per_rate), n_disks=args.disks, n_rows=args.rows)
-        built = time.perf_counter() - start
-        print(f"built {len(folders)} runs ({args.disks} disks, {args.rows} rows, 5 snapshots each) in {built:.1f} s")
-        start = time.perf_counter()
-        all_figures.main([str(study), "--figures", str(base / "figures")])
-        figures_s = time.perf_counter() - start
-        start = time.perf_counter()
-        report.main([str(study), "--figures", str(base / "figures"), "--output", str(base / "REPORT.md")])
-        report_s = time.perf_counter() - start
-    print(f"figures {figures_s:.1f} s + report {report_s:.1f} s = {figures_s + report_s:.1f} s (target < 60 s)")
-    return figures_s + report_s
-
-
-if __name__ == "__main__":
-    main()

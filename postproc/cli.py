@@ -1,0 +1,37 @@
+"""The command line every study, figure and report command shares: a study folder and where its outputs go."""
+import argparse
+from pathlib import Path
+
+from postproc import paths
+from postproc.runs import open_study, study_name
+
+DEFAULT_STUDY = paths.RUNS / "demo"
+
+
+def parser(description):
+    """The arguments every command takes; commands add their own parameters."""
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("study", nargs="?", default=str(DEFAULT_STUDY),
+                   help="study folder holding the run folders (default runs/demo)")
+    p.add_argument("--figures", default=None,
+                   help="output folder (default figures/<study>)")
+    p.add_argument("--finished-only", action="store_true",
+                   help="use only finished runs (default: also running ones, marked partial)")
+    return p
+
+
+def figures_dir(study_dir, override=None):
+    """figures/<study> (or the override): a study's figures and its json."""
+    return Path(override) if override else paths.FIGURES / study_name(study_dir)
+
+
+def start(argv, description, add_arguments=None):
+    """Parse the command line and load the study: (args, study). Exits if no run is usable."""
+    p = parser(description)
+    if add_arguments:
+        add_arguments(p)
+    args = p.parse_args(argv)
+    study = open_study(args.study, args.finished_only)
+    if not study.used:
+        raise SystemExit(f"{args.study}: no usable run (of {len(study.runs)} read)")
+    return args, study

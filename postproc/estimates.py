@@ -1,0 +1,380 @@
+"""The analysis core: every measurement a figure shows, a study decides on or a report quotes.
+
+Every number is computed by one function here, with the default parameters
+below, so a figure, a study and a report cannot disagree. Nothing here draws
+or writes text.
+
+Conventions
+- Shear stress: our flow is u_x = +gamma_dot y, for which the paper's Eq. 4
+  (compression positive) gives Pxy < 0; the paper plots a positive shear
+  stress, so everything here uses -Pxy (in units of kn: P*xy = Pxy / kn).
+- Ensembles: the runs of one rate are put on the strains they all cover
+  (ensemble.on_common_grid), so a partial run shortens its rate's curve to
+  its own strain range rather than mixing different numbers of runs along it.
+- Uncertainties: a standard error (SE) over runs, runs being the independent
+  units; 95 % intervals use Student's t with n_runs - 1 degrees of freedom
+  (Estimate.interval), since a rate has only a few runs.
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import stats
+
+from postproc.distribution import log_binned_pdf, pooled_sizes
+from postproc.ensemble import mean_and_sem, on_common_grid
+from postproc.fragments import fragment_stats
+from postproc.meansize_fit import fit_beta, fit_beta_ensemble
+from postproc.powerlaw import bootstrap_exponent, exponent_standard_error
+
+# Fig. 3: the power law <k> ~ gamma^-beta is fitted from the start of the
+# paper's transient (gamma ~ 0.5) to where <k> stops changing: the first
+# strain at which ln <k> has completed all but PLATEAU_TOLERANCE of its decay
+# from the fit start to the last strain (beyond it <k> is flat, as for
+# non-crushable grains, and would pull beta towards 0). For a curve still
+# falling steadily at the end this is within a few rows of the end.
+BETA_FIT_START = 0.5
+PLATEAU_TOLERANCE = 0.05
+# the paper: "the mean size starts decreasing by around gamma = 0.5"; we take
+# the strain where the ensemble <k> first falls below this fraction of its
+# initial value
+ONSET_FRACTION = 0.9
+# Fig. 4: the paper's strain, and the power-law window k <~ 100
+DISTRIBUTION_STRAIN = 5.0
+K_MIN, K_MAX = 1, 100
+N_BOOTSTRAP = 1000
+BINS_PER_DECADE = 5
+# Fig. 6: time series rows (every 0.01 of strain) are noisy; stresses are
+# averaged over windows of this width in gamma
+STRESS_WINDOW = 0.1
+STRESS_STRAINS = (0.5, 5.0)
+# Fig. 5
+FIELD_STRAIN = 1.0
+FIELD_RATE = -3.0
+# confidence level of every interval quoted
+LEVEL = 0.95
+LEVEL_TEXT = f"{100 * LEVEL:g} %"
+
+
+# ---------------------------------------------------------------- estimates
+
+@dataclass(frozen=True)
+class Estimate:
+    """A value with its standard error; dof sets the t quantile (None: normal)."""
+    value: float
+    stderr: float
+    n: int = 0
+    dof: float = None
+
+    def interval(self, level=LEVEL):
+        """(low, high) at the given level: value -/+ t quantile x stderr (nan if unknown)."""
+        if not (np.isfinite(self.value) and np.isfinite(self.stderr)):
+            return (float("nan"), float("nan"))
+        if self.dof is not None and self.dof < 1:
+            return (float("nan"), float("nan"))
+        q = (stats.norm.ppf(0.5 + level / 2) if self.dof is None
+             else stats.t.ppf(0.5 + level / 2, self.dof))
+        return (float(self.value - q * self.stderr), float(self.value + q * self.stderr))
+
+
+def estimate_over_runs(values):
+    """Mean, SE over runs and Student dof of per-run values (nan entries ignored)."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    n = values.size
+    if n == 0:
+        return Estimate(float("nan"), float("nan"), 0, None)
+    mean, sem = mean_and_sem(values[:, None])
+    return Estimate(float(mean[0]), float(sem[0]), n, n - 1)
+
+
+# ---------------------------------------------------------------- time series
+
+def shear_stress(run):
+    """The shear stress -Pxy / kn of each row (positive for our shear direction)."""
+    return -run.column("Pxy")
+
+
+def mean_fragment_size(run):
+    return run.column("mean_fragment_size")
+
+
+@dataclass
+class EnsembleCurve:
+    """A quantity of the runs of one rate on their common strains."""
+    gamma: np.ndarray
+    per_run: np.ndarray
+    mean: np.ndarray
+    sem: np.ndarray
+    runs: list = field(default_factory=list)
+
+    @property
+    def n_runs(self):
+        return len(self.runs)
+
+
+def ensemble(runs, quantity):
+    """quantity(run) of every run on the strains all of them cover, with mean and SE."""
+    grid, stacked = on_common_grid([(r.column("gamma"), quantity(r)) for r in runs])
+    mean, sem = mean_and_sem(stacked)
+    return EnsembleCurve(grid, stacked, mean, sem, list(runs))
+
+
+def block_edges(gamma_end, width):
+    """Edges 0, width, 2 width, ... covering [0, gamma_end]."""
+    n = max(1, int(math.ceil(gamma_end / width - 1e-9)))
+    return np.arange(n + 1) * width
+
+
+def block_average(gamma, values, width):
+    """Averages over consecutive strain blocks [i w, (i+1) w) (the last one closed).
+
+    values: (..., n) along gamma. A block counts only if it holds at least half
+    as many rows as the fullest block, so a last block with one or two rows
+    does not appear as a noisy point. Returns (block centres = mean strain of
+    their rows, block means of shape (..., n_blocks)).
+    """
+    gamma = np.asarray(gamma, dtype=float)
+    values = np.asarray(values, dtype=float)
+    n_blocks = len(block_edges(gamma[-1], width)) - 1
+    # a strain a rounding error below a block edge (0.3 vs 3 x 0.1) belongs to the upper block
+    index = np.clip(np.floor(gamma / width + 1e-9).astype(np.int64), 0, n_blocks - 1)
+    counts = np.bincount(index, minlength=n_blocks)
+    keep = np.flatnonzero(counts >= 0.5 * counts.max())
+    centres = np.array([gamma[index == b].mean() for b in keep])
+    means = np.stack([values[..., index == b].mean(axis=-1) for b in keep], axis=-1)
+    return centres, means
+
+
+def window_mean(run, quantity, centre, width):
+    """Mean of quantity(run) over the rows with |gamma - centre| <= width/2, or nan.
+
+    nan if the run stops before the centre (less half a record interval, the
+    slack of the recording grid).
+    """
+    gamma = run.column("gamma")
+    if gamma[-1] < centre - 0.5 * run.record_interval:
+        return float("nan")
+    inside = np.abs(gamma - centre) <= width / 2 + 1e-9
+    return float(np.mean(quantity(run)[inside])) if inside.any() else float("nan")
+
+
+def stress_at(runs, centre, width=STRESS_WINDOW):
+    """-Pxy averaged in a strain window, as mean and SE over the runs that reach it."""
+    return estimate_over_runs([window_mean(r, shear_stress, centre, width) for r in runs])
+
+
+def relative_stress_change(runs, start=STRESS_STRAINS[0], width=STRESS_WINDOW):
+    """Per run (P_end - P_start) / P_start of the window-averaged -Pxy, over runs.
+
+    P_end is the average over the run's last `width` of strain. Returns
+    (Estimate, end strain of the shortest run used); runs must reach
+    start + width so that the two windows do not overlap.
+    """
+    changes, ends = [], []
+    for run in runs:
+        gamma = run.column("gamma")
+        if gamma[-1] < start + width:
+            continue
+        p_start = window_mean(run, shear_stress, start, width)
+        p_end = float(np.mean(shear_stress(run)[gamma >= gamma[-1] - width]))
+        changes.append((p_end - p_start) / p_start)
+        ends.append(gamma[-1])
+    return estimate_over_runs(changes), (min(ends) if ends else float("nan"))
+
+
+@dataclass(frozen=True)
+class SlopeFit:
+    """Slope of log10 y vs log10 x with its standard error."""
+    slope: float
+    stderr: float
+    intercept: float
+    n_points: int
+    dof: float = None
+
+    def estimate(self):
+        return Estimate(self.slope, self.stderr, self.n_points, self.dof)
+
+
+def loglog_slope(x, y, yerr=None, dof=None):
+    """Least-squares slope of log10 y against log10 x.
+
+    With finite positive errors yerr on every y, a weighted fit (weights
+    1/sigma^2, sigma = yerr / (y ln 10) the error of log10 y) whose slope
+    error follows from those errors; dof is then the caller's (the runs behind
+    each point). Otherwise an ordinary fit with the residual error (n - 2 dof;
+    nan with two points). Points with y <= 0 cannot enter a log fit and are
+    dropped.
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    yerr = None if yerr is None else np.asarray(yerr, dtype=float)
+    keep = (x > 0) & (y > 0) & np.isfinite(y)
+    lx, ly = np.log10(x[keep]), np.log10(y[keep])
+    n = lx.size
+    if n < 2:
+        return SlopeFit(float("nan"), float("nan"), float("nan"), int(n), dof)
+    if yerr is not None and np.all(np.isfinite(yerr[keep])) and np.all(yerr[keep] > 0):
+        weights = (y[keep] * np.log(10) / yerr[keep]) ** 2
+        xw = np.sum(weights * lx) / weights.sum()
+        yw = np.sum(weights * ly) / weights.sum()
+        sxx = np.sum(weights * (lx - xw) ** 2)
+        slope = np.sum(weights * (lx - xw) * (ly - yw)) / sxx
+        return SlopeFit(float(slope), float(np.sqrt(1.0 / sxx)), float(yw - slope * xw), int(n), dof)
+    dx = lx - lx.mean()
+    sxx = dx @ dx
+    slope = dx @ (ly - ly.mean()) / sxx
+    intercept = ly.mean() - slope * lx.mean()
+    residuals = ly - intercept - slope * lx
+    stderr = np.sqrt(residuals @ residuals / (n - 2) / sxx) if n > 2 else float("nan")
+    return SlopeFit(float(slope), float(stderr), float(intercept), int(n), n - 2 if n > 2 else None)
+
+
+def stress_vs_rate(by_rate, centre, width=STRESS_WINDOW):
+    """({log_rate: Estimate of -Pxy at centre}, SlopeFit of log -Pxy vs log rate).
+
+    Rates none of whose runs reach the centre are left out. The slope's dof is
+    the smallest number of runs behind a point, less one.
+    """
+    points = {lr: stress_at(runs, centre, width) for lr, runs in by_rate.items()}
+    points = {lr: e for lr, e in points.items() if e.n > 0}
+    if not points:
+        return points, SlopeFit(float("nan"), float("nan"), float("nan"), 0)
+    rates = 10.0 ** np.array(list(points))
+    values = np.array([e.value for e in points.values()])
+    errors = np.array([e.stderr for e in points.values()])
+    dof = min(e.n for e in points.values()) - 1
+    return points, loglog_slope(rates, values, errors, dof=dof if dof >= 1 else None)
+
+
+# ---------------------------------------------------------------- mean fragment size
+
+def onset_strain(gamma, mean_k, fraction=ONSET_FRACTION):
+    """First strain where <k> falls below fraction x its initial value (nan if it never does)."""
+    below = np.flatnonzero(np.asarray(mean_k) < fraction * mean_k[0])
+    return float(gamma[below[0]]) if below.size else float("nan")
+
+
+def beta_window(gamma, mean_k, fit_start=BETA_FIT_START, plateau_tolerance=PLATEAU_TOLERANCE):
+    """(start, end) of the beta fit: from fit_start to where <k> reaches its plateau.
+
+    end = the first strain >= fit_start where ln <k> - ln <k>_final is at most
+    plateau_tolerance x (ln <k>(fit_start) - ln <k>_final), i.e. where all but
+    that fraction of the remaining decay is done; the last strain if <k> does
+    not fall after fit_start. nan if the data stop before fit_start.
+    """
+    gamma, log_k = np.asarray(gamma, dtype=float), np.log(np.asarray(mean_k, dtype=float))
+    after = np.flatnonzero(gamma >= fit_start)
+    if after.size == 0:
+        return fit_start, float("nan")
+    remaining = log_k[after] - log_k[-1]
+    if remaining[0] <= 0:
+        return fit_start, float(gamma[-1])
+    done = np.flatnonzero(remaining <= plateau_tolerance * remaining[0])
+    return fit_start, float(gamma[after[done[0]]])
+
+
+@dataclass
+class BetaMeasurement:
+    """beta of one rate: the ensemble fit, the line to draw, the window and the curve."""
+    fit: object
+    line: object
+    window: tuple
+    curve: EnsembleCurve
+    onset: float
+    onset_runs: Estimate
+
+    @property
+    def estimate(self):
+        return Estimate(self.fit.beta, self.fit.stderr, self.fit.n_runs, self.fit.n_runs - 1)
+
+
+def measure_beta(runs, fit_start=BETA_FIT_START, plateau_tolerance=PLATEAU_TOLERANCE):
+    """<k>(gamma) of one rate's runs, its gamma^-beta fit and the onset of its decay."""
+    curve = ensemble(runs, mean_fragment_size)
+    window = beta_window(curve.gamma, curve.mean, fit_start, plateau_tolerance)
+    fit = fit_beta_ensemble(curve.gamma, curve.per_run, *window)
+    line = fit_beta(curve.gamma, curve.mean, *window)
+    onset = onset_strain(curve.gamma, curve.mean)
+    onset_runs = estimate_over_runs([onset_strain(curve.gamma, k) for k in curve.per_run])
+    return BetaMeasurement(fit, line, window, curve, onset, onset_runs)
+
+
+# ---------------------------------------------------------------- fragment size distribution
+
+def snapshot_fragment_sizes(run, gamma):
+    """Sizes of the fragments of the run's snapshot at gamma (from its intact bonds), or None."""
+    snap = run.snapshot(gamma, keys=("radii", "bonds"))
+    if snap is None:
+        return None
+    return fragment_stats(len(snap["radii"]), snap["bonds"]).sizes()
+
+
+def distribution_strain(runs, wanted=DISTRIBUTION_STRAIN):
+    """(strain, note): wanted if some run has a snapshot there, else the largest common one.
+
+    The fallback is the largest snapshot strain every run has, so that all
+    rates are compared at one strain; note says so (None when wanted is used).
+    """
+    if any(r.nearest_snapshot_strain(wanted) is not None for r in runs):
+        return wanted, None
+    common = set.intersection(*(set(r.snapshot_strains()) for r in runs)) if runs else set()
+    if not common:
+        return None, f"no snapshot at gamma = {wanted:g} and none common to all runs"
+    strain = max(common)
+    return strain, f"no run reached gamma = {wanted:g}: shown at gamma = {strain:g}, the largest snapshot strain common to the runs"
+
+
+@dataclass
+class AlphaMeasurement:
+    """P(k) of one rate at one strain: pooled log-binned pdf and the bootstrap MLE exponent."""
+    strain: float
+    runs: list
+    sizes_per_run: list
+    pdf: object
+    exponent: object
+    k_min: int = K_MIN
+    k_max: int = K_MAX
+
+    @property
+    def n_runs(self):
+        return len(self.runs)
+
+    def interval(self, level=LEVEL):
+        """The union of the run-bootstrap percentile interval and the asymptotic (Fisher) one.
+
+        The bootstrap over runs sees run-to-run scatter but, with a handful of
+        runs, has only a few distinct resamples and comes out too narrow; the
+        Fisher interval alpha -/+ z se sees the finite number of fragments.
+        Taking the wider of the two on each side is the honest choice.
+        """
+        e = self.exponent
+        if not np.isfinite(e.alpha) or e.n_samples == 0:
+            return (float("nan"), float("nan"))
+        z = stats.norm.ppf(0.5 + level / 2)
+        se = exponent_standard_error(e.alpha, self.k_min, self.k_max, e.n_samples)
+        low, high = e.alpha - z * se, e.alpha + z * se
+        if e.n_runs > 1:
+            low, high = min(low, e.low), max(high, e.high)
+        return (float(low), float(high))
+
+
+def measure_alpha(runs, strain, k_min=K_MIN, k_max=K_MAX, n_boot=N_BOOTSTRAP,
+                  bins_per_decade=BINS_PER_DECADE):
+    """P(k) of the rate's runs that have a snapshot at strain, or None if none has."""
+    with_snapshot, sizes = [], []
+    for run in runs:
+        s = snapshot_fragment_sizes(run, strain)
+        if s is not None:
+            with_snapshot.append(run)
+            sizes.append(s)
+    if not with_snapshot:
+        return None
+    pooled = pooled_sizes(sizes)
+    pdf = log_binned_pdf(pooled, bins_per_decade)
+    exponent = bootstrap_exponent(sizes, k_min, k_max, n_boot=n_boot, level=LEVEL)
+    return AlphaMeasurement(strain, with_snapshot, sizes, pdf, exponent, k_min, k_max)
+
+
+def field_rate(by_rate, wanted=FIELD_RATE):
+    """The study's log rate closest to the wanted one."""
+    return min(by_rate, key=lambda lr: abs(lr - wanted))

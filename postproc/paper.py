@@ -1,0 +1,87 @@
+"""The paper's claims, quoted, and the rule that turns a measured interval into a verdict on one.
+
+The only typed-in numbers of the reports are here: the paper's own values
+(PAPER) and the tolerances that turn its words ("approximately", "near",
+"almost") into ranges (TOLERANCES). The verdict rule is written into the
+report (VERDICT_RULE).
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from postproc.estimates import LEVEL_TEXT
+
+# The paper's claims (section 3), quoted. Numbers here are the paper's, not ours.
+PAPER = {
+    "initial_size": {
+        "value": 500.0,
+        "quote": "the initial value is approximately given by 500, because there exist isolated "
+                 "particles even in the initial condition",
+        # its scene: 20 clusters of 500 and 20 of 1000 disks (section 2)
+        "disks": 20 * 500 + 20 * 1000, "clusters": 40,
+    },
+    "onset": {"value": 0.5, "quote": "the mean size starts decreasing by around gamma = 0.5"},
+    "beta": {"range": (0.0, 2.0),
+             "quote": "<k>(gamma) ~ gamma^-beta with 0 <~ beta <~ 2 depending on the magnitude of "
+                      "the shear rate in the range 10^-5.0 <= gamma_dot* <= 10^-2.5"},
+    "alpha": {"value": 11.0 / 6.0, "strain": 5.0, "k_max": 100, "fast_log_rate": -2.5,
+              "quote": "The distribution for k <~ 10^2 is well fitted by a power law ... For the larger "
+                       "shear rate (gamma_dot* >~ 10^-2.5), the exponent of the distribution becomes "
+                       "larger ... the exponent in the wide shear rate regime is well fitted by -11/6"},
+    "stress_strain": {"value": 0.0,
+                      "quote": "the global shear stress is almost independent of the shear strain"},
+    "stress_rate": {"value": 2.0, "strains": (0.5, 5.0),
+                    "quote": "When the applied shear strain is small, the shear stress shows a weak "
+                             "dependence on the shear rate ..., whose shear rate dependence is much "
+                             "weaker than the Bagnold scaling"},
+}
+
+# How the paper's words become ranges (our reading; change them here, the report follows).
+TOLERANCES = {
+    "approximately": 0.10,   # "approximately 500": within 10 %
+    "near_factor": 2.0,      # "by around gamma = 0.5": within a factor 2
+    "well_fitted": 0.10,     # "well fitted by 11/6": alpha within 0.1 (11/6 and 2 differ by 0.17)
+    "almost": 0.20,          # "almost independent": relative change within 20 %
+    "much_weaker": 0.5,      # "much weaker than Bagnold": |slope| at most half of 2
+}
+
+AGREES, DISAGREES, INCONCLUSIVE, NOT_MEASURED = "agrees", "disagrees", "inconclusive", "not yet measured"
+VERDICT_RULE = (
+    "Each claim is turned into an allowed range (column *paper*; the tolerances that turn the paper's words "
+    "into numbers are listed below). Our value comes with a " + LEVEL_TEXT + " interval: Student-t on the standard error "
+    "over runs (n - 1 degrees of freedom) for run averages and fits; for the size-distribution exponent the "
+    "union of the percentile interval of a bootstrap over whole runs and the asymptotic (Fisher) interval of "
+    "the maximum-likelihood estimate (with few runs the bootstrap alone is too narrow). **agrees**: the whole interval lies inside the "
+    "allowed range; **disagrees**: the interval lies entirely outside it; **inconclusive**: it straddles a "
+    "boundary, or there is no interval (a single run); **not yet measured**: the study does not reach the "
+    "strain the claim needs, or has no data for it.")
+
+
+@dataclass
+class Claim:
+    """One row of the claims table."""
+    key: str
+    claim: str
+    paper: str
+    allowed: tuple
+    value: float
+    interval: tuple
+    ours: str
+    runs: str
+    verdict: str
+    log_rate: float = None
+
+
+def verdict(value, interval, allowed):
+    """The verdict of VERDICT_RULE for a value, its interval and the allowed range."""
+    low, high = interval
+    a, b = allowed
+    if not np.isfinite(value):
+        return NOT_MEASURED
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return INCONCLUSIVE + " (no interval)"
+    if low >= a and high <= b:
+        return AGREES
+    if high < a or low > b:
+        return DISAGREES
+    return INCONCLUSIVE

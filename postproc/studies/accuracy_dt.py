@@ -1,0 +1,101 @@
+"""Time step against accuracy: python3 -m postproc.studies.accuracy_dt runs/accuracy_dt
+
+Reads a study whose runs differ in dt (materials/sweeps/accuracy_dt.table,
+accuracy_dt_lite.table), and per rate compares each dt's ensemble with that
+of the smallest dt (the reference) on the observables of postproc/accuracy.py;
+the largest adequate dt is the largest up to which every dt is adequate (its
+effect below seed-to-seed noise). The dt of each run is the one its run.json
+records. Writes figures/<study>/speed_accuracy_dt.json (the numbers; the
+chart is postproc/figures/speed_accuracy_dt.py); report_section(output)
+turns it, with the critical time steps of results/stability.json (make
+stability), into the Markdown of reports/<study>.md.
+"""
+import json
+
+from postproc import cli, paths
+from postproc.accuracy import compare_row, observables
+from postproc.text import fmt, link, table
+
+STEM = "speed_accuracy_dt"
+
+
+def result_file(figures_dir):
+    """figures/<study>/speed_accuracy_dt.json."""
+    return figures_dir / f"{STEM}.json"
+
+
+def compare(by_dt):
+    """Errors against the smallest dt, with their uncertainties, and the largest adequate dt."""
+    reference_dt = min(by_dt)
+    rows = [dict(dt=dt, **compare_row(by_dt[dt], by_dt[reference_dt], dt == reference_dt)) for dt in sorted(by_dt)]
+    chosen = max(d for d in sorted(by_dt) if all(r["adequate"] for r in rows if r["dt"] <= d))
+    return {"reference_dt": reference_dt, "rows": rows, "largest_adequate_dt": chosen}
+
+
+def measure(study):
+    """{log_rate: the comparison of that rate's dts}."""
+    result = {}
+    for log_rate, runs in sorted(study.by_rate.items()):
+        by_dt = {dt: observables([r for r in runs if r.config["dt"] == dt])
+                 for dt in sorted({r.config["dt"] for r in runs})}
+        result[log_rate] = compare(by_dt)
+    return result
+
+
+def main(argv=None):
+    args, study = cli.start(argv, __doc__.splitlines()[0])
+    result = measure(study)
+    target = result_file(cli.figures_dir(study.path, args.figures))
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text(json.dumps({str(k): v for k, v in result.items()}, indent=1))
+    print(f"wrote {target}")
+    for log_rate, comparison in result.items():
+        print(f"10^{log_rate:g}: reference dt {comparison['reference_dt']:g}, "
+              f"largest adequate dt {comparison['largest_adequate_dt']:g}")
+    return 0
+
+
+def stability_lines(source=None):
+    """The critical time steps of make stability (results/stability.json) as Markdown lines."""
+    source = paths.STABILITY_RESULTS if source is None else source
+    if not source.exists():
+        return ["Critical time steps: not measured yet (`make stability`).", ""]
+    data = json.loads(source.read_text())
+    rows = [[c["label"], fmt(c["measured_critical_dt"], 4), fmt(c["theory_critical_dt"], 4),
+             fmt(c["relative_difference"], 2), c["criterion"]] for c in data["cases"]]
+    return [f"Critical time steps ({paths.display(source)}); the runs use "
+            f"dt = {fmt(data['run_default_dt'])} and, on the demo scene, refuse dt > "
+            f"{fmt(data['run_refusal_dt'], 3)} (stability_fraction x the smaller of the one-contact and the "
+            f"bond-network critical steps).", "",
+            table(["case", "measured dt_c / t0", "theory", "relative difference", "criterion"], rows), ""]
+
+
+def dt_study_lines(accuracy, output):
+    """One time-step study's table from its speed_accuracy_dt.json."""
+    if not accuracy.exists():
+        return [f"Time step against accuracy ({accuracy.parent.name}): not measured yet (`make study-accuracy`).", ""]
+    data = json.loads(accuracy.read_text())
+    rows = []
+    for log_rate, comparison in data.items():
+        for r in comparison["rows"]:
+            rows.append([f"10^{log_rate}", fmt(r["dt"]), r["runs"], fmt(r["wall_s_per_strain"]),
+                         *(f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
+                           for k in ("ln_k", "shear_stress", "alpha")),
+                         "yes" if r["adequate"] else "no"])
+    chosen = ", ".join(f"10^{k}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
+    png = accuracy.with_suffix(".png")
+    return [f"Time step against accuracy ({paths.display(accuracy)}): errors against the smallest "
+            f"dt of each rate, with twice the combined seed-to-seed standard error; largest dt whose "
+            f"errors all stay within it (and all smaller dts too): {chosen}.", "",
+            table(["gamma_dot*", "dt", "runs", "wall s per unit strain", "error of ln<k>", "error of -Pxy",
+                   "error of alpha", "adequate"], rows), "",
+            f"![speed against accuracy]({link(png, output)})", ""]
+
+
+def report_section(output, source, stability=None):
+    """The report's section on the time step: the critical time steps, then the study's table from source."""
+    return "\n".join(["## Speed and accuracy", ""] + stability_lines(stability) + dt_study_lines(source, output))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
