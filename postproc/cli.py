@@ -1,5 +1,6 @@
 """The command line every study, figure and report command shares: a study folder and where its outputs go."""
 import argparse
+import json
 from pathlib import Path
 
 from postproc import paths
@@ -35,3 +36,24 @@ def start(argv, description, add_arguments=None):
     if not study.used:
         raise SystemExit(f"{args.study}: no usable run (of {len(study.runs)} read)")
     return args, study
+
+
+def result_file(stem, figures_dir=None, default_study=None):
+    """A study's json: <figures_dir>/<stem>.json (figures/<default_study>/ without a folder)."""
+    folder = paths.FIGURES / default_study if figures_dir is None else Path(figures_dir)
+    return folder / f"{stem}.json"
+
+
+def write_result(target, data):
+    """Write a study's json (its numbers and decisions) and say so."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text(json.dumps(data, indent=1))
+    print(f"wrote {target}")
+    return target
+
+
+def read_result(source, study_module, study_dir):
+    """A study's json for a figure, or exit naming the command that writes it."""
+    if not source.exists():
+        raise SystemExit(f"{source}: not found (run python3 -m {study_module} {study_dir} first)")
+    return json.loads(source.read_text())

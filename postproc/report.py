@@ -240,7 +240,7 @@ def main(argv=None):
         raise SystemExit(f"{args.study}: no usable run (of {len(study.runs)} read)")
     output = Path(args.output or paths.report_file(study_name(args.study))).resolve()
     output.parent.mkdir(parents=True, exist_ok=True)
-    figures = cli.figures_dir(args.study, args.figures)
+    figures = cli.figures_dir(args.study, args.figures).resolve()
     kind = args.kind or kind_of(figures)
     if kind == RATES:
         text, found = build(study, figures, output, args.n_boot)

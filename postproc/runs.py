@@ -296,6 +296,14 @@ def usable_runs(runs, finished_only=False):
     return [r for r in runs if r.usable and (r.finished or not finished_only)]
 
 
+def group_by(runs, key):
+    """{key(run): [runs]} in the order the runs come (e.g. key = lambda r: r.config["variant"])."""
+    groups = {}
+    for run in runs:
+        groups.setdefault(key(run), []).append(run)
+    return groups
+
+
 def group_by_rate(runs):
     """{log_rate: [runs]} with rates increasing (slowest first) and runs sorted by seed."""
     groups = {}

@@ -122,7 +122,8 @@ def write_synthetic_study(study_dir, log_rates=(-3.5, -3.0, -2.5), seeds=range(1
                     continue
                 i = int(np.argmin(np.abs(columns["gamma"] - strain)))
                 row = {k: columns[k][i] for k in ("Pxx", "Pyy", "Pxy", "time")}
-                np.savez_compressed(files.snapshot(strain), **synthetic_snapshot(strain, row, n_disks, n_clusters, L, rng))
+                snapshot = synthetic_snapshot(strain, row, n_disks, n_clusters, L, rng)
+                np.savez_compressed(files.snapshot(strain), **snapshot)
             np.save(files.cluster_id, (np.arange(n_disks) * n_clusters // n_disks).astype(np.int64))
             info = {
                 "config": {"scene": f"scenes/{preset}_seed{seed:02d}.npz", "shear_rate": rate,

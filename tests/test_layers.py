@@ -60,8 +60,9 @@ def imported_names(path, module):
                 base = ".".join(parts + ([base] if base else []))
             for alias in node.names:
                 yield node.lineno, f"{base}.{alias.name}" if base else alias.name
-        elif (isinstance(node, ast.Call) and getattr(node.func, "attr", getattr(node.func, "id", None)) == "import_module"
-              and node.args and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)):
+        elif (isinstance(node, ast.Call) and node.args
+              and getattr(node.func, "attr", getattr(node.func, "id", None)) == "import_module"
+              and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)):
             yield node.lineno, node.args[0].value
 
 

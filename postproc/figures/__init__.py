@@ -1,1 +1,1 @@
-"""One script per figure of the paper; each reads run folders only (see common.py)."""
+"""One script per figure; each only draws, from run folders (postproc.estimates) or a study's json (postproc/studies/)."""

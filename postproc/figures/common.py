@@ -8,7 +8,8 @@ import textwrap
 import time
 
 from postproc import plotting
-from postproc.cli import DEFAULT_STUDY, figures_dir, parser, start  # noqa: F401  (the figures' command line)
+# the figures' command line and the studies' json, shared with the study commands
+from postproc.cli import DEFAULT_STUDY, figures_dir, parser, read_result, start  # noqa: F401
 
 
 

@@ -8,8 +8,6 @@ default time step with a star (the value of materials/run_defaults.toml,
 passed in by the Makefile: postproc does not read materials/).
 Writes figures/<study>/speed_accuracy_dt.png|pdf.
 """
-import json
-
 from postproc import plotting, text
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM
 from postproc.figures import common
@@ -23,10 +21,10 @@ def add_arguments(p):
 
 
 def read_result(study, figures):
+    """The study's json, keyed by log rate."""
     source = result_file(common.figures_dir(study.path, figures))
-    if not source.exists():
-        raise SystemExit(f"{source}: not found (run python3 -m postproc.studies.accuracy_dt {study.path} first)")
-    return {float(k): v for k, v in json.loads(source.read_text()).items()}
+    data = common.read_result(source, "postproc.studies.accuracy_dt", study.path)
+    return {float(k): v for k, v in data.items()}
 
 
 def main(argv=None):

@@ -6,8 +6,6 @@ postproc.studies.accuracy_scene): per observable, each preset's error against
 the largest scene over its wall time per unit strain; the cost against the
 disk count; the measured values. Writes figures/<study>/speed_accuracy_scene.png|pdf.
 """
-import json
-
 from postproc import plotting, text
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM
 from postproc.figures import common
@@ -84,10 +82,10 @@ def draw(study, result, args):
 
 
 def read_result(study, figures):
+    """The study's json, keyed by log rate."""
     source = result_file(common.figures_dir(study.path, figures))
-    if not source.exists():
-        raise SystemExit(f"{source}: not found (run python3 -m postproc.studies.accuracy_scene {study.path} first)")
-    return {float(k): v for k, v in json.loads(source.read_text()).items()}
+    data = common.read_result(source, "postproc.studies.accuracy_scene", study.path)
+    return {float(k): v for k, v in data.items()}
 
 
 def main(argv=None):

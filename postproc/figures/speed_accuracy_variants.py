@@ -6,8 +6,6 @@ postproc.studies.accuracy_variants): one row per rate, one panel per
 observable, each variant's error against the reference over its wall time
 per unit strain. Writes figures/<study>/speed_accuracy_variants.png|pdf.
 """
-import json
-
 from postproc import plotting, text
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES
 from postproc.figures import common
@@ -59,9 +57,7 @@ def plot(study, result, figures):
 def main(argv=None):
     args, study = common.start(argv, __doc__.splitlines()[0])
     source = result_file(common.figures_dir(study.path, args.figures))
-    if not source.exists():
-        raise SystemExit(f"{source}: not found (run python3 -m postproc.studies.accuracy_variants {study.path} first)")
-    written = plot(study, json.loads(source.read_text()), args.figures)
+    written = plot(study, common.read_result(source, "postproc.studies.accuracy_variants", study.path), args.figures)
     for path in written:
         print(f"wrote {path}")
     return written

@@ -21,7 +21,7 @@ STEM = "speed_accuracy_dt"
 
 def result_file(figures_dir):
     """figures/<study>/speed_accuracy_dt.json."""
-    return figures_dir / f"{STEM}.json"
+    return cli.result_file(STEM, figures_dir)
 
 
 def compare(by_dt):
@@ -45,10 +45,7 @@ def measure(study):
 def main(argv=None):
     args, study = cli.start(argv, __doc__.splitlines()[0])
     result = measure(study)
-    target = result_file(cli.figures_dir(study.path, args.figures))
-    target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text(json.dumps({str(k): v for k, v in result.items()}, indent=1))
-    print(f"wrote {target}")
+    cli.write_result(result_file(cli.figures_dir(study.path, args.figures)), {str(k): v for k, v in result.items()})
     for log_rate, comparison in result.items():
         print(f"10^{log_rate:g}: reference dt {comparison['reference_dt']:g}, "
               f"largest adequate dt {comparison['largest_adequate_dt']:g}")

@@ -41,6 +41,7 @@ import numpy as np
 
 from postproc import cli, estimates, paths
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, observables, transient_mean
+from postproc.runs import group_by
 from postproc.studies import onset
 from postproc.text import fmt, fmt_estimate, link, rate_text, table
 
@@ -51,17 +52,14 @@ NORMALISED = "ln_k_over_k0"
 
 def result_file(figures_dir=None):
     """figures/accuracy_scene/speed_accuracy_scene.json (or in the given figures folder)."""
-    return (paths.FIGURES / STUDY if figures_dir is None else figures_dir) / f"{STEM}.json"
+    return cli.result_file(STEM, figures_dir, STUDY)
 
 
 # ---------------------------------------------------------------- measurements
 
 def by_preset(runs):
     """{preset: [runs]} of one rate."""
-    groups = {}
-    for run in runs:
-        groups.setdefault(run.preset, []).append(run)
-    return groups
+    return group_by(runs, lambda r: r.preset)
 
 
 def normalised_log_size(runs):
@@ -154,10 +152,7 @@ def measure(study):
 def main(argv=None):
     args, study = cli.start(argv, __doc__.splitlines()[0])
     result = measure(study)
-    target = result_file(cli.figures_dir(study.path, args.figures))
-    target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text(json.dumps({str(k): v for k, v in result.items()}, indent=1))
-    print(f"wrote {target}")
+    cli.write_result(result_file(cli.figures_dir(study.path, args.figures)), {str(k): v for k, v in result.items()})
     for log_rate, comparison in result.items():
         print(f"{rate_text(log_rate)}: reference {comparison['reference_preset']}; {verdict_text({log_rate: comparison})}")
     return 0

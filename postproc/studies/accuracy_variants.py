@@ -1,4 +1,4 @@
-"""Model variants against cost: python3 -m postproc.studies.accuracy_variants runs/accuracy_variants --default-variant NAME
+"""Model variants against cost: python3 -m postproc.studies.accuracy_variants runs/accuracy_variants --default-variant V
 
 Reads a study whose runs differ in the model variant (materials/sweeps/accuracy_variants.table;
 each run's variant is the one its run.json records) and, per rate, compares each variant's
@@ -17,6 +17,7 @@ import numpy as np
 
 from postproc import cli, paths
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, observables
+from postproc.runs import group_by
 from postproc.studies import onset
 from postproc.text import fmt, link, rate_text, table
 
@@ -30,14 +31,12 @@ TEXT_LABELS = {"ln_k": "ln<k>", "shear_stress": "-Pxy", "alpha": "alpha"}
 
 def result_file(figures_dir=None):
     """figures/accuracy_variants/speed_accuracy_variants.json (or in the given figures folder)."""
-    return (paths.FIGURES / STUDY if figures_dir is None else figures_dir) / f"{STEM}.json"
+    return cli.result_file(STEM, figures_dir, STUDY)
 
 
 def runs_by_variant(runs):
-    by_variant = {}
-    for run in runs:
-        by_variant.setdefault(run.config["variant"], []).append(run)
-    return by_variant
+    """{variant: [runs]}, the variant each run.json records."""
+    return group_by(runs, lambda r: r.config["variant"])
 
 
 def wall_per_strain_se(runs):
@@ -159,10 +158,7 @@ def main(argv=None):
                        help="the runs' default variant (the default of materials/variants.toml)")
     args, study = cli.start(argv, __doc__.splitlines()[0], add_arguments)
     result = measure(study, args.default_variant)
-    target = result_file(cli.figures_dir(study.path, args.figures))
-    target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text(json.dumps(result, indent=1))
-    print(f"wrote {target}")
+    cli.write_result(result_file(cli.figures_dir(study.path, args.figures)), result)
     for log_rate, comparison in result["rates"].items():
         print(f"{rate_text(float(log_rate))}: adequate: "
               + ", ".join(r["variant"] for r in comparison["rows"] if r["adequate"]))

@@ -18,6 +18,7 @@ import numpy as np
 
 from postproc import cli, estimates, paths
 from postproc.paper import PAPER
+from postproc.runs import group_by
 from postproc.text import fmt, fmt_estimate, link, table
 
 STEM = "onset_by_start"
@@ -33,14 +34,12 @@ def paper_onset():
 
 def result_file(figures_dir=None):
     """figures/onset_start/onset_by_start.json (or in the given figures folder)."""
-    return (paths.FIGURES / STUDY if figures_dir is None else figures_dir) / f"{STEM}.json"
+    return cli.result_file(STEM, figures_dir, STUDY)
 
 
 def by_start(runs):
-    groups = {}
-    for run in runs:
-        groups.setdefault(run.config["start"], []).append(run)
-    return groups
+    """{start option: [runs]}, the start each run.json records."""
+    return group_by(runs, lambda r: r.config["start"])
 
 
 def at_strain(run, column, strain):
@@ -80,10 +79,7 @@ def measure(study):
 def main(argv=None):
     args, study = cli.start(argv, __doc__.splitlines()[0])
     data = measure(study)
-    target = result_file(cli.figures_dir(study.path, args.figures))
-    target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text(json.dumps(data, indent=1))
-    print(f"wrote {target}")
+    cli.write_result(result_file(cli.figures_dir(study.path, args.figures)), data)
     return 0
 
 
