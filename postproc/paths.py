@@ -22,12 +22,24 @@ CLUSTER_LIBRARY = ROOT / "library" / "clusters"
 SCENES = ROOT / "scenes"
 RUNS = ROOT / "runs"
 FIGURES = ROOT / "figures"
-REPORT = ROOT / "REPORT.md"
+# one report per study: reports/<study>.md, beside figures/<study>/
+REPORTS = ROOT / "reports"
 # A study folder (runs/<study>/) holds its run folders and these two of the sweep's.
 STUDY_CONFIGS = "configs"
 STUDY_LOGS = "logs"
 
 
+def report_file(study):
+    """The report of a study: reports/<study>.md."""
+    return REPORTS / f"{study}.md"
+
+
 def scene_file(preset, seed):
     """The scene file built from a preset and a seed."""
     return SCENES / f"{preset}_seed{seed:02d}.npz"
+
+
+def display(path):
+    """A path as reports show it: relative to the repository root when inside it."""
+    path = Path(path)
+    return path.relative_to(ROOT) if path.is_absolute() and path.is_relative_to(ROOT) else path

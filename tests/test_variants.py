@@ -1,5 +1,5 @@
 """The variant options of the ablation (rotations, collider skin) in real YADE runs, and the
-comparison logic of postproc/figures/speed_accuracy_variants.py on exact inputs."""
+comparison logic of postproc/studies/accuracy_variants.py on exact inputs."""
 import dataclasses
 import json
 
@@ -13,7 +13,7 @@ from yade_scripts.lib import hand_built_scenes as synthetic_scenes
 from materials import params
 from yade_scripts.lib.contact_law import SIZE_SMALL, ContactModel
 from postproc.accuracy import ADEQUATE_SIGMAS
-from postproc.figures import speed_accuracy_variants as figure
+from postproc.studies import accuracy_variants as figure
 from yade_scripts.lib import run_config
 from yade_scripts.lib.pair_checks import PairScene
 from yade_scripts.lib.shear_run import ShearRun
