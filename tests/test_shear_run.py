@@ -14,11 +14,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from yade_scripts.lib import hand_built_scenes as synthetic_scenes
 from materials import params
 from postproc import paths
 from postproc.fragments import fragment_stats
-from yade_scripts.lib import run_config
+from yade_scripts.lib import hand_built_scenes, run_config
 from yade_scripts.lib.shear_run import RunError, ShearRun
 
 
@@ -44,11 +43,11 @@ def timeseries(out):
 def scenes(tmp_path_factory, material):
     folder = tmp_path_factory.mktemp("scenes")
     return {
-        "gas": (folder / "gas.npz", synthetic_scenes.gas_scene(folder / "gas.npz", material, 500, 40.0)),
+        "gas": (folder / "gas.npz", hand_built_scenes.gas_scene(folder / "gas.npz", material, 500, 40.0)),
         "lattice": (folder / "lattice.npz",
-                    synthetic_scenes.lattice_cluster_scene(folder / "lattice.npz", material, 2, 6.0, 14.0)),
+                    hand_built_scenes.lattice_cluster_scene(folder / "lattice.npz", material, 2, 6.0, 14.0)),
         "lattice9": (folder / "lattice9.npz",
-                     synthetic_scenes.lattice_cluster_scene(folder / "lattice9.npz", material, 3, 6.0, 13.0)),
+                     hand_built_scenes.lattice_cluster_scene(folder / "lattice9.npz", material, 3, 6.0, 13.0)),
     }
 
 
@@ -147,7 +146,7 @@ def test_contacts_across_the_boundary_see_its_velocity(tmp_path, material, start
     everywhere, but the run stays finite.
     """
     scene_path = tmp_path / "straddling.npz"
-    scene = synthetic_scenes.lattice_cluster_scene(scene_path, material, 2, 6.0, 14.0, y_shift=7.0)
+    scene = hand_built_scenes.lattice_cluster_scene(scene_path, material, 2, 6.0, 14.0, y_shift=7.0)
     crossing = bonds_across_the_boundary(scene)
     assert crossing > 10
     out = run_in_process(write_run(tmp_path, start, scene_path, shear_rate=1e-3, gamma_max=0.01, start=start,

@@ -13,10 +13,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from yade_scripts.lib import hand_built_scenes as synthetic_scenes
 from materials import params
 from postproc.figures import stability as stability_figure
-from yade_scripts.lib import run_config, stability
+from yade_scripts.lib import hand_built_scenes, run_config, stability
 from yade_scripts.lib.scene_builder import Scene
 from yade_scripts.lib.shear_run import RunError, ShearRun
 
@@ -131,7 +130,7 @@ def test_bonded_pair_critical_dt(material, variant, cfg, tangential_speed, mode)
 def lattice_scene(tmp_path_factory, material, cfg):
     lattice = cfg["sheared_cluster"]["lattice"]
     path = tmp_path_factory.mktemp("stability") / "lattice.npz"
-    synthetic_scenes.lattice_cluster_scene(path, material, lattice["clusters_per_side"], lattice["cluster_radius"],
+    hand_built_scenes.lattice_cluster_scene(path, material, lattice["clusters_per_side"], lattice["cluster_radius"],
                                            lattice["spacing"])
     return path
 

@@ -9,12 +9,11 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 from yade.wrapper import InsertionSortCollider
 
-from yade_scripts.lib import hand_built_scenes as synthetic_scenes
 from materials import params
 from yade_scripts.lib.contact_law import SIZE_SMALL, ContactModel
 from postproc.accuracy import ADEQUATE_SIGMAS
 from postproc.studies import accuracy_variants as figure
-from yade_scripts.lib import run_config
+from yade_scripts.lib import hand_built_scenes, run_config
 from yade_scripts.lib.pair_checks import PairScene
 from yade_scripts.lib.shear_run import ShearRun
 from yade_scripts.lib.shear_run import steps as run_steps
@@ -27,7 +26,7 @@ def built_lattice_run(tmp_path, material, rotations):
     given the flow's spin) at gamma_dot* = 0.01 to gamma 0.3, with the default variant or the same
     without rotations."""
     scene_path = tmp_path / "lattice.npz"
-    synthetic_scenes.lattice_cluster_scene(scene_path, material, 2, 6.0, 14.0)
+    hand_built_scenes.lattice_cluster_scene(scene_path, material, 2, 6.0, 14.0)
     run_file = tmp_path / "run.toml"
     run_file.write_text(f'scene = "{scene_path}"\noutput = "{tmp_path / "out"}"\nshear_rate = 0.01\n'
                         f'gamma_max = 0.3\nstart = "rigid_clusters"\nsnapshot_strains = []\n')
