@@ -79,7 +79,7 @@ slurm: ## write runs/<study>/sweep.sbatch, a SLURM job array for TABLE (submit i
 	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py sbatch $(TABLE)
 
 reference: have-yade ## regenerate the stored regression run of tests/reference/ (after a deliberate physics change)
-	cd $(ROOT) && $(PYTHON) -m tests.regression_reference --write
+	cd $(ROOT) && $(PYTHON) tests/regression_reference.py --write
 
 results/throughput.json:
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/measure_throughput.py

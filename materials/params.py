@@ -57,6 +57,8 @@ MATERIAL_SCHEMA = {
 }
 
 UNBONDED_LAWS = ("frictvisco", "viscel", "cohfrict")
+# Eq. 3 tested on the bond's spring force (the stock law) or on spring + dashpot.
+BREAKAGE_CRITERIA = ("spring", "total")
 
 VARIANT_SCHEMA = {
     "unbonded_law": (lambda x: x in UNBONDED_LAWS, "one of " + ", ".join(UNBONDED_LAWS)),
@@ -66,6 +68,9 @@ VARIANT_SCHEMA = {
     "rotations": (lambda x: True, "true or false"),
     "collider_verlet_dist": (lambda x: math.isfinite(x) and x > 0, "> 0, in d"),
     "pair_checks": (lambda x: True, "true or false"),
+    "bond_dashpots": (lambda x: True, "true or false"),
+    "contact_dashpot": (lambda x: True, "true or false"),
+    "breakage_criterion": (lambda x: x in BREAKAGE_CRITERIA, "one of " + ", ".join(BREAKAGE_CRITERIA)),
 }
 # Keys a variant may leave out, and what it then gets: the behaviour of the runs
 # made before the keys existed (their run.json records only the variant's name).
@@ -73,6 +78,9 @@ VARIANT_DEFAULTS = {
     "rotations": True,              # disks spin (blockedDOFs 'zXY'); false blocks the spin too
     "collider_verlet_dist": 0.1,    # in d; YADE's collider skin, not physics
     "pair_checks": True,            # false: an ablation whose pair-level law differs from the paper's by design
+    "bond_dashpots": False,         # true: the paper's normal and tangential dashpots on intact bonds
+    "contact_dashpot": False,       # true: the paper's tangential dashpot on unbonded contacts too
+    "breakage_criterion": "spring", # Eq. 3 on the spring force (stock) or on spring + dashpot ("total")
 }
 # Keys whose value must have a type before its range can be checked: key -> (type test, what it must be)
 VARIANT_TYPES = {
@@ -80,6 +88,9 @@ VARIANT_TYPES = {
     "collider_verlet_dist": (_is_number, "a number"),
     "rotations": (lambda x: isinstance(x, bool), "a boolean"),
     "pair_checks": (lambda x: isinstance(x, bool), "a boolean"),
+    "bond_dashpots": (lambda x: isinstance(x, bool), "a boolean"),
+    "contact_dashpot": (lambda x: isinstance(x, bool), "a boolean"),
+    "breakage_criterion": (lambda x: isinstance(x, str), "a string"),
 }
 
 
@@ -137,6 +148,14 @@ class Variant:
     rotations: bool
     collider_verlet_dist: float
     pair_checks: bool
+    bond_dashpots: bool
+    contact_dashpot: bool
+    breakage_criterion: str
+
+    @property
+    def has_dashpot_engine(self):
+        """The Python dashpot engine (yade_scripts/lib/dashpots.py) runs in this variant."""
+        return self.bond_dashpots or self.contact_dashpot
 
     def as_dict(self):
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -206,6 +225,12 @@ def load_variant(name=None, path=paths.VARIANTS):
             allowed = VARIANT_SCHEMA[key][1]
             raise ParameterError(f"{path}: key '{name}.{key}' = {table[key]!r} is not {kind} (must be {allowed})")
     check_table(path, f"{name}.", table, VARIANT_SCHEMA, numeric=False)
+    if table["contact_dashpot"] and table["unbonded_law"] != "frictvisco":
+        raise ParameterError(f"{path}: key '{name}.contact_dashpot' = true needs unbonded_law = 'frictvisco' "
+                             f"(the tangential dashpot is added to its contacts), not {table['unbonded_law']!r}")
+    if table["breakage_criterion"] == "total" and not table["bond_dashpots"]:
+        raise ParameterError(f"{path}: key '{name}.breakage_criterion' = 'total' needs bond_dashpots = true "
+                             "(without a bond dashpot the total force is the spring force)")
     return Variant(name=name, **table)
 
 

@@ -1,7 +1,7 @@
 """The stored regression run: a tiny bonded scene sheared by the real engine, its timeseries
 kept in tests/reference/ and compared in make test (tests/test_regression.py).
 
-    python3 -m tests.regression_reference --write    (make reference)
+    python3 tests/regression_reference.py --write    (make reference)
 
 rewrites the reference after a deliberate change of the physics; say why in the commit.
 The run: four hand-built lattice clusters (hand_built_scenes.lattice_cluster_scene), the

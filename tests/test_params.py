@@ -28,6 +28,8 @@ def test_paper_values_in_reduced_units():
     ("kn = 1.0", "kn = 1.0\nkm = 2.0", "contact.km", "unknown"),
     ("mu = 0.3", "", "contact.mu", "missing"),
     ("kn = 1.0", 'kn = "one"', "contact.kn", "not a number"),
+    ("eta_n = 1.0", "eta_n = -1.0", "contact.eta_n", ">= 0"),
+    ("eta_t = 1.0", "eta_t = -0.5", "contact.eta_t", ">= 0"),
 ])
 def test_bad_material_is_refused(tmp_path, old, new, key, allowed):
     path = write(tmp_path, PAPER_TEXT.replace(old, new, 1))
@@ -92,6 +94,11 @@ def test_optional_keys_are_read(tmp_path):
     ('collider_verlet_dist = "0.1"', "a.collider_verlet_dist", "> 0"),
     ("collider_verlet_dist = true", "a.collider_verlet_dist", "> 0"),
     ("verlet_dist = 0.1", "a.verlet_dist", "unknown"),
+    ('breakage_criterion = "strength"', "a.breakage_criterion", "one of spring, total"),
+    ("breakage_criterion = 1", "a.breakage_criterion", "one of spring, total"),
+    ('bond_dashpots = "yes"', "a.bond_dashpots", "true or false"),
+    ('breakage_criterion = "total"', "a.breakage_criterion", "needs bond_dashpots = true"),
+    ("contact_dashpot = 1", "a.contact_dashpot", "true or false"),
 ])
 def test_bad_optional_variant_key_is_refused(tmp_path, line, key, allowed):
     path = write(tmp_path, VARIANT_HEAD + line + "\n", "v.toml")
@@ -115,9 +122,20 @@ def test_bad_type_of_an_existing_variant_key_is_refused(tmp_path, old, new, key)
 
 def test_ablations_that_change_the_pair_law_are_left_out_of_the_pair_checks():
     """variants.toml marks frictvisco_norot and frictvisco_newton pair_checks = false (their
-    pair-level en/et differ by design); every other variant, the default first, is checked."""
+    pair-level en/et differ by design), and the dashpot variants (their pairs are checked with the
+    dashpot engine, tests/test_dashpots.py); every other variant, the default first, is checked."""
     checked = params.variant_names(pair_checked=True)
     every = params.variant_names()
-    assert set(every) - set(checked) == {"frictvisco_norot", "frictvisco_newton"}
+    assert set(every) - set(checked) == {"frictvisco_norot", "frictvisco_newton", "bond_dashpots",
+                                         "bond_dashpots_total", "paper_dashpots"}
     assert params.load_variant().name in checked
     assert not params.load_variant("frictvisco_norot").rotations
+
+
+def test_a_contact_dashpot_on_a_law_it_cannot_serve_is_refused(tmp_path):
+    text = VARIANT_HEAD.replace('unbonded_law = "frictvisco"', 'unbonded_law = "viscel"') + "contact_dashpot = true\n"
+    path = write(tmp_path, text, "v.toml")
+    with pytest.raises(params.ParameterError) as error:
+        params.load_variant(path=path)
+    message = str(error.value)
+    assert str(path) in message and "a.contact_dashpot" in message and "needs unbonded_law = 'frictvisco'" in message

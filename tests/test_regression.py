@@ -13,7 +13,8 @@ import pytest
 
 from postproc import runs
 from postproc.runfolder import SNAPSHOT_KEYS, TIMESERIES_COLUMNS
-from tests import regression_reference
+
+import regression_reference  # tests/ (on sys.path under pytest; 'tests' would be YADE's own package)
 
 EXACT = ("step", "intact_bonds", "fragments", "largest_fragment", "bonds_broken")
 RELATIVE = 1e-9

@@ -167,12 +167,17 @@ def yade_run(path, **kwargs):
                             env=dict(os.environ, OMP_NUM_THREADS="1"), **kwargs)
 
 
-def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, scenes):
+@pytest.mark.parametrize("variant, gamma_max", [
+    ("frictvisco", 1.5),
+    # the Python dashpot engine is a PyRunner in the saved scene: resumed, it must link to the new
+    # registry; "total" breaks bonds itself. Shorter: the engine makes a step ~10x dearer.
+    ("paper_dashpots", 0.6), ("bond_dashpots_total", 0.6)])
+def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, scenes, variant, gamma_max):
     """A run killed with SIGKILL after some checkpoints and started again ends with a
     timeseries.csv byte-identical to an uninterrupted run (one thread), even when the
     run file's sync_steps changed in between (a new default): the folder's are kept."""
-    keys = dict(shear_rate=0.01, gamma_max=1.5, start="affine", snapshot_strains=[0.0, 1.0], sync_steps=200,
-                checkpoint_interval_s=1e-6)
+    keys = dict(shear_rate=0.01, gamma_max=gamma_max, start="affine", snapshot_strains=[0.0, 0.5], sync_steps=200,
+                checkpoint_interval_s=1e-6, variant=variant)
     reference = write_run(tmp_path, "reference", scenes["lattice9"][0], **keys)
     done = yade_run(reference)
     _, err = done.communicate(timeout=300)
@@ -183,13 +188,13 @@ def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, 
     deadline = time.time() + 120
     while time.time() < deadline:
         rows = (out / "timeseries.csv").read_text().count("\n") if (out / "timeseries.csv").exists() else 0
-        if (out / "checkpoint.json").exists() and rows > 40:
+        if (out / "checkpoint.json").exists() and rows > 20:
             break
         time.sleep(0.05)
     os.kill(process.pid, signal.SIGKILL)
     process.wait()
     rows_at_kill = (out / "timeseries.csv").read_text().count("\n")
-    assert rows_at_kill < 152, "the run must be killed before it ends"
+    assert rows_at_kill < 2 + round(gamma_max / 0.01), "the run must be killed before it ends"
     killed = write_run(tmp_path, "killed", scenes["lattice9"][0], **dict(keys, sync_steps=300))
     resumed = yade_run(killed)
     _, err = resumed.communicate(timeout=300)

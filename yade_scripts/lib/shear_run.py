@@ -27,7 +27,7 @@ from postproc.files import write_text_atomic
 from postproc.fragments import fragment_stats
 from postproc.vtk_files import write_vtk
 from postproc.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
-from yade_scripts.lib import scene_builder, shear_state
+from yade_scripts.lib import dashpots, scene_builder, shear_state
 from yade_scripts.lib.energy_balance import CHECKED_LAWS, EnergyBalance
 from yade_scripts.lib.provenance import now, project_commit
 from yade_scripts.lib.run_config import BOOKKEEPING_KEYS, identity_hash, resolve, same_run
@@ -74,6 +74,7 @@ class ShearRun:
         self.sync_steps = self.sync_points_every(config.sync_steps)
         self.wall_time = lambda: 0.0  # seconds of wall time of the run so far; set by execute
         self.registry = None
+        self.dashpots = None  # the variant's dashpot engine (dashpots.Dashpots), if it has one
         self.energy_check = None  # an EnergyBalance over the first steps of a new run
         self._fragments = None  # (registry.version, FragmentStats)
         self.cluster_id = None
@@ -151,13 +152,22 @@ class ShearRun:
         if self.config.energy_check_steps > 0 and self.variant.unbonded_law in CHECKED_LAWS:
             # energy scale: every disk moving at gamma_dot d relative to its neighbours
             flow_energy = 0.5 * float(np.sum(scene.masses)) * (self.config.shear_rate * self.material.diameter_small) ** 2
-            self.energy_check = EnergyBalance(self.config.shear_rate, L * L, self.config.dt, flow_energy)
+            if self.dashpots is None:
+                self.energy_check = EnergyBalance(self.config.shear_rate, L * L, self.config.dt, flow_energy)
+            else:
+                self.energy_check = dashpots.DashpotEnergyBalance(self.dashpots, self.config.shear_rate, L * L,
+                                                                  self.config.dt, flow_energy)
         self.state = {"iter_start": O.iter, "time_start": O.time, "rows": 0, "bonds_at_last_row": len(bonds),
                       "snapshots_done": []}
 
     def set_registry(self, bonds):
         self.registry = BondRegistry(bonds, self.material.Ft0 / self.material.Fn0)
         self._fragments = None
+        if self.variant.has_dashpot_engine:
+            # on a loaded scene (resume) this finds the saved PyRunner and links it to the new registry
+            self.dashpots = dashpots.install(self.registry, self.material, contacts=self.variant.contact_dashpot,
+                                             criterion=self.variant.breakage_criterion,
+                                             bonds=self.variant.bond_dashpots)
 
     def start_shear(self, scene):
         """Switch the shear on; the start option sets the velocities it begins with.
@@ -256,7 +266,8 @@ class ShearRun:
         broken = self.state["bonds_at_last_row"] - len(self.registry.bonds)
         row = shear_state.Measurement(self.registry.bonds, self.fragment_stats(), self.gamma(),
                                       O.time - self.state["time_start"], self.steps_done(), broken,
-                                      self.material.diameter_small)
+                                      self.material.diameter_small,
+                                      None if self.dashpots is None else self.dashpots.stress())
         self.check_health(row.values["gamma"], row.finite(), row.values["max_overlap"], row.values["kinetic_energy"])
         handle.write(row.csv_line() + "\n")
         handle.flush()
@@ -277,7 +288,7 @@ class ShearRun:
     def write_snapshot(self, target, gamma):
         path = self.snapshot_path(target)
         path.parent.mkdir(exist_ok=True)
-        arrays = shear_state.snapshot_arrays(self.registry, self.cluster_id, gamma, self.L)
+        arrays = shear_state.snapshot_arrays(self.registry, self.cluster_id, gamma, self.L, self.dashpots)
         tmp = path.with_name(path.stem + ".tmp.npz")
         np.savez_compressed(tmp, target_gamma=target, **arrays)
         os.replace(tmp, path)

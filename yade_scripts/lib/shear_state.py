@@ -79,11 +79,12 @@ def max_overlap_of_smaller_diameter(diameter_small):
     return utils.maxOverlapRatio() * diameter_small
 
 
-def per_disk_stress(pos, fluct, mass):
+def per_disk_stress(pos, fluct, mass, dashpots=None):
     """Each disk's share of S * P (columns xx, yy, xy): m v' v' plus half of r_ij F_ij of its contacts.
 
     The sum over disks divided by S is the global Eq. 4 tensor. pos are the
-    positions as YADE stores them (body_arrays).
+    positions as YADE stores them (body_arrays). dashpots: the dashpot engine of
+    the variant (dashpots.Dashpots), whose forces of the last step are added.
     """
     share = np.zeros((len(mass), 3))
     share[:, 0] = mass * fluct[:, 0] ** 2
@@ -104,11 +105,22 @@ def per_disk_stress(pos, fluct, mass):
     shift = table[:, 4:7] @ np.array([[h[0, 0], h[0, 1], h[0, 2]], [h[1, 0], h[1, 1], h[1, 2]]]).T
     branch = pos[id1] - pos[id2] - shift  # r_1 - r_2
     force_on_1 = -table[:, 2:4]
+    _add_pair_virial(share, id1, id2, branch, force_on_1)
+    if dashpots is not None:
+        for forces in (dashpots.bond_forces, dashpots.contact_forces):
+            if len(forces):
+                # branch r_1 - r_2 = -distance n, force on 1 = -force on 2
+                _add_pair_virial(share, forces.ids1, forces.ids2, -forces.distance[:, None] * forces.normal,
+                                 -forces.force)
+    return share
+
+
+def _add_pair_virial(share, id1, id2, branch, force_on_1):
+    """Half of each pair's r_a F_b (xx, yy, xy) to each of its two disks."""
     virial = 0.5 * np.column_stack([branch[:, 0] * force_on_1[:, 0], branch[:, 1] * force_on_1[:, 1],
                                     branch[:, 0] * force_on_1[:, 1]])
     np.add.at(share, id1, virial)
     np.add.at(share, id2, virial)
-    return share
 
 
 def lees_edwards_square(pos, vel, L):
@@ -125,10 +137,12 @@ def lees_edwards_square(pos, vel, L):
 class Measurement:
     """One timeseries row from the current state; stats are fragment_stats of the intact bonds."""
 
-    def __init__(self, bonds, stats, gamma, time, step, bonds_broken, diameter_small):
+    def __init__(self, bonds, stats, gamma, time, step, bonds_broken, diameter_small, dashpot_stress=None):
         # Only YADE's C++ helpers here: a row costs no loop over the bodies in Python.
         kinetic = kinetic_stress_from_yade()
         total = contact_stress() + kinetic
+        if dashpot_stress is not None:  # the dashpot engine's forces, which YADE's getStress does not see
+            total = total + dashpot_stress
         self.values = {
             "step": step, "gamma": gamma, "time": time,
             "Pxx": total[0, 0], "Pyy": total[1, 1], "Pxy": total[0, 1], "Pxy_kinetic": kinetic[0, 1],
@@ -152,7 +166,7 @@ def _format(value):
     return repr(float(value))
 
 
-def snapshot_arrays(registry, cluster_id, gamma, L):
+def snapshot_arrays(registry, cluster_id, gamma, L, dashpots=None):
     pos, vel, spin, mass, radii = body_arrays()
     fluct = fluctuation_velocities(pos, vel)
     square, square_vel = lees_edwards_square(pos, vel, L)
@@ -161,5 +175,5 @@ def snapshot_arrays(registry, cluster_id, gamma, L):
         "positions": square, "positions_raw": pos, "radii": radii, "masses": mass,
         "cluster_id": cluster_id, "fragment_id": fragment_labels(len(mass), registry.bonds),
         "velocities": square_vel, "fluctuation_velocities": fluct, "angular_velocities": spin,
-        "disk_stress": per_disk_stress(pos, fluct, mass), "bonds": registry.bonds,
+        "disk_stress": per_disk_stress(pos, fluct, mass, dashpots), "bonds": registry.bonds,
     }
