@@ -174,8 +174,18 @@ def remove_overlaps(positions, radii):
     return positions * factor
 
 
-def finish_cluster(packed, radii, u):
-    """Remove the compaction's residual overlaps, then bond every loose group to the cluster.
+ISOLATED_DISKS = ("attach", "keep")
+
+
+def isolated_disks_mode(packing):
+    """'attach' (default: loose groups are joined to the cluster) or 'keep' (left as the packing
+    leaves them, as in the paper, whose clusters start with isolated disks)."""
+    return packing["cluster"].get("isolated_disks", "attach")
+
+
+def finish_cluster(packed, radii, u, isolated_disks="attach"):
+    """Remove the compaction's residual overlaps, then bond every loose group to the cluster
+    (unless isolated_disks is 'keep').
 
     The dilation comes first: it widens every gap by up to (factor - 1) * distance
     (a few 1e-6 d), which would break a bond sitting just below u d_ij (and leave
@@ -183,7 +193,8 @@ def finish_cluster(packed, radii, u):
     afterwards keeps every gap >= 0 (see attach_loose_groups) and checks the
     bonds on the final positions.
     """
-    return attach_loose_groups(remove_overlaps(packed, radii), radii, u)
+    packed = remove_overlaps(packed, radii)
+    return packed if isolated_disks == "keep" else attach_loose_groups(packed, radii, u)
 
 
 def pack_cluster(n_disks, seed, material, packing):
@@ -205,7 +216,7 @@ def pack_cluster(n_disks, seed, material, packing):
         _, gaps = neighbour_gaps(packed, radii, 2 * radii.max())
         overlap = -gaps.min()
         if overlap <= cl["max_overlap_after_compaction"]:
-            packed = finish_cluster(packed, radii, material.u)
+            packed = finish_cluster(packed, radii, material.u, isolated_disks_mode(packing))
             return Cluster(packed, radii, diameter, seed)
         worst = max(worst, overlap)
     raise ValueError(
@@ -255,7 +266,8 @@ def generator_signature(n_disks, seed, material, packing):
 def load_or_pack(n_disks, seed, material, packing, library=paths.CLUSTER_LIBRARY):
     """The cached cluster for (n_disks, seed) if its parameters match; else pack and cache it."""
     signature = generator_signature(n_disks, seed, material, packing)
-    path = library / f"N{n_disks}_seed{seed}.npz"
+    keep = "_keep" if isolated_disks_mode(packing) == "keep" else ""  # both kinds cached side by side
+    path = library / f"N{n_disks}_seed{seed}{keep}.npz"
     if path.exists():
         with np.load(path) as data:
             if json.loads(str(data["signature"])) == signature:

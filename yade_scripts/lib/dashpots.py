@@ -59,7 +59,6 @@ from operator import attrgetter
 import numpy as np
 from yade import Omega
 from yade.minieigenHP import Vector3
-from yade_scripts.lib.bond_registry import cohesive_law
 from yade.wrapper import FrictViscoPhys, NewtonIntegrator, PyRunner, ScGeom
 
 O = Omega()
@@ -210,9 +209,6 @@ class Dashpots:
         self._id2 = bonds[:, 1].copy() if len(bonds) else np.zeros(0, np.int64)
         radii = self._body_radii()
         self._r1, self._r2 = radii[self._id1], radii[self._id2]
-        self._law = cohesive_law()
-        self._dissipation_seen = None
-        self._flag_count = 0
 
     # -- the step ------------------------------------------------------------------------
     def step(self):
@@ -250,14 +246,11 @@ class Dashpots:
             return None, None, None
         made = np.fromiter(map(_MADE, inters), dtype=np.int64, count=count)
         active = (made >= 0) & (made < self.registry.made_before)
-        # The law flags a bond broken in shear (cohesionBroken) only while its plastic
-        # dissipation grows: read the flags only then (saves one read per bond and step).
-        dissipation = self._law.plasticDissipation()
-        if dissipation != self._dissipation_seen or self._flag_count:
-            flagged = np.fromiter(map(_BROKEN, phys), dtype=bool, count=count)
-            self._flag_count = int(np.count_nonzero(flagged))
-            self._dissipation_seen = dissipation
-            active &= ~flagged
+        # Read every bond's cohesionBroken at every step: a bond broken in shear while in tension has
+        # no shear force and adds no plastic dissipation, so a test on the dissipation misses it
+        # (measured against the compiled law: one such bond gave a 2e-3 d drift in 200 steps).
+        flagged = np.fromiter(map(_BROKEN, phys), dtype=bool, count=count)
+        active &= ~flagged
         if active.all():
             sel, sel_phys, id1, id2, r1, r2 = inters, phys, self._id1, self._id2, self._r1, self._r2
         else:

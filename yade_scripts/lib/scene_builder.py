@@ -23,6 +23,8 @@ from yade_scripts.lib import cluster_packing
 # with overlap removal cannot go beyond it.
 MAX_CLUSTER_FRACTION = 0.84
 PRESET_KEYS = ("n_small", "N_small", "n_large", "N_large")
+# A preset may also say what becomes of the disks the packing leaves isolated (cluster_packing.ISOLATED_DISKS).
+OPTIONAL_PRESET_KEYS = ("isolated_disks",)
 # Circles are grown to this relative excess, so that at their true size they keep a gap.
 CIRCLE_MARGIN = 1e-6
 GROWTH_STEPS = 12
@@ -38,6 +40,7 @@ class SceneSpec:
     N_large: int
     cluster_fraction: float
     seed: int
+    isolated_disks: str = "attach"
 
 
 def load_spec(preset, seed, overrides=None, path=paths.SCENE_PRESETS):
@@ -51,9 +54,14 @@ def load_spec(preset, seed, overrides=None, path=paths.SCENE_PRESETS):
         raise params.ParameterError(
             f"{path}: cluster_fraction = {fraction!r} cannot be reached (must be in (0, {MAX_CLUSTER_FRACTION}])")
     table = dict(presets[preset])
-    unknown = sorted(set(table) - set(PRESET_KEYS))
+    unknown = sorted(set(table) - set(PRESET_KEYS) - set(OPTIONAL_PRESET_KEYS))
     if unknown:
-        raise params.ParameterError(f"{path}: unknown key '{preset}.{unknown[0]}' (allowed: {', '.join(PRESET_KEYS)})")
+        allowed = ", ".join(PRESET_KEYS + OPTIONAL_PRESET_KEYS)
+        raise params.ParameterError(f"{path}: unknown key '{preset}.{unknown[0]}' (allowed: {allowed})")
+    isolated = table.pop("isolated_disks", "attach")
+    if isolated not in cluster_packing.ISOLATED_DISKS:
+        raise params.ParameterError(f"{path}: '{preset}.isolated_disks' = {isolated!r} must be one of "
+                                    f"{', '.join(cluster_packing.ISOLATED_DISKS)}")
     for key, value in (overrides or {}).items():
         if key not in PRESET_KEYS:
             raise params.ParameterError(f"override '{key}' is not a scene count (allowed: {', '.join(PRESET_KEYS)})")
@@ -73,7 +81,7 @@ def load_spec(preset, seed, overrides=None, path=paths.SCENE_PRESETS):
         raise params.ParameterError(f"{path}: preset '{preset}' has no cluster (n_small + n_large must be >= 1)")
     if not isinstance(seed, int) or seed < 0:
         raise params.ParameterError(f"seed = {seed!r} must be an integer >= 0")
-    return SceneSpec(preset=preset, cluster_fraction=float(fraction), seed=seed, **table)
+    return SceneSpec(preset=preset, cluster_fraction=float(fraction), seed=seed, isolated_disks=isolated, **table)
 
 
 def cluster_sizes(spec):
@@ -159,7 +167,16 @@ def cluster_seed(spec, size_index, k):
     return spec.seed * max(count, 1) + k
 
 
+def effective_packing(spec, packing):
+    """packing.toml's parameters with the preset's choice for isolated disks (only when it keeps them,
+    so that the clusters of every other preset keep their cache entries)."""
+    if spec.isolated_disks == "attach":
+        return packing
+    return dict(packing, cluster=dict(packing["cluster"], isolated_disks=spec.isolated_disks))
+
+
 def build_scene(spec, material, packing, progress=print):
+    packing = effective_packing(spec, packing)
     sizes = cluster_sizes(spec)
     fraction = packing["cluster"]["packing_fraction"]
     diameters = [cluster_packing.cluster_diameter(n, material, fraction) for n in sizes]
@@ -201,7 +218,8 @@ def build_preset_scene(spec, progress=print):
 def preset_scene_parameters(preset, seed):
     """What a scene built by build_preset_scene records of the parameters that made it
     (its metadata's spec, packing and material), without building it."""
-    return json.loads(json.dumps({"spec": asdict(load_spec(preset, seed)), "packing": params.read_toml(paths.PACKING),
+    spec = load_spec(preset, seed)
+    return json.loads(json.dumps({"spec": asdict(spec), "packing": effective_packing(spec, params.read_toml(paths.PACKING)),
                                   "material": params.load_material().as_dict()}))
 
 
