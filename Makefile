@@ -132,7 +132,7 @@ verify-contact: have-yade ## pair-level checks of the contact law against the pa
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/verify_contact.py $(VARIANTS)
 
 ##@ Benchmarks (timings: never part of make test)
-.PHONY: bench-run bench-sweep bench-figures bench-pack bench-fragments
+.PHONY: bench-run bench-sweep bench-figures bench-pack bench-fragments bench-dashpots
 bench-run: have-yade ## cost of recording/fragments/checkpoints over the bare engine loop (demo, lite) -> results/bench_run.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_run.py $(PRESETS)
 
@@ -141,6 +141,9 @@ bench-sweep: have-yade ## make -j2 sweep of four demo runs against the same one 
 
 bench-figures: ## all figures and the report of a synthetic study of 30 runs of 30 000 disks
 	cd $(ROOT) && $(PYTHON) tests/bench_figures.py
+
+bench-dashpots: have-yade ## cost per step of the Python dashpot engine against the stock loop (demo, lite) -> results/bench_dashpots.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_dashpots.py $(PRESETS)
 
 bench-pack: have-yade ## packing a fresh 500- and 1000-disk cluster on one core -> results/bench_packing.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_packing.py
