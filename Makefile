@@ -132,7 +132,7 @@ verify-contact: have-yade ## pair-level checks of the contact law against the pa
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/verify_contact.py $(VARIANTS)
 
 ##@ Benchmarks (timings: never part of make test)
-.PHONY: bench-run bench-sweep bench-figures bench-pack bench-fragments bench-dashpots
+.PHONY: bench-run bench-sweep bench-figures bench-pack bench-fragments bench-dashpots bench-step
 bench-run: have-yade ## cost of recording/fragments/checkpoints over the bare engine loop (demo, lite) -> results/bench_run.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_run.py $(PRESETS)
 
@@ -144,6 +144,9 @@ bench-figures: ## all figures and the report of a synthetic study of 30 runs of 
 
 bench-dashpots: have-yade ## cost per step of the Python dashpot engine against the stock loop (demo, lite) -> results/bench_dashpots.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_dashpots.py $(PRESETS)
+
+bench-step: have-yade ## where a step goes per scene: engine shares, collider re-sorts (PRESETS="demo lite paper") -> results/step_profile.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_step.py $(PRESETS)
 
 bench-pack: have-yade ## packing a fresh 500- and 1000-disk cluster on one core -> results/bench_packing.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_packing.py
