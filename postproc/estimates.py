@@ -25,7 +25,7 @@ from postproc.distribution import log_binned_pdf, pooled_sizes
 from postproc.ensemble import mean_and_sem, on_common_grid
 from postproc.fragments import fragment_stats
 from postproc.meansize_fit import fit_beta, fit_beta_ensemble
-from postproc.powerlaw import bootstrap_exponent, exponent_standard_error
+from postproc.powerlaw import bootstrap_exponent, exponent_standard_error, scan_k_min
 
 # Fig. 3: the power law <k> ~ gamma^-beta is fitted from the start of the
 # paper's transient (gamma ~ 0.5) to where <k> stops changing: the first
@@ -51,6 +51,17 @@ STRESS_STRAINS = (0.5, 5.0)
 # Fig. 5
 FIELD_STRAIN = 1.0
 FIELD_RATE = -3.0
+# Like-for-like readings (the same numbers whatever the scene's number of clusters):
+# <k>/<k>(0) and the fraction of bonds broken at these strains
+FIXED_STRAINS = (0.1, 0.2, 0.5, 1.0)
+# the onset that does not depend on the number of clusters: the first strain
+# where the fraction of bonds broken, 1 - intact_bonds / intact_bonds(0),
+# exceeds this. A chipped disk breaks 2 or 3 of the ~2.5 N bonds of a scene
+# of N disks, whatever the clusters, while <k>/<k>(0) = clusters / fragments
+# falls below 0.9 on one chipped disk when there are fewer than 10 clusters.
+ONSET_BROKEN_FRACTION = 0.05
+# the lower cut of P(k): candidates keep at least this many sizes in the window
+KS_MIN_SAMPLES = 50
 # confidence level of every interval quoted
 LEVEL = 0.95
 LEVEL_TEXT = f"{100 * LEVEL:g} %"
@@ -248,10 +259,15 @@ def stress_vs_rate(by_rate, centre, width=STRESS_WINDOW):
 
 # ---------------------------------------------------------------- mean fragment size
 
+def first_strain(gamma, condition):
+    """The first strain where the boolean array condition holds (nan if it never does)."""
+    hits = np.flatnonzero(condition)
+    return float(np.asarray(gamma)[hits[0]]) if hits.size else float("nan")
+
+
 def onset_strain(gamma, mean_k, fraction=ONSET_FRACTION):
     """First strain where <k> falls below fraction x its initial value (nan if it never does)."""
-    below = np.flatnonzero(np.asarray(mean_k) < fraction * mean_k[0])
-    return float(gamma[below[0]]) if below.size else float("nan")
+    return first_strain(gamma, np.asarray(mean_k) < fraction * mean_k[0])
 
 
 def beta_window(gamma, mean_k, fit_start=BETA_FIT_START, plateau_tolerance=PLATEAU_TOLERANCE):
@@ -361,20 +377,267 @@ class AlphaMeasurement:
 def measure_alpha(runs, strain, k_min=K_MIN, k_max=K_MAX, n_boot=N_BOOTSTRAP,
                   bins_per_decade=BINS_PER_DECADE):
     """P(k) of the rate's runs that have a snapshot at strain, or None if none has."""
+    with_snapshot, sizes = sizes_at_strain(runs, strain)
+    if not with_snapshot:
+        return None
+    return alpha_from_sizes(with_snapshot, sizes, strain, k_min, k_max, n_boot, bins_per_decade)
+
+
+def sizes_at_strain(runs, strain):
+    """(runs that have a snapshot at strain, their fragment sizes), in the runs' order."""
     with_snapshot, sizes = [], []
     for run in runs:
         s = snapshot_fragment_sizes(run, strain)
         if s is not None:
             with_snapshot.append(run)
             sizes.append(s)
-    if not with_snapshot:
-        return None
+    return with_snapshot, sizes
+
+
+def alpha_from_sizes(runs, sizes, strain, k_min=K_MIN, k_max=K_MAX, n_boot=N_BOOTSTRAP,
+                     bins_per_decade=BINS_PER_DECADE):
+    """The AlphaMeasurement of fragment sizes already read (one array per run)."""
     pooled = pooled_sizes(sizes)
     pdf = log_binned_pdf(pooled, bins_per_decade)
     exponent = bootstrap_exponent(sizes, k_min, k_max, n_boot=n_boot, level=LEVEL)
-    return AlphaMeasurement(strain, with_snapshot, sizes, pdf, exponent, k_min, k_max)
+    return AlphaMeasurement(strain, list(runs), sizes, pdf, exponent, k_min, k_max)
 
 
 def field_rate(by_rate, wanted=FIELD_RATE):
     """The study's log rate closest to the wanted one."""
     return min(by_rate, key=lambda lr: abs(lr - wanted))
+
+
+# ---------------------------------------------------------------- like-for-like readings
+#
+# Readings that mean the same whatever the number of clusters in the scene, so
+# that a small scene can be set beside the paper's: <k>/<k>(0) and the fraction
+# of bonds broken at fixed strains; an onset from the broken bonds; onsets of
+# runs that never cross kept as censored values; alpha with a chosen lower cut
+# beside other methods; beta over each curve's own transient and over the
+# paper's window.
+
+def k_ratio(run):
+    """<k>/<k>(0): the mean fragment size relative to the run's first row."""
+    k = mean_fragment_size(run)
+    return k / k[0]
+
+
+def broken_fraction(run):
+    """The fraction of the bonds of the first row broken since: 1 - intact_bonds / intact_bonds(0)."""
+    intact = run.column("intact_bonds")
+    return 1.0 - intact / intact[0]
+
+
+def at_strain(run, quantity, strain):
+    """quantity(run) interpolated at strain (nan if the run stops before it)."""
+    gamma = run.column("gamma")
+    if gamma[-1] < strain - 1e-9 * max(1.0, strain):
+        return float("nan")
+    return float(np.interp(strain, gamma, quantity(run)))
+
+
+def readings_at_strains(runs, quantity, strains=FIXED_STRAINS):
+    """{strain: Estimate over the runs that reach it} of quantity(run) at each strain."""
+    return {s: estimate_over_runs([at_strain(r, quantity, s) for r in runs]) for s in strains}
+
+
+def broken_onset_strain(gamma, broken, fraction=ONSET_BROKEN_FRACTION):
+    """First strain where the fraction of bonds broken exceeds fraction (nan if it never does)."""
+    return first_strain(gamma, np.asarray(broken) > fraction)
+
+
+def kaplan_meier_median(values, censored):
+    """(median, reached) of the Kaplan-Meier estimate from values, some of them censored.
+
+    A censored value v means "the event comes after v"; at a tie the events
+    come first. The median is the first event value at which the survival
+    S drops to 0.5 or below; if it never does, (largest value, False): the
+    median is beyond it. (nan, False) with no value.
+    """
+    values, censored = np.asarray(values, dtype=float), np.asarray(censored, dtype=bool)
+    if values.size == 0:
+        return float("nan"), False
+    survival = 1.0
+    for v in np.unique(values[~censored]):
+        at_risk = np.count_nonzero(values >= v)
+        survival *= 1.0 - np.count_nonzero((values == v) & ~censored) / at_risk
+        if survival <= 0.5 + 1e-12:
+            return float(v), True
+    return float(values.max()), False
+
+
+@dataclass(frozen=True)
+class CensoredOnsets:
+    """Per-run onset strains, a run that never crossed kept as '>= its last strain'.
+
+    values: the onset of each run, or its last strain when censored.
+    """
+    values: np.ndarray
+    censored: np.ndarray
+
+    @property
+    def n_runs(self):
+        return int(self.values.size)
+
+    @property
+    def n_fell(self):
+        return int(np.count_nonzero(~self.censored))
+
+    @property
+    def fallen(self):
+        """Mean and SE over the runs that crossed."""
+        return estimate_over_runs(self.values[~self.censored])
+
+    @property
+    def bound(self):
+        """Mean and SE over every run, a censored one at its last strain.
+
+        With no run censored this is the mean onset; otherwise a lower bound of it.
+        """
+        return estimate_over_runs(self.values)
+
+    @property
+    def median(self):
+        """(Kaplan-Meier median, reached); not reached: the median is beyond the value."""
+        return kaplan_meier_median(self.values, self.censored)
+
+    def interval(self, level=LEVEL):
+        """The interval of the mean onset: bound's, open above (to inf) if any run is censored."""
+        low, high = self.bound.interval(level)
+        return (low, high) if self.n_fell == self.n_runs else (low, math.inf)
+
+
+def censored_onsets(runs, onset):
+    """CensoredOnsets of onset(run) (a strain, or nan if it never crosses) over the runs."""
+    values, censored = [], []
+    for run in runs:
+        g = onset(run)
+        censored.append(not np.isfinite(g))
+        values.append(run.gamma_end if censored[-1] else g)
+    return CensoredOnsets(np.array(values, dtype=float), np.array(censored, dtype=bool))
+
+
+def broken_onsets(runs, fraction=ONSET_BROKEN_FRACTION):
+    """The cluster-count-free onset (bonds broken > fraction) of each run, censored."""
+    return censored_onsets(runs, lambda r: broken_onset_strain(r.column("gamma"), broken_fraction(r), fraction))
+
+
+def k_onsets(runs, fraction=ONSET_FRACTION):
+    """The paper's 10 % reading (<k> below fraction x <k>(0)) of each run, censored."""
+    return censored_onsets(runs, lambda r: onset_strain(r.column("gamma"), mean_fragment_size(r), fraction))
+
+
+@dataclass
+class BetaReadings:
+    """beta of one rate over its own transient and over the paper's window (ensemble fits)."""
+    curve: EnsembleCurve
+    broken: EnsembleCurve
+    transient_window: tuple
+    transient: object
+    paper_window: tuple
+    paper: object
+
+    @staticmethod
+    def estimate_of(fit):
+        return Estimate(fit.beta, fit.stderr, fit.n_runs, fit.n_runs - 1)
+
+
+def transient_window(gamma, mean_k, broken, fraction=ONSET_BROKEN_FRACTION,
+                     plateau_tolerance=PLATEAU_TOLERANCE):
+    """(start, end) of a curve's own transient: from its broken-bond onset to its plateau.
+
+    start: the first strain where the fraction of bonds broken exceeds
+    fraction; end: where ln <k> has done all but plateau_tolerance of its
+    decay from start to the last strain (beta_window's rule). (nan, nan) if
+    the curve never crosses.
+    """
+    start = broken_onset_strain(gamma, broken, fraction)
+    if not np.isfinite(start):
+        return float("nan"), float("nan")
+    return beta_window(gamma, mean_k, start, plateau_tolerance)
+
+
+def measure_beta_readings(runs, paper_window, fraction=ONSET_BROKEN_FRACTION,
+                          plateau_tolerance=PLATEAU_TOLERANCE):
+    """beta = -d ln<k> / d ln gamma fitted over the transient window and over paper_window.
+
+    The paper's window is cut to the strains the runs cover (see the window
+    returned). Each fit is fit_beta_ensemble: beta of the mean curve, SE
+    from the scatter of the per-run betas over the same window.
+    """
+    curve = ensemble(runs, mean_fragment_size)
+    broken = ensemble(runs, broken_fraction)
+    own = transient_window(curve.gamma, curve.mean, broken.mean, fraction, plateau_tolerance)
+    paper = (paper_window[0], min(paper_window[1], float(curve.gamma[-1])))
+    fits = [fit_beta_ensemble(curve.gamma, curve.per_run, *w) for w in (own, paper)]
+    return BetaReadings(curve, broken, own, fits[0], paper, fits[1])
+
+
+@dataclass
+class AlphaMethods:
+    """alpha of one rate at one strain by three methods, and the spread between them.
+
+    fixed: the MLE with the figures' fixed lower cut (K_MIN); ks: the MLE
+    with k_min chosen by Kolmogorov-Smirnov (scan: alpha and D for every
+    candidate); least_squares: minus the slope of an ordinary least-squares
+    line through the log-binned P(k) over k_min_ls..k_max.
+    """
+    fixed: AlphaMeasurement
+    scan: object
+    ks: AlphaMeasurement
+    least_squares: SlopeFit
+
+    @property
+    def ls_estimate(self):
+        s = self.least_squares
+        return Estimate(-s.slope, s.stderr, s.n_points, s.dof)
+
+    def methods(self, level=LEVEL):
+        """{name: (alpha, interval)} of the three methods (ks absent with no usable cut)."""
+        found = {"MLE, k_min = %d" % self.fixed.k_min: (self.fixed.exponent.alpha, self.fixed.interval(level))}
+        if self.ks is not None:
+            found["MLE, KS k_min = %d" % self.ks.k_min] = (self.ks.exponent.alpha, self.ks.interval(level))
+        found["log-binned LS"] = (self.ls_estimate.value, self.ls_estimate.interval(level))
+        return found
+
+    @property
+    def value(self):
+        """The KS-chosen MLE (the fixed-cut one if no cut is usable)."""
+        return (self.ks or self.fixed).exponent.alpha
+
+    def spread(self):
+        """(smallest, largest) alpha of the methods."""
+        values = [v for v, _ in self.methods().values() if np.isfinite(v)]
+        return (min(values), max(values)) if values else (float("nan"), float("nan"))
+
+    def interval(self, level=LEVEL):
+        """The union of the methods' intervals: a verdict on it takes the spread of methods into account.
+
+        A method without an interval (nan) widens it to (-inf, inf) on that side rather than being ignored.
+        """
+        intervals = [i for _, i in self.methods(level).values()]
+        lows, highs = [i[0] for i in intervals], [i[1] for i in intervals]
+        low = -math.inf if any(not np.isfinite(v) for v in lows) else min(lows)
+        high = math.inf if any(not np.isfinite(v) for v in highs) else max(highs)
+        return (float(low), float(high))
+
+
+def log_binned_slope(sizes, k_min=K_MIN, k_max=K_MAX, bins_per_decade=BINS_PER_DECADE):
+    """Ordinary least-squares slope of log P(k) against log k over the non-empty log bins of k_min..k_max."""
+    pdf = log_binned_pdf(pooled_sizes(sizes), bins_per_decade, k_min, k_max)
+    keep = pdf.counts > 0
+    return loglog_slope(pdf.centres[keep], pdf.pdf[keep])
+
+
+def measure_alpha_methods(runs, strain, k_max=K_MAX, n_boot=N_BOOTSTRAP, candidates=None,
+                          min_samples=KS_MIN_SAMPLES, bins_per_decade=BINS_PER_DECADE):
+    """AlphaMethods of the rate's runs with a snapshot at strain, or None if none has."""
+    with_snapshot, sizes = sizes_at_strain(runs, strain)
+    if not with_snapshot:
+        return None
+    fixed = alpha_from_sizes(with_snapshot, sizes, strain, K_MIN, k_max, n_boot, bins_per_decade)
+    scan = scan_k_min(pooled_sizes(sizes), k_max, candidates, min_samples)
+    ks = (alpha_from_sizes(with_snapshot, sizes, strain, scan.chosen, k_max, n_boot, bins_per_decade)
+          if scan.chosen else None)
+    return AlphaMethods(fixed, scan, ks, log_binned_slope(sizes, K_MIN, k_max, bins_per_decade))

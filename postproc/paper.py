@@ -21,7 +21,8 @@ PAPER = {
         "disks": 20 * 500 + 20 * 1000, "clusters": 40,
     },
     "onset": {"value": 0.5, "quote": "the mean size starts decreasing by around gamma = 0.5"},
-    "beta": {"range": (0.0, 2.0),
+    # window: the paper's transient "gamma >~ 0.5", up to its Fig. 4 strain 5 (our reading of Fig. 3)
+    "beta": {"range": (0.0, 2.0), "window": (0.5, 5.0),
              "quote": "<k>(gamma) ~ gamma^-beta with 0 <~ beta <~ 2 depending on the magnitude of "
                       "the shear rate in the range 10^-5.0 <= gamma_dot* <= 10^-2.5"},
     "alpha": {"value": 11.0 / 6.0, "strain": 5.0, "k_max": 100, "fast_log_rate": -2.5,

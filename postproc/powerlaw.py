@@ -124,3 +124,71 @@ def sample_discrete_powerlaw(alpha, k_min, k_max, n, rng):
     cdf = np.cumsum(np.exp(log_pmf - logsumexp(log_pmf)))
     cdf[-1] = 1.0  # rounding must not leave uniforms above the last step
     return k_min + np.searchsorted(cdf, rng.random(n), side="right")
+
+
+# ---------------------------------------------------------------- the lower cut k_min (Clauset et al.)
+
+@dataclass(frozen=True)
+class KMinScan:
+    """alpha(k_min) and the Kolmogorov-Smirnov distance D(k_min) over the candidate lower cuts.
+
+    chosen: the k_min of smallest D (Clauset, Shalizi and Newman 2009, SIAM
+    Review 51, 661, section 3.3); alpha_chosen, D and n_samples at it.
+    """
+    k_max: int
+    candidates: np.ndarray
+    alphas: np.ndarray
+    distances: np.ndarray
+    n_samples: np.ndarray
+    chosen: int
+    alpha_chosen: float
+    distance_chosen: float
+    n_chosen: int
+
+
+def powerlaw_cdf(alpha, k_min, k_max):
+    """P(K <= k) for k = k_min..k_max under P(k) ∝ k^-alpha on that support."""
+    log_pmf = -alpha * _support_logs(k_min, k_max)
+    return np.cumsum(np.exp(log_pmf - logsumexp(log_pmf)))
+
+
+def ks_distance(sizes, alpha, k_min, k_max):
+    """max_k |F_empirical(k) - F_fit(k)| over k_min..k_max of the sizes in [k_min, k_max] (nan if none).
+
+    Both CDFs are step functions jumping at the integers, so the supremum is
+    reached at an integer of the support.
+    """
+    inside = _window(sizes, k_min, k_max)
+    if inside.size == 0 or not np.isfinite(alpha):
+        return float("nan")
+    counts = np.bincount(inside - k_min, minlength=k_max - k_min + 1)
+    empirical = np.cumsum(counts) / inside.size
+    return float(np.max(np.abs(empirical - powerlaw_cdf(alpha, k_min, k_max))))
+
+
+def scan_k_min(sizes, k_max, candidates=None, min_samples=50, alpha_bounds=(0.0, 6.0)):
+    """alpha and D for each candidate k_min; the chosen k_min minimises D.
+
+    candidates default to 1..k_max // 2 (a window of at least a factor 2);
+    a candidate with fewer than min_samples sizes in [k_min, k_max] gets
+    alpha = D = nan and cannot be chosen (too few sizes to fit, and D of a
+    few sizes is small by chance). Ties go to the smallest k_min. With no
+    usable candidate chosen is 0 and the rest nan.
+    """
+    sizes = np.asarray(sizes, dtype=np.int64).ravel()
+    candidates = (np.arange(1, max(k_max // 2, 1) + 1) if candidates is None
+                  else np.asarray(sorted(candidates), dtype=np.int64))
+    alphas, distances, counts = [], [], []
+    for k_min in candidates:
+        fit = fit_exponent(sizes, int(k_min), k_max, alpha_bounds)
+        usable = fit.n_samples >= max(min_samples, 1)
+        alphas.append(fit.alpha if usable else np.nan)
+        distances.append(ks_distance(sizes, fit.alpha, int(k_min), k_max) if usable else np.nan)
+        counts.append(fit.n_samples)
+    alphas, distances, counts = np.array(alphas), np.array(distances), np.array(counts)
+    if not np.isfinite(distances).any():
+        nan = float("nan")
+        return KMinScan(k_max, candidates, alphas, distances, counts, 0, nan, nan, 0)
+    best = int(np.nanargmin(distances))
+    return KMinScan(k_max, candidates, alphas, distances, counts, int(candidates[best]),
+                    float(alphas[best]), float(distances[best]), int(counts[best]))

@@ -14,8 +14,6 @@ postproc/figures/onset_by_start.py.
 """
 import json
 
-import numpy as np
-
 from postproc import cli, estimates, paths
 from postproc.paper import PAPER
 from postproc.runs import group_by
@@ -42,18 +40,12 @@ def by_start(runs):
     return group_by(runs, lambda r: r.config["start"])
 
 
-def at_strain(run, column, strain):
-    """The column at strain, relative to its first row (nan if the run stops before)."""
-    gamma, values = run.column("gamma"), run.column(column)
-    return float(np.interp(strain, gamma, values) / values[0]) if gamma[-1] >= strain else float("nan")
-
-
 def start_measurements(runs):
     """Onset, <k>/<k>(0) at the paper's onset and broken fraction by EARLY_STRAIN over the runs."""
     values = {
         "onset": [estimates.onset_strain(r.column("gamma"), estimates.mean_fragment_size(r)) for r in runs],
-        "k_ratio_at_paper_onset": [at_strain(r, "mean_fragment_size", paper_onset()) for r in runs],
-        "broken_by_early_strain": [1.0 - at_strain(r, "intact_bonds", EARLY_STRAIN) for r in runs],
+        "k_ratio_at_paper_onset": [estimates.at_strain(r, estimates.k_ratio, paper_onset()) for r in runs],
+        "broken_by_early_strain": [estimates.at_strain(r, estimates.broken_fraction, EARLY_STRAIN) for r in runs],
     }
     result = {"runs": len(runs)}
     for key, per_run in values.items():
