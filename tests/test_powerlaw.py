@@ -23,7 +23,8 @@ import numpy as np
 import pytest
 
 from postproc.distribution import log_binned_pdf, pooled_sizes
-from postproc.powerlaw import (bootstrap_exponent, exponent_standard_error, fit_exponent,
+from postproc.powerlaw import (bootstrap_exponent, exponent_standard_error, fit_exponent, ks_distance,
+                               powerlaw_cdf, scan_k_min,
                                sample_discrete_powerlaw)
 
 ALPHA = 11 / 6
@@ -144,3 +145,56 @@ def test_log_binned_pdf_of_a_sample_matches_its_pmf():
     # is < 0.2; 4 of those bound the deviation, and the log-spaced middle bins do far better
     relative_error = 1 / np.sqrt(binned.counts)
     assert np.all(np.abs(binned.pdf / expected - 1) < 4 * relative_error)
+
+
+# ---------------------------------------------------------------- k_min by Kolmogorov-Smirnov
+
+def exact_counts(alpha, k_max=K_MAX, total=1_000_000):
+    """Counts of k = 1..k_max proportional to k^-alpha (to rounding): a sample with a known law."""
+    k = np.arange(1, k_max + 1)
+    pmf = k ** -float(alpha)
+    return np.round(total * pmf / pmf.sum()).astype(np.int64)
+
+
+def test_powerlaw_cdf_is_the_cumulated_pmf():
+    cdf = powerlaw_cdf(2.0, 1, 3)
+    z = 1 + 1 / 4 + 1 / 9
+    assert cdf == pytest.approx([1 / z, (1 + 1 / 4) / z, 1.0], rel=1e-12)
+
+
+def test_ks_distance_is_zero_for_the_true_law_and_grows_away_from_it():
+    sizes = np.repeat(np.arange(1, K_MAX + 1), exact_counts(2.0))
+    assert ks_distance(sizes, 2.0, 1, K_MAX) < 1e-5                       # rounding of the counts only
+    assert ks_distance(sizes, 1.8, 1, K_MAX) > 100 * ks_distance(sizes, 2.0, 1, K_MAX)
+    assert np.isnan(ks_distance(sizes, 2.0, 200, 300))                      # nothing in the window
+
+
+def test_ks_chooses_the_start_of_the_power_law():
+    """A law k^-2 from k = 5 on, with a flat head (k = 1..4 as frequent as k = 5): k_min = 5, alpha = 2."""
+    counts = exact_counts(2.0)
+    counts[:4] = counts[4]
+    scan = scan_k_min(np.repeat(np.arange(1, K_MAX + 1), counts), K_MAX)
+    assert scan.chosen == 5
+    assert scan.alpha_chosen == pytest.approx(2.0, abs=1e-3)
+    assert list(scan.candidates) == list(range(1, K_MAX // 2 + 1))
+    # alpha(k_min) rises towards 2 over the head, is 2 from the cut on
+    assert np.all(np.diff(scan.alphas[:5]) > 0) and scan.alphas[0] < 1.2
+    assert np.allclose(scan.alphas[4:20], 2.0, atol=1e-3)
+    assert np.all(scan.distances[:4] > 1000 * scan.distance_chosen)
+
+
+def test_alpha_of_k_min_is_flat_for_a_pure_power_law():
+    """Drawn from k^-11/6 on 1..100: alpha(k_min) stays within 3 Fisher errors of 11/6 for every cut."""
+    sizes = draw(20_000, seed=3)
+    scan = scan_k_min(sizes, K_MAX, candidates=(1, 2, 3, 5, 10))
+    for k_min, alpha, n in zip(scan.candidates, scan.alphas, scan.n_samples):
+        assert abs(alpha - ALPHA) < 3 * exponent_standard_error(ALPHA, int(k_min), K_MAX, n), (k_min, alpha)
+    assert scan.n_chosen == scan.n_samples[list(scan.candidates).index(scan.chosen)]
+
+
+def test_a_cut_with_too_few_sizes_cannot_be_chosen():
+    sizes = np.concatenate([np.ones(100, dtype=np.int64), np.full(10, 50)])
+    scan = scan_k_min(sizes, K_MAX, candidates=(1, 2, 40), min_samples=50)
+    assert scan.chosen == 1 and np.isnan(scan.alphas[1:]).all() and np.isnan(scan.distances[1:]).all()
+    none = scan_k_min(sizes, K_MAX, candidates=(2, 40), min_samples=50)
+    assert none.chosen == 0 and np.isnan(none.alpha_chosen)
