@@ -594,9 +594,9 @@ class AlphaMethods:
         return Estimate(-s.slope, s.stderr, s.n_points, s.dof)
 
     def methods(self, level=LEVEL):
-        """{name: (alpha, interval)} of the three methods (ks absent with no usable cut)."""
+        """{name: (alpha, interval)} of the methods (ks absent with no usable cut or when it is the fixed one)."""
         found = {"MLE, k_min = %d" % self.fixed.k_min: (self.fixed.exponent.alpha, self.fixed.interval(level))}
-        if self.ks is not None:
+        if self.ks is not None and self.ks.k_min != self.fixed.k_min:
             found["MLE, KS k_min = %d" % self.ks.k_min] = (self.ks.exponent.alpha, self.ks.interval(level))
         found["log-binned LS"] = (self.ls_estimate.value, self.ls_estimate.interval(level))
         return found

@@ -5,7 +5,8 @@ Run: python3 -m postproc.report runs/<study> [--kind KIND] [--output FILE] [--fi
 One report per study, beside its figures (figures/<study>/, embedded by
 relative path). A study of shear rates (demo, ensemble, lite, paper) gets
 its scenes, runs, the paper's claims against ours (postproc/studies/
-claims.py) with the verdict rule of postproc/paper.py, a consistency check of
+claims.py) with the verdict rule of postproc/paper.py, the like-for-like
+readings behind the like-for-like claims (claims.readings_section), a consistency check of
 snapshots against the time series and the figures. A research study gets the
 section of its own study module from that study's json (written first by
 python3 -m postproc.studies.<module> runs/<study>): onset (onset_start),
@@ -168,7 +169,8 @@ def every_run_section(study):
 
 def build(study, figures, output, n_boot=estimates.N_BOOTSTRAP):
     """The report of a study of rates: its text and its claims."""
-    found, notes = claims.compute_claims(study, n_boot)
+    readings = claims.compute_readings(study, n_boot)
+    found, notes = claims.compute_claims(study, n_boot, readings)
     lines = header(study, "crushable clusters under constant-volume shear") + [
         "## Scenes",
         "",
@@ -198,6 +200,7 @@ def build(study, figures, output, n_boot=estimates.N_BOOTSTRAP):
         "",
         "Paper quotes: " + " ".join(f"({i + 1}) \"{p['quote']}\"" for i, p in enumerate(PAPER.values())),
         "",
+        claims.readings_section(readings),
         "## Consistency of the run outputs",
         "",
         "Snapshots and time-series rows at the same strain should give the same numbers (to rounding, ~1e-12).",

@@ -5,12 +5,14 @@ interval and the verdict of postproc.paper.VERDICT_RULE. Every number comes
 from postproc.estimates with the figures' default parameters.
 """
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from postproc import estimates
+from postproc.estimates import LEVEL_TEXT
 from postproc.paper import DISAGREES, NOT_MEASURED, PAPER, TOLERANCES, Claim, verdict
-from postproc.text import fmt, fmt_interval, fmt_range, rate_text, runs_text
+from postproc.text import fmt, fmt_interval, fmt_range, rate_text, runs_text, table
 
 
 def claim_initial_size(study):
@@ -88,20 +90,26 @@ def claim_beta(study, measurements):
     return rows
 
 
-def claim_alpha(study, n_boot):
+def alpha_allowed(log_rate):
+    """(allowed range, its text) of the paper's alpha claim at a rate: steeper when fast, else ~11/6."""
+    paper = PAPER["alpha"]
+    if log_rate >= paper["fast_log_rate"] - 1e-9:
+        allowed = (paper["value"], math.inf)
+        return allowed, f"steeper than 11/6 at gamma_dot* >~ 10^{fmt(paper['fast_log_rate'])}: {fmt_range(allowed)}"
+    tol = TOLERANCES["well_fitted"]
+    allowed = (paper["value"] - tol, paper["value"] + tol)
+    return allowed, f"11/6 = {fmt(paper['value'])} at intermediate rates: {fmt_range(allowed)}"
+
+
+def claim_alpha(study, readings):
+    """alpha by the MLE with the figures' fixed k_min (readings.alpha[rate].fixed)."""
     rows = []
     paper = PAPER["alpha"]
     strain, note = estimates.distribution_strain(study.used, paper["strain"])
     for log_rate, runs in study.by_rate.items():
-        fast = log_rate >= paper["fast_log_rate"] - 1e-9
-        if fast:
-            allowed = (paper["value"], math.inf)
-            paper_text = f"steeper than 11/6 at gamma_dot* >~ 10^{fmt(paper['fast_log_rate'])}: {fmt_range(allowed)}"
-        else:
-            tol = TOLERANCES["well_fitted"]
-            allowed = (paper["value"] - tol, paper["value"] + tol)
-            paper_text = f"11/6 = {fmt(paper['value'])} at intermediate rates: {fmt_range(allowed)}"
-        m = None if strain is None else estimates.measure_alpha(runs, strain, estimates.K_MIN, paper["k_max"], n_boot)
+        allowed, paper_text = alpha_allowed(log_rate)
+        methods = readings.alpha[log_rate]
+        m = None if methods is None else methods.fixed
         if m is None:
             rows.append(Claim("alpha", f"P(k) ~ k^-alpha, k <~ 100 ({rate_text(log_rate)})", paper_text,
                               allowed, math.nan, (math.nan, math.nan), "no snapshot", runs_text(runs),
@@ -164,10 +172,256 @@ def claim_stress_rate(study):
     return rows
 
 
-def compute_claims(study, n_boot=estimates.N_BOOTSTRAP):
-    """All rows of the claims table, and notes (e.g. the strain P(k) was measured at)."""
-    measurements = {lr: estimates.measure_beta(runs) for lr, runs in study.by_rate.items()}
-    alpha_rows, alpha_note = claim_alpha(study, n_boot)
+# ---------------------------------------------------------------- like-for-like readings
+
+@dataclass
+class Readings:
+    """The like-for-like readings of a study of rates, per rate (see estimates, like-for-like)."""
+    k_ratio: dict
+    broken: dict
+    broken_onsets: dict
+    k_onsets: dict
+    beta: dict
+    alpha: dict
+    alpha_strain: float
+    figures_beta: dict
+
+
+def compute_readings(study, n_boot=estimates.N_BOOTSTRAP):
+    """Readings of every rate: fixed strains, both onsets (censored), beta windows, alpha methods."""
+    by_rate = study.by_rate
+    strain, _ = estimates.distribution_strain(study.used, PAPER["alpha"]["strain"])
+    return Readings(
+        k_ratio={lr: estimates.readings_at_strains(runs, estimates.k_ratio) for lr, runs in by_rate.items()},
+        broken={lr: estimates.readings_at_strains(runs, estimates.broken_fraction) for lr, runs in by_rate.items()},
+        broken_onsets={lr: estimates.broken_onsets(runs) for lr, runs in by_rate.items()},
+        k_onsets={lr: estimates.k_onsets(runs) for lr, runs in by_rate.items()},
+        beta={lr: estimates.measure_beta_readings(runs, PAPER["beta"]["window"]) for lr, runs in by_rate.items()},
+        alpha={lr: (None if strain is None else
+                    estimates.measure_alpha_methods(runs, strain, PAPER["alpha"]["k_max"], n_boot))
+               for lr, runs in by_rate.items()},
+        alpha_strain=strain,
+        figures_beta={lr: estimates.measure_beta(runs) for lr, runs in by_rate.items()})
+
+
+def onset_text(onsets):
+    """'2 of 3 runs fell: mean 0.5 ± 0.1 over them, Kaplan-Meier median 0.6; 1 run >= 2'."""
+    text = f"{onsets.n_fell} of {onsets.n_runs} runs fell"
+    if onsets.n_fell:
+        f = onsets.fallen
+        text += f": mean {fmt(f.value)} ± {fmt(f.stderr, 2)} over them"
+    median, reached = onsets.median
+    text += f", Kaplan-Meier median {'' if reached else '>= '}{fmt(median)}"
+    bounds = onsets.values[onsets.censored]
+    if bounds.size:
+        text += f"; {bounds.size} run(s) >= gamma_max reached ({', '.join(fmt(b) for b in bounds)})"
+    return text
+
+
+def claim_onset_like_for_like(study, readings):
+    rows = []
+    paper = PAPER["onset"]
+    factor = TOLERANCES["near_factor"]
+    allowed = (paper["value"] / factor, paper["value"] * factor)
+    f = estimates.ONSET_BROKEN_FRACTION
+    for log_rate, onsets in readings.broken_onsets.items():
+        e = onsets.bound
+        interval = onsets.interval()
+        rows.append(Claim(
+            "onset_broken", f"like-for-like: bonds start to break near gamma ~ {fmt(paper['value'])} "
+                            f"({rate_text(log_rate)})",
+            f"{fmt(paper['value'])}; near = {fmt_range(allowed)}", allowed, e.value, interval,
+            f"bonds broken > {fmt(100 * f)} %: {onset_text(onsets)}; mean over all runs "
+            f"{'>= ' if onsets.n_fell < onsets.n_runs else ''}{fmt(e.value)}, {fmt_interval(interval)}. "
+            f"Beside it, the paper's 10 % <k> reading: {onset_text(readings.k_onsets[log_rate])}",
+            runs_text(study.by_rate[log_rate]), verdict(e.value, interval, allowed), log_rate))
+    return rows
+
+
+def claim_beta_like_for_like(study, readings):
+    rows = []
+    allowed = PAPER["beta"]["range"]
+    for log_rate, b in readings.beta.items():
+        for key, name, window, fit in (("beta_transient", "over its own transient", b.transient_window, b.transient),
+                                       ("beta_paper_window", "over the paper's window", b.paper_window, b.paper)):
+            e = b.estimate_of(fit)
+            interval = e.interval()
+            rows.append(Claim(
+                key, f"like-for-like: <k> ~ gamma^-beta {name} ({rate_text(log_rate)})",
+                fmt_range(allowed), allowed, e.value, interval,
+                f"beta = {fmt(e.value)} ± {fmt(e.stderr, 2)} (SE over {e.n} runs), {fmt_interval(interval)}; "
+                f"gamma {fmt(window[0])}..{fmt(window[1])}",
+                runs_text(b.curve.runs), verdict(e.value, interval, allowed), log_rate))
+    return rows
+
+
+def claim_alpha_like_for_like(study, readings):
+    rows = []
+    paper = PAPER["alpha"]
+    for log_rate, m in readings.alpha.items():
+        allowed, paper_text = alpha_allowed(log_rate)
+        claim = f"like-for-like: P(k) ~ k^-alpha for k <~ 100, methods' spread ({rate_text(log_rate)})"
+        if m is None:
+            rows.append(Claim("alpha_methods", claim, paper_text, allowed, math.nan, (math.nan, math.nan),
+                              "no snapshot", runs_text(study.by_rate[log_rate]), NOT_MEASURED, log_rate))
+            continue
+        interval = m.interval()
+        v = verdict(m.value, interval, allowed)
+        if readings.alpha_strain != paper["strain"]:
+            v = NOT_MEASURED + f" (gamma = {fmt(paper['strain'])} not reached)"
+        scan = m.scan
+        methods = "; ".join(f"{name}: {fmt(a)} {fmt_interval(i)}" for name, (a, i) in m.methods().items())
+        rows.append(Claim(
+            "alpha_methods", claim, paper_text, allowed, m.value, interval,
+            f"alpha = {fmt(m.value)} (MLE on k >= {scan.chosen}, the k_min of least KS distance "
+            f"D = {fmt(scan.distance_chosen, 2)}, {scan.n_chosen} fragments); {methods}; spread "
+            f"{fmt_interval(m.spread())}; union of the intervals {fmt_interval(interval)} at gamma = "
+            f"{fmt(readings.alpha_strain)}",
+            runs_text(m.fixed.runs), v, log_rate))
+    return rows
+
+
+def compute_claims(study, n_boot=estimates.N_BOOTSTRAP, readings=None):
+    """All rows of the claims table, and notes (e.g. the strain P(k) was measured at).
+
+    The paper's claims as we first read them come first, then the like-for-like
+    rows (keys onset_broken, beta_transient, beta_paper_window, alpha_methods)
+    from readings (compute_readings(study, n_boot) when not given).
+    """
+    readings = compute_readings(study, n_boot) if readings is None else readings
+    measurements = readings.figures_beta
+    alpha_rows, alpha_note = claim_alpha(study, readings)
     rows = (claim_initial_size(study) + claim_onset(study, measurements) + claim_beta(study, measurements)
-            + alpha_rows + claim_stress_strain(study) + claim_stress_rate(study))
+            + alpha_rows + claim_stress_strain(study) + claim_stress_rate(study)
+            + claim_onset_like_for_like(study, readings) + claim_beta_like_for_like(study, readings)
+            + claim_alpha_like_for_like(study, readings))
     return rows, [n for n in (alpha_note,) if n]
+
+
+# ---------------------------------------------------------------- the report's section
+
+# the lower cuts whose alpha the report lists (alpha(k_min) of every candidate is in AlphaMethods.scan)
+K_MIN_SHOWN = (1, 2, 3, 5, 10, 20)
+
+
+def estimate_cell(e, digits=3):
+    """'0.5 ± 0.02 (n = 3)', or 'n/a (no run reaches it)'."""
+    if e.n == 0:
+        return "n/a (no run reaches it)"
+    return f"{fmt(e.value, digits)} ± {fmt(e.stderr, 2)} (n = {e.n})"
+
+
+def fixed_strain_rows(readings):
+    rows = []
+    for log_rate in readings.k_ratio:
+        for name, values in (("<k>/<k>(0)", readings.k_ratio[log_rate]),
+                             ("bonds broken, 1 - intact/intact(0)", readings.broken[log_rate])):
+            rows.append([rate_text(log_rate), name] + [estimate_cell(e) for e in values.values()])
+    return rows
+
+
+def onset_rows(readings):
+    rows = []
+    for log_rate in readings.broken_onsets:
+        for name, onsets in ((f"bonds broken > {fmt(100 * estimates.ONSET_BROKEN_FRACTION)} %",
+                              readings.broken_onsets[log_rate]),
+                             (f"<k> < {fmt(100 * estimates.ONSET_FRACTION)} % of <k>(0) (paper's 10 % reading)",
+                              readings.k_onsets[log_rate])):
+            median, reached = onsets.median
+            bounds = onsets.values[onsets.censored]
+            rows.append([rate_text(log_rate), name, f"{onsets.n_fell} of {onsets.n_runs}",
+                         estimate_cell(onsets.fallen) if onsets.n_fell else "none fell",
+                         ("" if reached else ">= ") + fmt(median),
+                         ", ".join(">= " + fmt(b) for b in bounds) or "none",
+                         fmt_interval(onsets.interval())])
+    return rows
+
+
+def alpha_rows(readings):
+    rows = []
+    for log_rate, m in readings.alpha.items():
+        if m is None:
+            rows.append([rate_text(log_rate)] + ["no snapshot"] * (len(K_MIN_SHOWN) + 4))
+            continue
+        scan = m.scan
+        by_cut = dict(zip(scan.candidates.tolist(), zip(scan.alphas, scan.distances)))
+        cells = [("not scanned" if k not in by_cut else
+                  f"< {estimates.KS_MIN_SAMPLES} fragments" if not np.isfinite(by_cut[k][0]) else
+                  f"{fmt(by_cut[k][0])} (D {fmt(by_cut[k][1], 2)})") for k in K_MIN_SHOWN]
+        ls = m.ls_estimate
+        rows.append([rate_text(log_rate)] + cells + [
+            f"{scan.chosen}: {fmt(scan.alpha_chosen)} (D {fmt(scan.distance_chosen, 2)}, {scan.n_chosen} fragments)",
+            f"{fmt(ls.value)} ± {fmt(ls.stderr, 2)} ({ls.n} bins)",
+            fmt_interval(m.spread()), fmt_interval(m.interval())])
+    return rows
+
+
+def beta_rows(readings):
+    rows = []
+    for log_rate, b in readings.beta.items():
+        figures = readings.figures_beta[log_rate]
+        cells = []
+        for window, e in ((figures.window, figures.estimate),
+                          (b.transient_window, b.estimate_of(b.transient)),
+                          (b.paper_window, b.estimate_of(b.paper))):
+            cells.append(f"{fmt(e.value)} ± {fmt(e.stderr, 2)} over gamma {fmt(window[0])}..{fmt(window[1])}")
+        rows.append([rate_text(log_rate)] + cells)
+    return rows
+
+
+def readings_section(readings):
+    """The Markdown of the like-for-like readings (the tables behind the like-for-like claims)."""
+    strains = [f"gamma = {fmt(s)}" for s in estimates.FIXED_STRAINS]
+    f = fmt(100 * estimates.ONSET_BROKEN_FRACTION)
+    window = PAPER["beta"]["window"]
+    return "\n".join([
+        "## Like-for-like readings",
+        "",
+        "Readings that do not depend on how many clusters a scene has, so that a small scene can be set beside "
+        "the paper's. Mean ± SE over the runs that reach a strain (n = how many).",
+        "",
+        "### At fixed strains",
+        "",
+        table(["gamma_dot*", "quantity"] + strains, fixed_strain_rows(readings)),
+        "",
+        "### Onset",
+        "",
+        f"**Definition.** The onset is the first strain at which the fraction of bonds broken, "
+        f"1 - intact_bonds / intact_bonds(0), exceeds {f} %. It does not depend on the number of clusters: a "
+        "chipped disk breaks two or three of the ~2.5 N bonds of N disks however they are grouped, whereas "
+        "<k>/<k>(0) = clusters / fragments falls below 0.9 as soon as one disk chips off in a scene of fewer "
+        "than 10 clusters (the paper's scene starts with about 60 fragments and needs about 6). The paper's "
+        "10 % <k> reading is shown beside it. A run that never crosses is kept, as '>= the last strain it "
+        "reached': the Kaplan-Meier median treats it as censored, and the interval of the mean onset (its "
+        "lower end the Student-t bound over all runs with censored runs at their last strain) is then open "
+        "above.",
+        "",
+        table(["gamma_dot*", "reading", "runs fell", "mean over those that fell", "Kaplan-Meier median",
+               "runs that never fell", LEVEL_TEXT + " interval of the mean"], onset_rows(readings)),
+        "",
+        f"### Size-distribution exponent alpha at gamma = {fmt(readings.alpha_strain)}",
+        "",
+        f"MLE of a discrete power law on k_min..{PAPER['alpha']['k_max']} for several lower cuts k_min, with "
+        "the Kolmogorov-Smirnov distance D between the sizes' CDF and the fitted one; the KS k_min is the "
+        "candidate of least D (Clauset, Shalizi and Newman 2009; candidates keep at least "
+        f"{estimates.KS_MIN_SAMPLES} fragments); beside them minus the slope of an ordinary least-squares line "
+        f"through the log-binned P(k) ({estimates.BINS_PER_DECADE} bins per decade) over the paper's range "
+        f"k = {estimates.K_MIN}..{PAPER['alpha']['k_max']}. The like-for-like verdict is on the union of the "
+        "methods' intervals (MLE k_min = 1, MLE at the KS k_min, least squares), so the spread of methods "
+        "counts.",
+        "",
+        table(["gamma_dot*"] + [f"k_min = {k}" for k in K_MIN_SHOWN]
+              + ["KS k_min: alpha", "log-binned LS", "spread of methods", "union of intervals"],
+              alpha_rows(readings)),
+        "",
+        "### Decay exponent beta",
+        "",
+        "beta = -d ln<k> / d ln gamma, least squares over a window (SE over runs): as in Fig. 3 (from gamma = "
+        f"{fmt(estimates.BETA_FIT_START)} to the plateau); over the curve's own transient (from its onset, "
+        f"bonds broken > {f} % on the mean curve, to where ln <k> has done all but "
+        f"{fmt(estimates.PLATEAU_TOLERANCE)} of its remaining decay); over the paper's window (gamma "
+        f"{fmt(window[0])} to {fmt(window[1])}, cut to the strains reached).",
+        "",
+        table(["gamma_dot*", "Fig. 3 window", "own transient", "paper's window"], beta_rows(readings)),
+        "",
+    ])
