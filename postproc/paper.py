@@ -55,7 +55,8 @@ VERDICT_RULE = (
     "the maximum-likelihood estimate (with few runs the bootstrap alone is too narrow). **agrees**: the whole interval lies inside the "
     "allowed range; **disagrees**: the interval lies entirely outside it; **inconclusive**: it straddles a "
     "boundary, or there is no interval (a single run); **not yet measured**: the study does not reach the "
-    "strain the claim needs, or has no data for it.")
+    "strain the claim needs, or has no data for it. An interval open on one side (an onset some runs never "
+    "reached: '>= the last strain') can only disagree or be inconclusive.")
 
 
 @dataclass
@@ -79,7 +80,7 @@ def verdict(value, interval, allowed):
     a, b = allowed
     if not np.isfinite(value):
         return NOT_MEASURED
-    if not (np.isfinite(low) and np.isfinite(high)):
+    if np.isnan(low) or np.isnan(high):
         return INCONCLUSIVE + " (no interval)"
     if low >= a and high <= b:
         return AGREES

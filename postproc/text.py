@@ -16,8 +16,13 @@ def fmt(x, digits=3):
 
 
 def fmt_interval(interval, digits=3):
+    """'[0.5, 0.7]'; an interval open on one side as '[0.5, inf)' or '(-inf, 0.7]'; 'n/a' with a nan end."""
     low, high = interval
-    return "n/a" if not (np.isfinite(low) and np.isfinite(high)) else f"[{fmt(low, digits)}, {fmt(high, digits)}]"
+    if np.isnan(low) or np.isnan(high):
+        return "n/a"
+    left = "(-inf" if np.isinf(low) else f"[{fmt(low, digits)}"
+    right = "inf)" if np.isinf(high) else f"{fmt(high, digits)}]"
+    return f"{left}, {right}"
 
 
 def fmt_range(allowed, digits=3):
