@@ -45,11 +45,17 @@ def claim_initial_size(study):
     return rows
 
 
-def claim_onset(study, measurements):
-    rows = []
+def onset_allowed():
+    """(the paper's onset, its allowed range 'near' it, the text of the paper column)."""
     paper = PAPER["onset"]
     factor = TOLERANCES["near_factor"]
     allowed = (paper["value"] / factor, paper["value"] * factor)
+    return paper, allowed, f"{fmt(paper['value'])}; near = {fmt_range(allowed)}"
+
+
+def claim_onset(study, measurements):
+    rows = []
+    paper, allowed, paper_text = onset_allowed()
     for log_rate, m in measurements.items():
         e = m.onset_runs
         interval = e.interval()
@@ -67,7 +73,7 @@ def claim_onset(study, measurements):
         never = int(m.curve.n_runs - e.n)
         rows.append(Claim(
             "onset", f"<k> starts to fall near gamma ~ {fmt(paper['value'])} ({rate_text(log_rate)})",
-            f"{fmt(paper['value'])}; near = {fmt_range(allowed)}", allowed, e.value, interval,
+            paper_text, allowed, e.value, interval,
             f"ensemble <k> below {fmt(estimates.ONSET_FRACTION * 100)} % of <k>(0) from gamma = {fmt(m.onset)}; "
             f"per run {fmt(e.value)} ± {fmt(e.stderr, 2)}, {fmt_interval(interval)}" + context
             + (f"; {never} run(s) never fell by that much up to gamma = {fmt(end)}" if never else ""),
@@ -220,9 +226,7 @@ def onset_text(onsets):
 
 def claim_onset_like_for_like(study, readings):
     rows = []
-    paper = PAPER["onset"]
-    factor = TOLERANCES["near_factor"]
-    allowed = (paper["value"] / factor, paper["value"] * factor)
+    paper, allowed, paper_text = onset_allowed()
     f = estimates.ONSET_BROKEN_FRACTION
     for log_rate, onsets in readings.broken_onsets.items():
         e = onsets.bound
@@ -230,7 +234,7 @@ def claim_onset_like_for_like(study, readings):
         rows.append(Claim(
             "onset_broken", f"like-for-like: bonds start to break near gamma ~ {fmt(paper['value'])} "
                             f"({rate_text(log_rate)})",
-            f"{fmt(paper['value'])}; near = {fmt_range(allowed)}", allowed, e.value, interval,
+            paper_text, allowed, e.value, interval,
             f"bonds broken > {fmt(100 * f)} %: {onset_text(onsets)}; mean over all runs "
             f"{'>= ' if onsets.n_fell < onsets.n_runs else ''}{fmt(e.value)}, {fmt_interval(interval)}. "
             f"Beside it, the paper's 10 % <k> reading: {onset_text(readings.k_onsets[log_rate])}",
