@@ -89,7 +89,10 @@ def scene_series(n_clusters, size=50, chip_at=0.3, break_at=0.6, broken_share=0.
 
 
 def test_the_broken_bond_onset_does_not_depend_on_the_number_of_clusters():
-    """One chipped disk: the 10 % <k> rule fires with 4 clusters (<k> 50 -> 40), not with 40; the bond rule in neither."""
+    """One chipped disk: the 10 % <k> rule fires with 4 clusters (<k> 50 -> 40), not with 40.
+
+    The bond rule fires in neither; both fire when 6 % of the bonds break.
+    """
     for n_clusters, k_rule in ((4, 0.3), (40, 0.6)):
         run = scene_series(n_clusters)
         gamma = run.column("gamma")
@@ -262,7 +265,7 @@ def test_report_keeps_runs_that_never_fell(tmp_path):
     write_synthetic_study(folder, **{**SMALL, "n_rows": 51, "gamma_max": 0.5, "snapshot_strains": (0.0, 0.5)})
     text, by_key = report_of(folder, tmp_path)
     for c in by_key["onset_broken"]:
-        assert "0 of 2 runs fell" in c.ours and "2 run(s) >= gamma_max reached (0.5, 0.5)" in c.ours
+        assert "0 of 2 runs fell" in c.ours and "2 run(s) never fell: >= the last strain reached (0.5, 0.5)" in c.ours
         assert c.interval == (pytest.approx(0.5), math.inf) and c.verdict == paper.INCONCLUSIVE
     assert "| 10^-3 | bonds broken > 5 % | 0 of 2 | none fell | >= 0.5 | >= 0.5, >= 0.5 | [0.5, inf) |" in text
     assert all(math.isnan(c.value) for c in by_key["beta_transient"])

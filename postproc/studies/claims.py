@@ -220,7 +220,7 @@ def onset_text(onsets):
     text += f", Kaplan-Meier median {'' if reached else '>= '}{fmt(median)}"
     bounds = onsets.values[onsets.censored]
     if bounds.size:
-        text += f"; {bounds.size} run(s) >= gamma_max reached ({', '.join(fmt(b) for b in bounds)})"
+        text += f"; {bounds.size} run(s) never fell: >= the last strain reached ({', '.join(fmt(b) for b in bounds)})"
     return text
 
 
