@@ -21,7 +21,8 @@ PAPER = {
         "disks": 20 * 500 + 20 * 1000, "clusters": 40,
     },
     "onset": {"value": 0.5, "quote": "the mean size starts decreasing by around gamma = 0.5"},
-    "beta": {"range": (0.0, 2.0),
+    # window: the paper's transient "gamma >~ 0.5", up to its Fig. 4 strain 5 (our reading of Fig. 3)
+    "beta": {"range": (0.0, 2.0), "window": (0.5, 5.0),
              "quote": "<k>(gamma) ~ gamma^-beta with 0 <~ beta <~ 2 depending on the magnitude of "
                       "the shear rate in the range 10^-5.0 <= gamma_dot* <= 10^-2.5"},
     "alpha": {"value": 11.0 / 6.0, "strain": 5.0, "k_max": 100, "fast_log_rate": -2.5,
@@ -54,7 +55,8 @@ VERDICT_RULE = (
     "the maximum-likelihood estimate (with few runs the bootstrap alone is too narrow). **agrees**: the whole interval lies inside the "
     "allowed range; **disagrees**: the interval lies entirely outside it; **inconclusive**: it straddles a "
     "boundary, or there is no interval (a single run); **not yet measured**: the study does not reach the "
-    "strain the claim needs, or has no data for it.")
+    "strain the claim needs, or has no data for it. An interval open on one side (an onset some runs never "
+    "reached: '>= the last strain') can only disagree or be inconclusive.")
 
 
 @dataclass
@@ -78,7 +80,7 @@ def verdict(value, interval, allowed):
     a, b = allowed
     if not np.isfinite(value):
         return NOT_MEASURED
-    if not (np.isfinite(low) and np.isfinite(high)):
+    if np.isnan(low) or np.isnan(high):
         return INCONCLUSIVE + " (no interval)"
     if low >= a and high <= b:
         return AGREES
