@@ -147,6 +147,16 @@ def measure(scene, gamma_max, repeats=1, rate=BENCH_RATE, **keys):
     return results
 
 
+def pop_int_option(args, flag, default):
+    """The integer after flag in args (removed from args with it), or default."""
+    if flag not in args:
+        return default
+    k = args.index(flag)
+    value = int(args[k + 1])
+    del args[k:k + 2]
+    return value
+
+
 def write_json(name, data):
     paths.RESULTS.mkdir(exist_ok=True)
     target = paths.RESULTS / name

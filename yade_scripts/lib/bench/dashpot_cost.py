@@ -116,11 +116,7 @@ def measure(preset, blocks):
 
 
 def main(args):
-    blocks = 7
-    if "--blocks" in args:
-        k = args.index("--blocks")
-        blocks = int(args[k + 1])
-        del args[k:k + 2]
+    blocks = benchmarks.pop_int_option(args, "--blocks", 7)
     presets = args or ["demo", "lite"]
     results = [measure(p, blocks) for p in presets]
     for r in results:

@@ -54,11 +54,7 @@ def profile(preset, steps):
 
 
 def main(args):
-    steps = 1000
-    if "--steps" in args:
-        k = args.index("--steps")
-        steps = int(args[k + 1])
-        del args[k:k + 2]
+    steps = benchmarks.pop_int_option(args, "--steps", 1000)
     results = [profile(preset, steps) for preset in (args or ["demo", "lite"])]
     for r in results:
         shares = ", ".join(f"{name} {100 * share:.1f} %" for name, share in r["engine_share"].items())
