@@ -1,0 +1,123 @@
+"""scene_survey: the library side of yade_scripts/scene_survey.py (see its docstring)."""
+import json
+import math
+import sys
+import time
+
+import numpy as np
+
+from materials import params
+from postproc import paths
+from yade_scripts.lib import scene_builder
+
+USAGE = "usage: scene_survey.py PRESET SEED [SEED ...]"
+COLUMNS = (  # key in the row, header, format
+    ("seed", "seed", "{:>4d}"),
+    ("disks", "disks", "{:>6d}"),
+    ("clusters", "clusters", "{:>8d}"),
+    ("bonds", "bonds", "{:>6d}"),
+    ("bonds_per_disk", "bonds/disk", "{:>10.4f}"),
+    ("isolated_disks", "isolated", "{:>8d}"),
+    ("initial_mean_fragment_size", "<k>", "{:>7.1f}"),
+    ("fragments", "fragments", "{:>9d}"),
+    ("largest_fragment", "largest", "{:>7d}"),
+    ("L", "L/d", "{:>8.3f}"),
+    ("build_seconds", "build s", "{:>7.1f}"),
+    ("clusters_packed", "packed", "{:>6d}"),
+)
+STATISTICS = ("disks", "bonds", "bonds_per_disk", "isolated_disks", "initial_mean_fragment_size", "fragments",
+              "largest_fragment", "L", "build_seconds")
+
+
+def output_file(preset):
+    return paths.RESULTS / f"scene_survey_{preset}.json"
+
+
+def parse(argv):
+    if len(argv) < 2:
+        raise params.ParameterError(USAGE)
+    try:
+        seeds = [int(value) for value in argv[1:]]
+    except ValueError:
+        raise params.ParameterError(f"seeds must be integers ({USAGE})") from None
+    if len(set(seeds)) != len(seeds):
+        raise params.ParameterError(f"seeds must be distinct, got {' '.join(argv[1:])}")
+    return argv[0], seeds
+
+
+def survey_seed(spec, material, packing):
+    counts = {"packed": 0, "cached": 0}
+
+    def progress(message):
+        counts["cached" if message.endswith("(cached)") else "packed"] += 1
+        print(f"  seed {spec.seed}: {message}", file=sys.stderr, flush=True)
+
+    start = time.perf_counter()
+    scene = scene_builder.build_scene(spec, material, packing, progress=progress)
+    seconds = time.perf_counter() - start
+    out = paths.scene_file(spec.preset, spec.seed)
+    scene_builder.save_scene(scene, out)
+    summary = scene_builder.scene_summary(scene)
+    row = {"seed": spec.seed, **summary, "build_seconds": seconds,
+           "clusters_packed": counts["packed"], "clusters_cached": counts["cached"],
+           "scene_file": str(out.relative_to(paths.ROOT))}
+    return {key: (value.item() if isinstance(value, np.generic) else value) for key, value in row.items()}
+
+
+def statistics(rows):
+    stats = {}
+    for key in STATISTICS:
+        values = np.array([row[key] for row in rows], dtype=float)
+        stats[key] = {"mean": float(values.mean()),
+                      "std": float(values.std(ddof=1)) if len(values) > 1 else None}
+    return stats
+
+
+def print_table(preset, rows, stats):
+    print(f"\nscene survey: preset {preset}, {len(rows)} seed(s)")
+    widths = [len(fmt.format(0 if "d}" in fmt else 0.0)) for _, _, fmt in COLUMNS]
+    print("  ".join(header.rjust(width) for (_, header, _), width in zip(COLUMNS, widths)))
+    for row in rows:
+        print("  ".join(fmt.format(row[key]) for key, _, fmt in COLUMNS))
+    for label in ("mean", "std"):
+        cells = []
+        for (key, _, fmt), width in zip(COLUMNS, widths):
+            value = stats.get(key, {}).get(label) if key in stats else None
+            if key == "seed":
+                cells.append(label.rjust(width))
+            elif value is None or (isinstance(value, float) and math.isnan(value)):
+                cells.append("-".rjust(width))
+            else:
+                cells.append(fmt.replace("d}", ".1f}").format(value))
+        print("  ".join(cells))
+
+
+def main(argv):
+    try:
+        preset, seeds = parse(argv)
+        specs = [scene_builder.load_spec(preset, seed) for seed in seeds]  # every seed checked before any build
+        material = params.load_material()
+        packing = params.read_toml(paths.PACKING)
+        rows = []
+        for spec in specs:
+            print(f"scene_survey: {preset} seed {spec.seed}", file=sys.stderr, flush=True)
+            rows.append(survey_seed(spec, material, packing))
+            print(f"scene_survey: {preset} seed {spec.seed} built in {rows[-1]['build_seconds']:.1f} s "
+                  f"({rows[-1]['clusters_packed']} clusters packed), <k> = "
+                  f"{rows[-1]['initial_mean_fragment_size']:.1f}", file=sys.stderr, flush=True)
+    except (params.ParameterError, ValueError) as error:
+        print(f"scene_survey: {error}", file=sys.stderr)
+        sys.exit(2)
+    stats = statistics(rows)
+    result = {"preset": preset, "seeds": seeds, "spec": {k: v for k, v in vars(specs[0]).items() if k != "seed"},
+              "packing": packing, "material": material.as_dict(), "per_seed": rows, "statistics": stats,
+              "std": "sample standard deviation over seeds (ddof = 1)"}
+    out = output_file(preset)
+    paths.RESULTS.mkdir(exist_ok=True)
+    tmp = out.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(result, indent=1))
+    tmp.replace(out)
+    print_table(preset, rows, stats)
+    print(f"wrote {out.relative_to(paths.ROOT)}")
+    sys.exit(0)
+
