@@ -1,32 +1,21 @@
-"""Measure this machine's disk-steps per second: yade -n -x yade_scripts/measure_throughput.py
+"""Throughput per preset: yade -n -x yade_scripts/measure_throughput.py [PRESET ...] [--steps N] [--quick]
+   [--rounds R] [--no-lammps] [--venv PATH] [--dashpots-everywhere]      (make bench-throughput)
 
-Shears the demo scene (seed 0, built if missing) for gamma = 0.2 with the
-bare engine loop and writes results/throughput.json, which `make plan` uses.
+For each preset (default demo lite paper; scene seed 0, built if missing: paper ~15+ min)
+times side by side and interleaved the bare YADE engine loop, the project's whole run loop,
+the bond-dashpot variant's run loop (demo and lite) and the LAMMPS peer on the same scene
+(installed into a throw-away venv, skipped with its reason when the wheel cannot be had);
+merges the numbers into results/throughput.json {"presets": {PRESET: {...}}}, which
+`make plan` reads (each table line uses its own preset's run-loop number). See
+yade_scripts/lib/bench/throughput.py and lammps_peer.py.
 """
 import sys
-import tempfile
 from pathlib import Path
 
 # yade -x runs this file in its own namespace, where __file__ is /usr/bin/yade
 sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
-from postproc import paths  # noqa: E402
-from yade_scripts.lib import scene_builder
-from yade_scripts.lib.bench import benchmarks  # noqa: E402
-
-PRESET, SEED, GAMMA = "demo", 0, 0.2
-
-
-def main():
-    scene = scene_builder.ensure_scene(PRESET, SEED)
-    folder = Path(tempfile.mkdtemp(prefix="throughput_"))
-    seconds, steps, disks, _ = benchmarks.engine_loop(benchmarks.bench_config(scene, folder, GAMMA))
-    rate = steps * disks / seconds
-    target = benchmarks.write_json("throughput.json", {"disk_steps_per_s": rate, "scene": str(scene.name),
-                                                        "steps": steps, "disks": disks, "seconds": seconds})
-    print(f"{rate:.3g} disk-steps/s on one core ({disks} disks, {steps} steps) -> {target.relative_to(paths.ROOT)}")
-    sys.exit(0)
-
+from yade_scripts.lib.bench import throughput  # noqa: E402
 
 if __name__ == "__main__":
-    main()
+    sys.exit(throughput.main(sys.argv[1:]))

@@ -1,0 +1,312 @@
+"""Throughput per preset: our bare engine loop, our whole run loop, the bond-dashpot variant's
+run loop and the LAMMPS peer on the same scene, timed side by side and interleaved.
+
+Entry: yade -n -x yade_scripts/measure_throughput.py [PRESET ...] (make bench-throughput).
+For each preset (scene seed 0, built if missing) every round times one block of each, in
+this order (A, B, C, D, A, B, C, D, ...), each block from the scene at gamma 0 with the
+run's defaults (frictvisco, dt 0.05, rigid_clusters start) at gamma_dot* = 10^-2.5, the
+fastest rate of the studies, where rows are densest:
+- bare: YADE's engines only, one O.run of the block (no broken-bond check, no rows);
+- run_loop: ShearRun.loop, what a real run does per step: the broken-bond check every
+  20 steps, a row every 0.01 in gamma (bond refresh, fragments, stress, health check),
+  the health checks between rows. Left out as once-per-run or scheduled costs (make
+  bench-run charges them: about 1 % together): row 0, the start-up energy check, sync
+  reloads (every 20 000 steps), snapshots and checkpoints;
+- bond_dashpots: the same loop with the bond_dashpots variant (the Python dashpot engine,
+  yade_scripts/lib/dashpots.py), on fewer steps (it is 15-20x dearer per step);
+- lammps: the exported scene in LAMMPS (lammps_peer.py) for the bare block's steps, in
+  its own process in a throw-away venv; the time is LAMMPS's own loop time.
+Setup (building the scene in YADE, reading the data file in LAMMPS) is outside every
+block. Each block records its wall seconds, the CPU seconds of its process and the load
+average when it starts. Rates are disk-steps per second: "per core" from CPU seconds
+(what a core-hour plan needs; on a loaded machine the wall rate is that times the share
+of a core the process got), "wall" from wall seconds; each is the median over rounds
+(with the per-core range), and each ratio the median of the ratios within a round
+(interleaved pairs). On this shared 2-core VM the CPU seconds of the same block still
+varied up to 2x with the load (contention, steal), LAMMPS's least: compare in-round ratios.
+"""
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+from yade import Omega
+
+from materials import params
+from postproc import paths
+from yade_scripts.lib import scene_builder
+from yade_scripts.lib.bench import benchmarks, lammps_peer
+
+O = Omega()
+RATE = benchmarks.BENCH_RATE
+# steps per block: a few seconds of one core each (demo ~1.5e6, paper ~6e5 disk-steps/s)
+BLOCK_STEPS = {"demo": 2016, "lite": 441, "paper": 189}
+DASHPOT_STEPS = {"demo": 189, "lite": 63}  # paper: not timed unless asked (--dashpots-everywhere)
+DASHPOT_VARIANT = "bond_dashpots"
+ROUNDS = 3
+DEFAULT_VENV = paths.RESULTS / "lammps_venv"
+LOOPS = ("bare", "run_loop", "bond_dashpots", "lammps")
+JSON_NAME = "throughput.json"
+
+
+def block_config(scene, folder, steps, **keys):
+    """A run file for exactly `steps` steps at RATE, without the start-up energy check
+    (once per run; make bench-run charges it) or progress lines."""
+    gamma = steps * RATE * run_dt()
+    return benchmarks.bench_config(scene, folder, gamma, RATE, energy_check_steps=0, **keys)
+
+
+def run_dt():
+    return float(params.read_toml(paths.RUN_DEFAULTS)["dt"])
+
+
+def _timed(action):
+    start, cpu = time.perf_counter(), time.process_time()
+    action()
+    return time.perf_counter() - start, time.process_time() - cpu
+
+
+def bare_block(config):
+    run = benchmarks.ShearRun(config)
+    run.build()
+    wall, cpu = _timed(lambda: O.run(run.steps_total, True))
+    run.registry.refresh()
+    return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "intact_bonds": len(run.registry.bonds)}
+
+
+def run_loop_block(config):
+    run = benchmarks.TimedShearRun(config)
+    run.out.mkdir(parents=True, exist_ok=True)
+    run.build()
+    with open(run.timeseries, "a") as handle:  # row 0: once per run, not per step
+        run.record(handle)
+    run.inside["seconds_in_rows"] = 0.0
+    wall, cpu = _timed(run.loop)
+    return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "rows": run.state["rows"] - 1,
+            "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds)}
+
+
+def yade_block(function, scene, steps, **keys):
+    folder = Path(tempfile.mkdtemp(prefix="throughput_"))
+    try:
+        return function(block_config(scene, folder, steps, **keys))
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+class LammpsSide:
+    """The LAMMPS peer of one preset, or the reason it is skipped."""
+
+    def __init__(self, python, scene, workdir, material, dt):
+        self.peer, self.skipped = None, None
+        if python is None:
+            return
+        data = lammps_peer.write_data(scene_builder.load_scene(scene), Path(workdir) / "scene.data", RATE)
+        script = lammps_peer.write_input(Path(workdir) / "in.peer", data, RATE, dt, material)
+        self.peer = lammps_peer.Peer(python, script, workdir)
+
+    def block(self, steps):
+        answer = self.peer.block(steps)
+        answer["lammps_wall_s"] = answer.pop("wall_s")
+        # LAMMPS's loop time is the block's wall time (setup left out); CPU seconds scaled alike
+        answer["wall_s"] = answer["loop_s"] if answer.get("loop_s") else answer["lammps_wall_s"]
+        answer["cpu_s"] = answer["cpu_s"] * answer["wall_s"] / answer["lammps_wall_s"]
+        return answer
+
+    def close(self):
+        if self.peer is not None:
+            self.peer.close()
+
+
+def rate_of(block, disks, key):
+    return block["steps"] * disks / block[key] if block.get(key) else None
+
+
+def median(values):
+    values = [v for v in values if v is not None]
+    return statistics.median(values) if values else None
+
+
+def summarise(blocks, disks):
+    """Median rates per loop (per core and wall) and median in-round ratios."""
+    by_loop = {loop: [b for b in blocks if b["loop"] == loop] for loop in LOOPS}
+    out = {}
+    for loop, mine in by_loop.items():
+        out[f"{loop}_disk_steps_per_s"] = median(rate_of(b, disks, "cpu_s") for b in mine)
+        out[f"{loop}_disk_steps_per_s_wall"] = median(rate_of(b, disks, "wall_s") for b in mine)
+        per_core = [rate_of(b, disks, "cpu_s") for b in mine if b.get("cpu_s")]
+        out[f"{loop}_disk_steps_per_s_range"] = [min(per_core), max(per_core)] if per_core else None
+    ratios = {}
+    for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("bond_dashpots", "run_loop")):
+        for kind, key in (("", "cpu_s"), ("_wall", "wall_s")):
+            paired = []
+            for round_ in sorted({b["round"] for b in blocks}):
+                a = [b for b in by_loop[num] if b["round"] == round_]
+                c = [b for b in by_loop[den] if b["round"] == round_]
+                if a and c and a[0].get(key) and c[0].get(key):
+                    paired.append(rate_of(a[0], disks, key) / rate_of(c[0], disks, key))
+            ratios[f"{num}_over_{den}{kind}"] = median(paired)
+    out["ratios"] = ratios
+    return out
+
+
+def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_reason, material, dt, log):
+    scene = scene_builder.ensure_scene(preset, 0)
+    data = scene_builder.load_scene(scene)
+    disks, bonds = len(data.radii), len(data.bonds)
+    workdir = Path(tempfile.mkdtemp(prefix=f"lammps_{preset}_"))
+    lammps = LammpsSide(lammps_python, scene, workdir, material, dt)
+    skipped = lammps_reason
+    plan = [("bare", lambda: yade_block(bare_block, scene, steps)),
+            ("run_loop", lambda: yade_block(run_loop_block, scene, steps))]
+    if dashpot_steps:
+        plan.append(("bond_dashpots", lambda: yade_block(run_loop_block, scene, dashpot_steps,
+                                                         variant=DASHPOT_VARIANT)))
+    if lammps.peer is not None:
+        plan.append(("lammps", lambda: lammps.block(steps)))
+    blocks, load_start = [], os.getloadavg()
+    print(f"{preset}: {disks} disks, {bonds} bonds; {rounds} rounds of {', '.join(k for k, _ in plan)} "
+          f"({steps} steps{f', dashpots {dashpot_steps}' if dashpot_steps else ''}); load {_load(load_start)}",
+          file=log, flush=True)
+    try:
+        for round_ in range(rounds):
+            for loop, action in plan:
+                load = os.getloadavg()
+                try:
+                    block = action()
+                except RuntimeError as error:
+                    if loop != "lammps":
+                        raise
+                    skipped = f"LAMMPS failed on the scene: {error}"
+                    print(f"  lammps: {skipped}", file=log, flush=True)
+                    plan = [p for p in plan if p[0] != "lammps"]
+                    continue
+                block.update(loop=loop, round=round_, load=list(load))
+                blocks.append(block)
+                print(f"  round {round_ + 1} {loop:13s} {block['steps']:5d} steps {block['wall_s']:7.2f} s wall "
+                      f"{block['cpu_s']:7.2f} s cpu: {rate_of(block, disks, 'cpu_s'):.3g} disk-steps/s per core, "
+                      f"{rate_of(block, disks, 'wall_s'):.3g} wall; load {_load(load)}", file=log, flush=True)
+    finally:
+        lammps.close()
+        shutil.rmtree(workdir, ignore_errors=True)
+    result = {"scene": str(paths.display(scene)), "disks": disks,
+              "bonds": bonds, "rounds": rounds, "block_steps": steps, "dashpot_block_steps": dashpot_steps or None,
+              "dashpot_variant": DASHPOT_VARIANT, **summarise(blocks, disks),
+              "load": [list(load_start), list(os.getloadavg())], "blocks": blocks}
+    if not dashpot_steps:
+        result["bond_dashpots_skipped"] = "not timed on this preset (15-20x dearer per step; --dashpots-everywhere)"
+    if skipped or lammps.peer is None:
+        result["lammps_disk_steps_per_s"] = None
+        result["lammps_skipped"] = skipped or "not asked (--no-lammps)"
+    return result
+
+
+def _load(load):
+    return "/".join(f"{x:.1f}" for x in load)
+
+
+def yade_version():
+    try:
+        from yade import config
+        return getattr(config, "version", None) or getattr(config, "revision", None)
+    except ImportError:
+        return None
+
+
+def project_commit():
+    found = subprocess.run(["git", "-C", str(paths.ROOT), "describe", "--always", "--dirty"], capture_output=True,
+                           text=True)
+    return found.stdout.strip() or None
+
+
+def machine():
+    model = None
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"node": platform.node(), "cpu": model, "cores": os.cpu_count(), "python": platform.python_version(),
+            "omp_num_threads": os.environ.get("OMP_NUM_THREADS"), "yade_threads": O.numThreads}
+
+
+def read_json(path):
+    import json
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def run(presets, rounds=ROUNDS, steps=None, quick=False, lammps=True, venv=DEFAULT_VENV,
+        dashpots_everywhere=False, log=None):
+    """Measure each preset and merge it into results/throughput.json (other presets kept)."""
+    import sys
+    log = log or sys.stderr
+    material = params.load_material()
+    dt = run_dt()
+    python, info, reason = (None, None, "not asked (--no-lammps)")
+    if lammps:
+        python, info, reason = lammps_peer.setup_venv(venv, log=log)
+        if reason:
+            print(f"lammps: skipped: {reason}", file=log, flush=True)
+    target = paths.RESULTS / JSON_NAME
+    data = read_json(target)
+    data.setdefault("presets", {})
+    for preset in presets:
+        n = steps or BLOCK_STEPS.get(preset, 189)
+        d = DASHPOT_STEPS.get(preset, 63 if dashpots_everywhere else 0)
+        if quick:
+            n, d = max(63, n // 5), (max(21, d // 3) if d else 0)
+        if steps:
+            d = max(20, steps // 10) if (d or dashpots_everywhere) else 0
+        data["presets"][preset] = dict(
+            measure_preset(preset, rounds, n, d, python, reason, material, dt, log),
+            measured=time.strftime("%Y-%m-%d %H:%M:%S"), rate=RATE, dt=dt)
+        data.update(machine=machine(), yade_version=yade_version(), project_commit=project_commit(),
+                    lammps=dict(info or {}, venv=str(venv), wheel=lammps_peer.WHEEL,
+                                skipped=reason) if lammps else {"skipped": reason},
+                    lammps_model=lammps_peer.MODEL_SUMMARY,
+                    units="disk-steps per second; *_disk_steps_per_s per core (CPU seconds), *_wall per wall second")
+        benchmarks.write_json(JSON_NAME, data)  # after each preset: a long run keeps what it has
+        print(report_line(preset, data["presets"][preset]), file=log, flush=True)
+    return data
+
+
+def report_line(preset, p):
+    def fmt(x):
+        return "-" if x is None else f"{x:.3g}"
+    r = p["ratios"]
+    return (f"{preset}: per core bare {fmt(p['bare_disk_steps_per_s'])}, run loop {fmt(p['run_loop_disk_steps_per_s'])}, "
+            f"bond_dashpots {fmt(p['bond_dashpots_disk_steps_per_s'])}, LAMMPS {fmt(p['lammps_disk_steps_per_s'])} "
+            f"disk-steps/s; run loop / LAMMPS {fmt(r['run_loop_over_lammps'])}, run loop / bare "
+            f"{fmt(r['run_loop_over_bare'])}; load {_load(p['load'][0])} -> {_load(p['load'][1])}"
+            + (f"; LAMMPS skipped: {p['lammps_skipped']}" if p.get("lammps_skipped") else ""))
+
+
+def main(argv):
+    import argparse
+    parser = argparse.ArgumentParser(prog="measure_throughput.py", description=__doc__.split("\n\n")[0])
+    parser.add_argument("presets", nargs="*", default=["demo", "lite", "paper"])
+    parser.add_argument("--steps", type=int, help="steps per block for every preset (dashpot blocks: a tenth)")
+    parser.add_argument("--quick", action="store_true", help="a fifth of the default steps, 2 rounds")
+    parser.add_argument("--rounds", type=int)
+    parser.add_argument("--no-lammps", action="store_true", help="leave the LAMMPS peer out")
+    parser.add_argument("--venv", default=os.environ.get("LAMMPS_VENV", str(DEFAULT_VENV)),
+                        help="the LAMMPS venv (made if missing; default results/lammps_venv or $LAMMPS_VENV)")
+    parser.add_argument("--dashpots-everywhere", action="store_true",
+                        help="also time the bond-dashpot variant on presets other than demo and lite")
+    args = parser.parse_args(argv)
+    unknown = [p for p in args.presets if p not in params.read_toml(paths.SCENE_PRESETS)]
+    if unknown:
+        parser.error(f"unknown preset(s) {', '.join(unknown)}")
+    rounds = args.rounds or (2 if args.quick else ROUNDS)
+    run(args.presets, rounds=rounds, steps=args.steps, quick=args.quick, lammps=not args.no_lammps,
+        venv=Path(args.venv), dashpots_everywhere=args.dashpots_everywhere)
+    return 0
