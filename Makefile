@@ -71,9 +71,8 @@ $(ROOT)/reports/$(STUDY).md: $(ROOT)/figures/$(STUDY)/.made
 figures: $(ROOT)/figures/$(STUDY)/.made ## Figures 2-6 of a study (redrawn when its runs changed): make figures STUDY=demo
 report: $(ROOT)/reports/$(STUDY).md ## reports/<study>.md, every number computed from the runs: make report STUDY=demo
 
-plan: results/throughput.json ## runs, steps, core-hours and disk of TABLE, from this machine's measured throughput
-	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py plan $(TABLE) \
-	  $$($(PYTHON) -c 'import json; print(json.load(open("results/throughput.json"))["disk_steps_per_s"])')
+plan: results/throughput.json ## runs, steps, core-hours and disk of TABLE, from each preset's measured run-loop throughput
+	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py plan $(TABLE) results/throughput.json
 
 slurm: ## write runs/<study>/sweep.sbatch, a SLURM job array for TABLE (submit it with sbatch)
 	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py sbatch $(TABLE)
@@ -81,8 +80,11 @@ slurm: ## write runs/<study>/sweep.sbatch, a SLURM job array for TABLE (submit i
 reference: have-yade ## regenerate the stored regression run of tests/reference/ (after a deliberate physics change)
 	cd $(ROOT) && $(PYTHON) tests/regression_reference.py --write
 
+# made on first use by measuring the presets of TABLE (make bench-throughput adds the others)
+TABLE_PRESETS = $(shell cd $(ROOT) && PYTHONPATH=$(ROOT):$(YADE_PY) $(PYTHON) -c 'from yade_scripts.lib import sweeps; \
+  print(*dict.fromkeys(line.preset for line in sweeps.parse_table("$(TABLE)")))')
 results/throughput.json:
-	cd $(ROOT) && $(YADE) -n -x yade_scripts/measure_throughput.py
+	$(MAKE) --no-print-directory bench-throughput PRESETS="$(TABLE_PRESETS)"
 
 ##@ Studies (long; resumable: run them again to continue)
 .PHONY: ensemble lite paper study-onset study-accuracy stability verify-contact
@@ -132,7 +134,10 @@ verify-contact: have-yade ## pair-level checks of the contact law against the pa
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/verify_contact.py $(VARIANTS)
 
 ##@ Benchmarks (timings: never part of make test)
-.PHONY: bench-run bench-sweep bench-figures bench-pack bench-fragments
+.PHONY: bench-throughput bench-run bench-sweep bench-figures bench-pack bench-fragments
+bench-throughput: have-yade ## per preset (PRESETS=demo lite paper): bare loop, run loop, bond dashpots, LAMMPS peer -> results/throughput.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/measure_throughput.py $(PRESETS) $(THROUGHPUT_ARGS)
+
 bench-run: have-yade ## cost of recording/fragments/checkpoints over the bare engine loop (demo, lite) -> results/bench_run.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_run.py $(PRESETS)
 

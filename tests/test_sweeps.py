@@ -137,6 +137,51 @@ def test_plan_without_a_throughput_prints_the_usage(tmp_path, capsys):
     assert "usage:" in capsys.readouterr().err
 
 
+def throughput_file(tmp_path, presets):
+    path = tmp_path / "throughput.json"
+    path.write_text(json.dumps({"presets": {
+        p: {"disks": sweeps.disks_of(p), "run_loop_disk_steps_per_s": rate, "bare_disk_steps_per_s": 10 * rate,
+            "measured": "today", "load": [[1.0, 1.0, 1.0], [1.0, 1.0, 1.0]]} for p, rate in presets.items()}}))
+    return path
+
+
+def test_plan_uses_each_presets_own_run_loop_number(tmp_path, capsys):
+    table = tmp_path / "t.table"
+    table.write_text(HEADER + "demo -2.5 0 5\nlite -2.5 0 5\n")
+    path = throughput_file(tmp_path, {"demo": 2.0e6, "lite": 1.0e6})
+    assert sweeps.main(["plan", str(table), str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "throughput for demo: 2e+06 disk-steps/s (demo's run loop per core" in out
+    assert "throughput for lite: 1e+06 disk-steps/s (lite's run loop per core" in out
+    hours, _ = sweeps.plan(table, path)
+    demo, lite = sweeps.parse_table(table)
+    expected = (demo.steps * sweeps.disks_of("demo") / 2.0e6 + lite.steps * sweeps.disks_of("lite") / 1.0e6) / 3600
+    assert abs(hours - expected) < 1e-12 * expected
+
+
+def test_plan_falls_back_to_the_nearest_measured_preset_and_says_so(tmp_path, capsys):
+    table = tmp_path / "t.table"
+    table.write_text(HEADER + "paper -2.5 0 5\n")
+    path = throughput_file(tmp_path, {"demo": 2.0e6, "lite": 1.0e6})
+    sweeps.plan(table, path)
+    out = capsys.readouterr().out
+    assert "paper not measured: lite's number (9000 disks, against 30000)" in out
+    assert "paper 1e+06 (from lite)" in out
+
+
+def test_plan_with_a_number_or_an_unusable_file(tmp_path, capsys):
+    table = tmp_path / "t.table"
+    table.write_text(HEADER + "demo -2.5 0 5\n")
+    assert sweeps.main(["plan", str(table), "1.5e6"]) == 0
+    assert "1.5e+06 disk-steps/s (given on the command line)" in capsys.readouterr().out
+    assert sweeps.main(["plan", str(table), str(tmp_path / "missing.json")]) == 2
+    assert "make bench-throughput writes it" in capsys.readouterr().err
+    empty = tmp_path / "empty.json"
+    empty.write_text(json.dumps({"presets": {"demo": {"lammps_disk_steps_per_s": None}}}))
+    assert sweeps.main(["plan", str(table), str(empty)]) == 2
+    assert "holds no run-loop throughput" in capsys.readouterr().err
+
+
 def test_a_raised_gamma_max_extends_the_finished_run(study_table):
     """Edit gamma_max in a table: make sweep extends the finished run in its own folder
     (never 'done' without running, never a new run from gamma 0)."""

@@ -3,7 +3,7 @@
     python3 yade_scripts/sweep.py makefile TABLE   # runs/<study>/sweep.mk for make -j
     python3 yade_scripts/sweep.py sbatch TABLE     # runs/<study>/sweep.sbatch, a SLURM job array
     python3 yade_scripts/sweep.py summary TABLE    # done / failed / missing, exit 1 unless all done
-    python3 yade_scripts/sweep.py plan TABLE       # runs, steps, core-hours and disk before starting
+    python3 yade_scripts/sweep.py plan TABLE results/throughput.json   # runs, steps, core-hours, disk
 
 The study is the table's file name without suffix; run folders are
 runs/<study>/<preset>_rate<log_rate>_seed<NN>_<variant>_dt<dt>_<start>_<hash>,
@@ -316,23 +316,80 @@ CHECKPOINT_BYTES_PER_DISK = 400
 ROW_BYTES = 300
 
 
+THROUGHPUT_KEY = "run_loop_disk_steps_per_s"  # per core: the whole run loop (make bench-throughput)
+
+
+class ThroughputError(ValueError):
+    """No usable throughput in the file given to plan."""
+
+
+def read_throughput(source):
+    """{preset: (disks, disk-steps/s, what)} from results/throughput.json (its "presets", each
+    with its run-loop number per core), or from a number (every preset alike)."""
+    if isinstance(source, (int, float)):
+        return {None: (None, float(source), "given on the command line")}
+    try:
+        data = json.loads(Path(source).read_text())
+    except (OSError, ValueError) as error:
+        raise ThroughputError(f"cannot read throughput file {source}: {error} (make bench-throughput writes it)")
+    measured = {}
+    for preset, entry in data.get("presets", {}).items():
+        rate = entry.get(THROUGHPUT_KEY)
+        if rate:
+            load = entry.get("load") or [[None]]
+            load = load[0][0] if load and load[0] else None
+            what = (f"{preset}'s run loop per core, {entry.get('measured', '?')}"
+                    + (f", load {load:.1f}" if load is not None else ""))
+            measured[preset] = (entry.get("disks") or disks_of(preset), float(rate), what)
+    if not measured and data.get("disk_steps_per_s"):  # the file's old form: one bare-loop number
+        measured["demo"] = (data.get("disks") or disks_of("demo"), float(data["disk_steps_per_s"]),
+                            "the old single number (demo's bare loop): run make bench-throughput")
+    if not measured:
+        raise ThroughputError(f"{source} holds no run-loop throughput (make bench-throughput writes it)")
+    return measured
+
+
+def throughput_for(preset, measured):
+    """(disk-steps/s, the preset it comes from, note): the preset's own number, else the
+    measured preset nearest in disk count (a disk's cost grows with the scene), said so."""
+    if None in measured:
+        return measured[None][1], None, measured[None][2]
+    if preset in measured:
+        return measured[preset][1], preset, measured[preset][2]
+    disks = disks_of(preset)
+    nearest = min(measured, key=lambda p: (abs(math.log(measured[p][0] / disks)), p))
+    return (measured[nearest][1], nearest,
+            f"{preset} not measured: {nearest}'s number ({measured[nearest][0]} disks, against {disks}); "
+            f"make bench-throughput PRESETS={preset} measures it")
+
+
 def plan(table, throughput):
-    """Print runs, steps, core-hours and disk of a table from a throughput in disk-steps/s."""
+    """Print runs, steps, core-hours and disk of a table; throughput: the results/throughput.json
+    path, or its read_throughput dict, or one number in disk-steps/s for every preset. Each line
+    uses its own preset's run-loop number (or the nearest measured preset's, said so)."""
+    measured = throughput if isinstance(throughput, dict) else read_throughput(throughput)
     lines = parse_table(table)
     defaults = run_defaults()
+    used = {}
+    for preset in dict.fromkeys(line.preset for line in lines):
+        used[preset] = throughput_for(preset, measured)
+        rate, source, note = used[preset]
+        print(f"throughput for {preset}: {rate:.3g} disk-steps/s ({note})")
     total_hours = total_bytes = 0.0
-    print(f"{'run':40s} {'disks':>6s} {'steps':>10s} {'core-h':>8s} {'disk MB':>8s}")
+    print(f"{'run':40s} {'disks':>6s} {'steps':>10s} {'disk-steps/s':>12s} {'core-h':>8s} {'disk MB':>8s}")
     for line in lines:
         disks = disks_of(line.preset)
-        hours = line.steps * disks / throughput / 3600
+        rate = used[line.preset][0]
+        hours = line.steps * disks / rate / 3600
         snapshots = sum(1 for g in defaults["snapshot_strains"] if g <= line.gamma_max)
         rows = line.gamma_max / defaults["record_interval"]
         size = disks * (snapshots * SNAPSHOT_BYTES_PER_DISK + CHECKPOINT_BYTES_PER_DISK) + rows * ROW_BYTES
         total_hours += hours
         total_bytes += size
-        print(f"{line.name:40s} {disks:6d} {line.steps:10d} {hours:8.2f} {size / 1e6:8.1f}")
-    print(f"{Path(table).name}: {len(lines)} runs, {total_hours:.1f} core-hours at {throughput:.3g} disk-steps/s "
-          f"(measured here), {total_bytes / 1e9:.2f} GB")
+        print(f"{line.name:40s} {disks:6d} {line.steps:10d} {rate:12.3g} {hours:8.2f} {size / 1e6:8.1f}")
+    rates = ", ".join(f"{p} {r:.3g}" + (f" (from {s})" if s not in (p, None) else "") for p, (r, s, _) in used.items())
+    print(f"{Path(table).name}: {len(lines)} runs, {total_hours:.1f} core-hours at {rates} disk-steps/s, "
+          f"{total_bytes / 1e9:.2f} GB")
     return total_hours, total_bytes
 
 
@@ -340,7 +397,8 @@ def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     commands = ("makefile", "sbatch", "summary", "plan")
     if len(argv) < 2 or argv[0] not in commands or (argv[0] == "plan" and len(argv) < 3):
-        print(f"usage: python3 yade_scripts/sweep.py {{{','.join(commands)}}} TABLE [disk-steps/s]", file=sys.stderr)
+        print(f"usage: python3 yade_scripts/sweep.py {{{','.join(commands)}}} TABLE "
+              "[plan: results/throughput.json, or one number in disk-steps/s]", file=sys.stderr)
         return 2
     command, table = argv[0], argv[1]
     try:
@@ -351,8 +409,12 @@ def main(argv=None):
         elif command == "summary":
             return 0 if summary(table) else 1
         else:
-            plan(table, float(argv[2]))
-    except TableError as error:
+            try:
+                throughput = float(argv[2])
+            except ValueError:
+                throughput = argv[2]
+            plan(table, throughput)
+    except (TableError, ThroughputError) as error:
         print(f"sweep: {error}", file=sys.stderr)
         return 2
     return 0
