@@ -191,9 +191,12 @@ def write_data(scene, path, rate, start="rigid_clusters"):
     return Path(path)
 
 
-def input_script(data, rate, dt, material, dashpots=False):
+def input_script(data, rate, dt, material, dashpots=False, skin=SKIN):
     """The LAMMPS input for the exported scene (see the module's docstring for the model).
-    dashpots: bond dashpots and the contacts' tangential dashpot (as paper_dashpots)."""
+    dashpots: bond dashpots and the contacts' tangential dashpot (as paper_dashpots).
+    skin: the neighbour skin in d; 0.1 is our collider's, but in a large sheared box the
+    top disks move 0.037 d per step (paper scene), so LAMMPS then rebuilds every step:
+    0.3 gave it 1.6x more disk-steps per core there, 0.5 1.8x (same bonds broken)."""
     m = material
     gamma_n, gamma_s = (m.eta_n, m.eta_t) if dashpots else (0.0, 0.0)
     x_gamma_t = m.eta_t / m.eta_n if dashpots else 0.0
@@ -203,7 +206,7 @@ units lj
 atom_style bpm/sphere
 boundary p p p
 newton on off
-comm_modify vel yes cutoff {2.0 * m.diameter_large * (1 + m.u) + SKIN:.6g}
+comm_modify vel yes cutoff {2.0 * m.diameter_large * (1 + m.u) + skin:.6g}
 special_bonds lj 0.0 1.0 1.0 coul 1.0 1.0 1.0
 read_data {data} extra/special/per/atom 20
 pair_style granular
@@ -211,7 +214,7 @@ pair_coeff * * hooke {m.kn:.6g} {m.eta_n:.6g} tangential linear_history {m.kt:.6
 bond_style bpm/rotational smooth no
 # Kr Ks Kt Kb Fcr Fcs Tct Tcb gamma_n gamma_s gamma_r gamma_t
 bond_coeff 1 {m.kn:.6g} {m.kt:.6g} 0 0 {m.Fn0:.6g} {m.Ft0:.6g} 1e30 1e30 {gamma_n:.6g} {gamma_s:.6g} 0 0
-neighbor {SKIN:.6g} bin
+neighbor {skin:.6g} bin
 neigh_modify every 1 delay 0 check yes
 fix integrate all nve/bpm/sphere disc
 fix plane all enforce2d
@@ -225,8 +228,8 @@ thermo 0
 """
 
 
-def write_input(path, data, rate, dt, material, dashpots=False):
-    Path(path).write_text(input_script(data, rate, dt, material, dashpots))
+def write_input(path, data, rate, dt, material, dashpots=False, skin=SKIN):
+    Path(path).write_text(input_script(data, rate, dt, material, dashpots, skin))
     return Path(path)
 
 

@@ -101,12 +101,12 @@ def yade_block(function, scene, steps, **keys):
 class LammpsSide:
     """The LAMMPS peer of one preset, or the reason it is skipped."""
 
-    def __init__(self, python, scene, workdir, material, dt):
+    def __init__(self, python, scene, workdir, material, dt, skin=lammps_peer.SKIN):
         self.peer, self.skipped = None, None
         if python is None:
             return
         data = lammps_peer.write_data(scene_builder.load_scene(scene), Path(workdir) / "scene.data", RATE)
-        script = lammps_peer.write_input(Path(workdir) / "in.peer", data, RATE, dt, material)
+        script = lammps_peer.write_input(Path(workdir) / "in.peer", data, RATE, dt, material, skin=skin)
         self.peer = lammps_peer.Peer(python, script, workdir)
 
     def block(self, steps):
@@ -154,12 +154,13 @@ def summarise(blocks, disks):
     return out
 
 
-def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_reason, material, dt, log):
+def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_reason, material, dt, log,
+                   lammps_skin=lammps_peer.SKIN):
     scene = scene_builder.ensure_scene(preset, 0)
     data = scene_builder.load_scene(scene)
     disks, bonds = len(data.radii), len(data.bonds)
     workdir = Path(tempfile.mkdtemp(prefix=f"lammps_{preset}_"))
-    lammps = LammpsSide(lammps_python, scene, workdir, material, dt)
+    lammps = LammpsSide(lammps_python, scene, workdir, material, dt, lammps_skin)
     skipped = lammps_reason
     plan = [("bare", lambda: yade_block(bare_block, scene, steps)),
             ("run_loop", lambda: yade_block(run_loop_block, scene, steps))]
@@ -195,7 +196,7 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
         shutil.rmtree(workdir, ignore_errors=True)
     result = {"scene": str(paths.display(scene)), "disks": disks,
               "bonds": bonds, "rounds": rounds, "block_steps": steps, "dashpot_block_steps": dashpot_steps or None,
-              "dashpot_variant": DASHPOT_VARIANT, **summarise(blocks, disks),
+              "dashpot_variant": DASHPOT_VARIANT, "lammps_skin": lammps_skin, **summarise(blocks, disks),
               "load": [list(load_start), list(os.getloadavg())], "blocks": blocks}
     if not dashpot_steps:
         result["bond_dashpots_skipped"] = "not timed on this preset (15-20x dearer per step; --dashpots-everywhere)"
@@ -245,7 +246,7 @@ def read_json(path):
 
 
 def run(presets, rounds=ROUNDS, steps=None, quick=False, lammps=True, venv=DEFAULT_VENV,
-        dashpots_everywhere=False, log=None):
+        dashpots_everywhere=False, lammps_skin=lammps_peer.SKIN, log=None):
     """Measure each preset and merge it into results/throughput.json (other presets kept)."""
     import sys
     log = log or sys.stderr
@@ -267,7 +268,7 @@ def run(presets, rounds=ROUNDS, steps=None, quick=False, lammps=True, venv=DEFAU
         if steps:
             d = max(20, steps // 10) if (d or dashpots_everywhere) else 0
         data["presets"][preset] = dict(
-            measure_preset(preset, rounds, n, d, python, reason, material, dt, log),
+            measure_preset(preset, rounds, n, d, python, reason, material, dt, log, lammps_skin),
             measured=time.strftime("%Y-%m-%d %H:%M:%S"), rate=RATE, dt=dt)
         data.update(machine=machine(), yade_version=yade_version(), project_commit=project_commit(),
                     lammps=dict(info or {}, venv=str(venv), wheel=lammps_peer.WHEEL,
@@ -302,11 +303,13 @@ def main(argv):
                         help="the LAMMPS venv (made if missing; default results/lammps_venv or $LAMMPS_VENV)")
     parser.add_argument("--dashpots-everywhere", action="store_true",
                         help="also time the bond-dashpot variant on presets other than demo and lite")
+    parser.add_argument("--lammps-skin", type=float, default=lammps_peer.SKIN,
+                        help="LAMMPS's neighbour skin in d (default 0.1, our collider's; see lammps_peer.input_script)")
     args = parser.parse_args(argv)
     unknown = [p for p in args.presets if p not in params.read_toml(paths.SCENE_PRESETS)]
     if unknown:
         parser.error(f"unknown preset(s) {', '.join(unknown)}")
     rounds = args.rounds or (2 if args.quick else ROUNDS)
     run(args.presets, rounds=rounds, steps=args.steps, quick=args.quick, lammps=not args.no_lammps,
-        venv=Path(args.venv), dashpots_everywhere=args.dashpots_everywhere)
+        venv=Path(args.venv), dashpots_everywhere=args.dashpots_everywhere, lammps_skin=args.lammps_skin)
     return 0
