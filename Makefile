@@ -97,7 +97,7 @@ lite: have-yade ## the lite preset (9000 disks), 4 rates x 3 seeds: run overnigh
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/lite.table
 	$(MAKE) --no-print-directory figures report STUDY=lite
 
-paper: ## the paper's full study (60 runs, ~1200 core-hours): prints the plan and writes the SLURM array
+paper: ## the paper's full study (60 runs; the plan prints its core-hours): prints the plan and writes the SLURM array
 	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/paper.table
 	$(MAKE) --no-print-directory slurm TABLE=materials/sweeps/paper.table
 	@echo "paper: submit runs/paper/sweep.sbatch with sbatch on a cluster, or run 'make -j N sweep TABLE=materials/sweeps/paper.table' here"
