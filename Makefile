@@ -87,7 +87,7 @@ results/throughput.json:
 	$(MAKE) --no-print-directory bench-throughput PRESETS="$(TABLE_PRESETS)"
 
 ##@ Studies (long; resumable: run them again to continue)
-.PHONY: ensemble lite paper study-onset study-accuracy stability verify-contact
+.PHONY: ensemble lite paper study-onset study-accuracy study-readings stability verify-contact
 ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~15 min on 2 cores) -> reports/ensemble.md
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/ensemble.table
 	$(MAKE) --no-print-directory figures report STUDY=ensemble
@@ -107,6 +107,12 @@ study-onset: have-yade ## onset of fragmentation against the start of shear (88 
 	cd $(ROOT) && $(PYTHON) -m postproc.studies.onset runs/onset_start
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.onset_by_start runs/onset_start
 	cd $(ROOT) && $(PYTHON) -m postproc.report runs/onset_start
+
+study-readings: have-yade ## what explains each disagreement: 6 arms (dashpots, isolated disks, affine start), demo and lite, 3 rates x 5 seeds to gamma 1 -> reports/readings.md
+	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/readings.table
+	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/readings.table
+	cd $(ROOT) && $(PYTHON) -m postproc.studies.readings runs/readings
+	cd $(ROOT) && $(PYTHON) -m postproc.report runs/readings
 
 ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md

@@ -28,7 +28,7 @@ from postproc import cli, estimates, paths
 from postproc.fragments import fragment_stats
 from postproc.paper import PAPER, TOLERANCES, VERDICT_RULE
 from postproc.runs import open_study, study_name
-from postproc.studies import accuracy_dt, accuracy_scene, accuracy_variants, claims, onset
+from postproc.studies import accuracy_dt, accuracy_scene, accuracy_variants, claims, onset, readings
 from postproc.text import fmt, link, rate_text, seeds_text, table
 
 # The research studies: kind -> (its module, the title of its report). A module has
@@ -38,12 +38,13 @@ RESEARCH = {
     "accuracy_dt": (accuracy_dt, "time step against accuracy"),
     "accuracy_scene": (accuracy_scene, "scene size against accuracy"),
     "accuracy_variants": (accuracy_variants, "model variants against cost"),
+    "readings": (readings, "what explains each disagreement with the paper"),
 }
 RATES = "rates"
 KINDS = (RATES, *RESEARCH)
 # Studies a report of rates refers to (by a link to their report, when it exists).
 RELATED = (("onset_start", "onset"), ("accuracy_dt", "accuracy_dt"), ("accuracy_dt_lite", "accuracy_dt"),
-           ("accuracy_scene", "accuracy_scene"), ("accuracy_variants", "accuracy_variants"))
+           ("accuracy_scene", "accuracy_scene"), ("accuracy_variants", "accuracy_variants"), ("readings", "readings"))
 
 
 def scene_rows(study):

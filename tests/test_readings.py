@@ -1,0 +1,90 @@
+"""The readings study (postproc/studies/readings.py) on synthetic runs with known answers.
+
+Synthetic runs (tests/synthetic_study.py): <k> = <k>(0) seed_factor(seed) up to gamma 0.5,
+then <k>(0) 0.5 / gamma, intact bonds in proportion; -Pxy = 1e-3 rate^0.5 seed_factor(seed)
+(1 + noise). An arm here is a copy of the baseline's runs relabelled (variant, start or
+preset) with its <k> and intact bonds multiplied by a known factor, so its effect on
+<k>(0) is known exactly and its effect on <k>/<k>(0) and the onset is zero.
+"""
+import json
+import os
+import shutil
+import tempfile
+
+os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import pytest  # noqa: E402
+
+from synthetic_study import write_synthetic_study  # noqa: E402
+
+from postproc import report  # noqa: E402
+from postproc.runfolder import RunFolder  # noqa: E402
+from postproc.runs import open_study  # noqa: E402
+from postproc.studies import readings  # noqa: E402
+
+K_FACTOR = 2.0
+ARMS = {"bond_dashpots": ("variant", "bond_dashpots"), "affine start": ("start", "affine"),
+        "isolated disks kept": ("scene", "scenes/synthetic_isolated_seed{seed:02d}.npz")}
+
+
+def relabel(folder, key, value, factor):
+    files = RunFolder(folder)
+    info = json.loads(files.run_json.read_text())
+    info["config"][key] = value.format(seed=info["config"]["seed"])
+    files.run_json.write_text(json.dumps(info))
+    if factor == 1.0:
+        return
+    rows = pd.read_csv(files.timeseries)
+    rows["mean_fragment_size"] *= factor
+    rows.to_csv(files.timeseries, index=False)
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    root = tmp_path_factory.mktemp("readings")
+    folders = write_synthetic_study(root / "readings", seeds=range(4), n_disks=2000, n_clusters=4, n_rows=201,
+                                    gamma_max=1.0, snapshot_strains=(0.0, 1.0))
+    for folder in folders:  # the baseline: the study's own variant and start
+        relabel(folder, "variant", readings.BASELINE_VARIANT, 1.0)
+        relabel(folder, "start", readings.BASELINE_START, 1.0)
+    for arm, (key, value) in ARMS.items():
+        for folder in folders:
+            copy = folder.with_name(folder.name + "_" + arm.replace(" ", "_"))
+            shutil.copytree(folder, copy)
+            relabel(copy, key, value, K_FACTOR)
+    return open_study(root / "readings")
+
+
+def test_each_run_gets_its_arm_and_scene(study):
+    arms = {readings.arm_of(r) for r in study.used}
+    assert arms == {readings.BASELINE, *ARMS}
+    assert {readings.scene_of(r) for r in study.used} == {"synthetic"}
+
+
+def test_effects_are_the_known_ones(study):
+    data = readings.measure(study)
+    for log_rate, cell in data["effects"]["synthetic"].items():
+        base_k0 = data["cells"]["synthetic"][log_rate][readings.BASELINE]["k0"][0]
+        for arm in ARMS:
+            diff, low, high = cell[arm]["k0"]
+            assert diff == pytest.approx((K_FACTOR - 1) * base_k0, rel=1e-12)
+            assert low > 0, "a doubled <k>(0) over 4 seeds must be significant"
+            # a scaled <k> leaves <k>/<k>(0), the broken bonds, the onset and the stress unchanged
+            for name in ("k_ratio_0.5", "k_ratio_1", "broken_0.5", "onset", "pxy_0.5"):
+                assert cell[arm][name][0] == pytest.approx(0.0, abs=1e-12), (arm, name)
+    base_slope = data["pxy_rate_slopes"]["synthetic"][readings.BASELINE][0]
+    assert base_slope == pytest.approx(0.5, abs=0.05)  # -Pxy ~ rate^0.5 by construction
+
+
+def test_the_report_of_the_study_has_the_section(study, tmp_path):
+    figures = tmp_path / "figures"
+    readings.main([str(study.path), "--figures", str(figures)])
+    output = tmp_path / "readings.md"
+    report.main([str(study.path), "--figures", str(figures), "--output", str(output)])
+    text = output.read_text()
+    assert "## What explains each disagreement" in text
+    assert "### <k>(0), the initial mean fragment size" in text and " *" in text
+    assert np.isfinite(json.loads(readings.result_file(figures).read_text())["cells"]["synthetic"]["-3.5"][
+        readings.BASELINE]["onset"][0])
