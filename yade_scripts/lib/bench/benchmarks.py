@@ -13,6 +13,7 @@ from yade import Omega
 
 from postproc import paths
 from yade_scripts.lib import run_config, shear_run
+from yade_scripts.lib.bond_registry import cohesive_law
 from yade_scripts.lib.shear_run import ShearRun
 
 O = Omega()
@@ -29,11 +30,14 @@ def bench_config(scene, out, gamma_max, rate=BENCH_RATE, **keys):
     return run_config.load_run_config(path)
 
 
-def engine_loop(config, with_bond_checks=True):
+def engine_loop(config, with_bond_checks=True, trace_energy=True):
     """Seconds for the run's steps with YADE's engines only: one O.run, or, with the
-    broken-bond check (part of the contact model), steps in chunks between checks."""
+    broken-bond check (part of the contact model), steps in chunks between checks.
+    trace_energy=False turns the cohesive law's energy tracing off: the bare engine
+    loop (the broken-bond check reads that tracing, so a run cannot do without it)."""
     run = ShearRun(config)
     run.build()
+    cohesive_law().traceEnergy = trace_energy
     start = time.perf_counter()
     if not with_bond_checks:
         O.run(run.steps_total, True)
@@ -126,13 +130,16 @@ def amortized_overhead(seconds_per_step, events, defaults, rate):
 
 
 def measure(scene, gamma_max, repeats=1, rate=BENCH_RATE, **keys):
-    """Best-of-repeats times of the three loops on one scene, side by side (keys: more
+    """Best-of-repeats times of the four loops on one scene, side by side (keys: more
     run-file keys, e.g. snapshot_strains).
 
-    The repeats are interleaved (engine, model, full, engine, ...), so that a
-    change in the machine's load hits the three alike.
+    The repeats are interleaved (bare, engine, model, full, bare, ...), so that a
+    change in the machine's load hits the four alike: bare is YADE's engines with
+    the energy tracing off, engine_only with it on, model adds the broken-bond check,
+    full_run is the run's whole loop.
     """
-    loops = (("engine_only", lambda c: engine_loop(c, False)), ("model", engine_loop), ("full_run", full_run))
+    loops = (("bare", lambda c: engine_loop(c, False, False)), ("engine_only", lambda c: engine_loop(c, False)),
+             ("model", engine_loop), ("full_run", full_run))
     results = {}
     for _ in range(repeats):
         for label, function in loops:

@@ -32,8 +32,19 @@ def measure_at(scene, gamma, log_rate, defaults, repeats, event_seconds):
     rows = inside / (full - inside - results["full_run"]["seconds_in_energy_check"])
     results.update(log_rate=log_rate, gamma=gamma, event_seconds=events, event_overhead=shares, rows_overhead_vs_model=rows,
                    loops_difference_vs_model=full / model - 1, overhead_vs_model=rows + sum(shares.values()),
-                   overhead_vs_engine_only=(full + model * sum(shares.values())) / engine - 1)
+                   overhead_vs_engine_only=(full + model * sum(shares.values())) / engine - 1,
+                   **split_costs(results), overhead_vs_bare=(full + model * sum(shares.values())) / bare_seconds(results) - 1)
     return results
+
+
+def bare_seconds(results):
+    return results["bare"]["seconds"]
+
+
+def split_costs(results):
+    """What the energy tracing and the broken-bond check each add to the bare engine loop."""
+    bare, engine, model = bare_seconds(results), results["engine_only"]["seconds"], results["model"]["seconds"]
+    return {"energy_tracing_vs_bare": engine / bare - 1, "bond_check_vs_bare": (model - engine) / bare}
 
 
 def measure_whole_run(scene, log_rate, defaults, event_seconds):
@@ -54,7 +65,9 @@ def measure_whole_run(scene, log_rate, defaults, event_seconds):
     shares["checkpoint"] = checkpoint / defaults["checkpoint_interval_s"]
     results.update(log_rate=log_rate, gamma=gamma, seconds_inside=dict(seconds, checkpoint=checkpoint),
                    overhead_shares=shares, overhead_vs_model=sum(shares.values()),
-                   loops_difference_vs_model=full / model - 1, loops_difference_vs_engine_only=full / engine - 1)
+                   loops_difference_vs_model=full / model - 1, loops_difference_vs_engine_only=full / engine - 1,
+                   **split_costs(results), overhead_vs_bare=(full + checkpoint * stepping / defaults["checkpoint_interval_s"])
+                   / bare_seconds(results) - 1)
     return results
 
 
@@ -65,7 +78,14 @@ def describe_whole_run(preset, r):
     print(f"{preset} at 10^{r['log_rate']:g}, whole run to gamma {r['gamma']:g}: engine {engine:.1f} s, with bond "
           f"checks {model:.1f} s, the run {full:.1f} s ({100 * r['loops_difference_vs_model']:+.1f} %, a trajectory "
           f"of its own); inside the run: {parts} (a checkpoint: its cost per checkpoint_interval_s): recording, "
-          f"fragments and checkpoints cost {100 * r['overhead_vs_model']:+.1f} % of its stepping", flush=True)
+          f"fragments and checkpoints cost {100 * r['overhead_vs_model']:+.1f} % of its stepping; "
+          f"{bare_text(r)}", flush=True)
+
+
+def bare_text(r):
+    return (f"against the bare engine loop ({r['bare']['seconds']:.2f} s, energy tracing off): energy tracing "
+            f"{100 * r['energy_tracing_vs_bare']:+.1f} %, broken-bond check {100 * r['bond_check_vs_bare']:+.1f} %, "
+            f"the whole run {100 * r['overhead_vs_bare']:+.1f} %")
 
 
 def describe(preset, label, r):
@@ -79,7 +99,7 @@ def describe(preset, label, r):
           f"({100 * shares['snapshot']:+.2f} %), sync {events['sync']:.3f} s ({100 * shares['sync']:+.2f} %), "
           f"checkpoint {events['checkpoint']:.3f} s ({100 * shares['checkpoint']:+.3f} %): recording, "
           f"fragments and checkpoints cost {100 * r['overhead_vs_model']:+.1f} % "
-          f"({100 * r['overhead_vs_engine_only']:+.1f} % over the bare engine loop)", flush=True)
+          f"({100 * r['overhead_vs_engine_only']:+.1f} % over the engine loop); {bare_text(r)}", flush=True)
 
 
 def main(argv):
