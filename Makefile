@@ -15,6 +15,13 @@ PRESET ?= demo
 SEED ?= 0
 TABLE ?= materials/sweeps/demo.table
 STUDY ?= demo
+# The optional compiled dashpot law (yade_scripts/plugin/, make plugin): when it is built, every YADE
+# started from here boots with its prefix (the installed libs plus the plugin; stock runs are
+# byte-identical with it, tests/test_plugin.py), so that variants with dashpot_engine = "compiled" run.
+PLUGIN_PREFIX := $(ROOT)/build/plugin/prefix
+ifneq ($(wildcard $(PLUGIN_PREFIX)/lib/x86_64-linux-gnu/yade-double/libdashpotlaw.so),)
+export YADE_PREFIX ?= $(PLUGIN_PREFIX)
+endif
 STUDY_OF = $(basename $(notdir $(1)))
 TOML_VALUE = $(shell $(PYTHON) -c 'import tomllib; print(tomllib.load(open("$(ROOT)/$(1)", "rb"))["$(2)"])')
 
@@ -83,6 +90,28 @@ reference: have-yade ## regenerate the stored regression run of tests/reference/
 
 results/throughput.json:
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/measure_throughput.py
+
+##@ Optional: the compiled dashpot law (never needed: deps, demo and test work without it)
+.PHONY: plugin plugin-deps plugin-test plugin-cost plugin-clean
+plugin: ## build it: make plugin YADE_SRC=/path/to/yade-2023.02a (a source tree; no registry has it) -> build/plugin/
+	@$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin YADE_SRC=$(if $(YADE_SRC),$(abspath $(YADE_SRC)))
+
+plugin-deps: ## install the Debian -dev packages the plugin's compile needs (only what is missing)
+	@missing=$$(for p in $$($(MAKE) -s --no-print-directory -C $(ROOT)/yade_scripts/plugin dev-packages); do \
+	  dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "plugin-deps: installing" $$missing; \
+	  $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $$missing; \
+	else echo "plugin-deps: all present"; fi
+
+plugin-test: ## its tests alone (stock identity, against the Python engine); they skip, saying why, if it is not built
+	cd $(ROOT) && $(PYTHON) -m pytest -q -rs -p no:cacheprovider tests/test_plugin.py
+
+plugin-cost: have-yade ## instructions per step, stock / compiled / Python dashpots (callgrind, ~15 min) -> results/plugin_cost.json
+	cd $(ROOT) && $(PYTHON) yade_scripts/plugin/count_cost.py
+
+plugin-clean: ## remove build/plugin/
+	$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin clean
 
 ##@ Studies (long; resumable: run them again to continue)
 .PHONY: ensemble lite paper study-onset study-accuracy stability verify-contact
