@@ -59,6 +59,9 @@ MATERIAL_SCHEMA = {
 UNBONDED_LAWS = ("frictvisco", "viscel", "cohfrict")
 # Eq. 3 tested on the bond's spring force (the stock law) or on spring + dashpot.
 BREAKAGE_CRITERIA = ("spring", "total")
+# Who adds the dashpots: the Python engine (yade_scripts/lib/dashpots.py) or the optional compiled
+# laws of yade_scripts/plugin/ (make plugin YADE_SRC=...; the run needs YADE_PREFIX, make sets it).
+DASHPOT_ENGINES = ("python", "compiled")
 
 VARIANT_SCHEMA = {
     "unbonded_law": (lambda x: x in UNBONDED_LAWS, "one of " + ", ".join(UNBONDED_LAWS)),
@@ -71,6 +74,7 @@ VARIANT_SCHEMA = {
     "bond_dashpots": (lambda x: True, "true or false"),
     "contact_dashpot": (lambda x: True, "true or false"),
     "breakage_criterion": (lambda x: x in BREAKAGE_CRITERIA, "one of " + ", ".join(BREAKAGE_CRITERIA)),
+    "dashpot_engine": (lambda x: x in DASHPOT_ENGINES, "one of " + ", ".join(DASHPOT_ENGINES)),
 }
 # Keys a variant may leave out, and what it then gets: the behaviour of the runs
 # made before the keys existed (their run.json records only the variant's name).
@@ -81,6 +85,7 @@ VARIANT_DEFAULTS = {
     "bond_dashpots": False,         # true: the paper's normal and tangential dashpots on intact bonds
     "contact_dashpot": False,       # true: the paper's tangential dashpot on unbonded contacts too
     "breakage_criterion": "spring", # Eq. 3 on the spring force (stock) or on spring + dashpot ("total")
+    "dashpot_engine": "python",     # "compiled": the plugin's laws add the dashpots (needs make plugin)
 }
 # Keys whose value must have a type before its range can be checked: key -> (type test, what it must be)
 VARIANT_TYPES = {
@@ -91,6 +96,7 @@ VARIANT_TYPES = {
     "bond_dashpots": (lambda x: isinstance(x, bool), "a boolean"),
     "contact_dashpot": (lambda x: isinstance(x, bool), "a boolean"),
     "breakage_criterion": (lambda x: isinstance(x, str), "a string"),
+    "dashpot_engine": (lambda x: isinstance(x, str), "a string"),
 }
 
 
@@ -151,11 +157,22 @@ class Variant:
     bond_dashpots: bool
     contact_dashpot: bool
     breakage_criterion: str
+    dashpot_engine: str = "python"
+
+    @property
+    def has_dashpots(self):
+        """This variant adds the paper's dashpots (by the Python engine or the compiled laws)."""
+        return self.bond_dashpots or self.contact_dashpot
 
     @property
     def has_dashpot_engine(self):
         """The Python dashpot engine (yade_scripts/lib/dashpots.py) runs in this variant."""
-        return self.bond_dashpots or self.contact_dashpot
+        return self.has_dashpots and self.dashpot_engine == "python"
+
+    @property
+    def uses_compiled_laws(self):
+        """The compiled dashpot laws (yade_scripts/plugin/) replace the stock ones in this variant."""
+        return self.has_dashpots and self.dashpot_engine == "compiled"
 
     def as_dict(self):
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -231,6 +248,9 @@ def load_variant(name=None, path=paths.VARIANTS):
     if table["breakage_criterion"] == "total" and not table["bond_dashpots"]:
         raise ParameterError(f"{path}: key '{name}.breakage_criterion' = 'total' needs bond_dashpots = true "
                              "(without a bond dashpot the total force is the spring force)")
+    if table["dashpot_engine"] == "compiled" and not (table["bond_dashpots"] or table["contact_dashpot"]):
+        raise ParameterError(f"{path}: key '{name}.dashpot_engine' = 'compiled' needs bond_dashpots or "
+                             "contact_dashpot = true (without dashpots the compiled laws are the stock ones)")
     return Variant(name=name, **table)
 
 

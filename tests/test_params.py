@@ -99,6 +99,9 @@ def test_optional_keys_are_read(tmp_path):
     ('bond_dashpots = "yes"', "a.bond_dashpots", "true or false"),
     ('breakage_criterion = "total"', "a.breakage_criterion", "needs bond_dashpots = true"),
     ("contact_dashpot = 1", "a.contact_dashpot", "true or false"),
+    ('dashpot_engine = "cuda"', "a.dashpot_engine", "one of python, compiled"),
+    ("dashpot_engine = true", "a.dashpot_engine", "one of python, compiled"),
+    ('dashpot_engine = "compiled"', "a.dashpot_engine", "needs bond_dashpots or contact_dashpot = true"),
 ])
 def test_bad_optional_variant_key_is_refused(tmp_path, line, key, allowed):
     path = write(tmp_path, VARIANT_HEAD + line + "\n", "v.toml")
@@ -127,7 +130,8 @@ def test_ablations_that_change_the_pair_law_are_left_out_of_the_pair_checks():
     checked = params.variant_names(pair_checked=True)
     every = params.variant_names()
     assert set(every) - set(checked) == {"frictvisco_norot", "frictvisco_newton", "bond_dashpots",
-                                         "bond_dashpots_total", "paper_dashpots"}
+                                         "bond_dashpots_total", "paper_dashpots", "bond_dashpots_compiled",
+                                         "bond_dashpots_total_compiled", "paper_dashpots_compiled"}
     assert params.load_variant().name in checked
     assert not params.load_variant("frictvisco_norot").rotations
 

@@ -41,6 +41,17 @@ HASH_LENGTH = 8
 SCENE_READ_ERRORS = (OSError, EOFError, ValueError, KeyError, zipfile.BadZipFile)
 
 
+# Variant keys that enter the identity only when they differ from their default, so that the runs
+# made before the key existed keep their folders: the Python and the compiled dashpot engines give the
+# same physics to round-off, but not the same trajectory bit for bit.
+IDENTITY_ONLY_IF_NOT_DEFAULT = ("dashpot_engine",)
+
+
+def _variant_values(variant_dict):
+    return {k: v for k, v in variant_dict.items()
+            if k != "name" and not (k in IDENTITY_ONLY_IF_NOT_DEFAULT and v == params.VARIANT_DEFAULTS[k])}
+
+
 def _material_values(material_dict):
     return {k: v for k, v in material_dict.items() if k != "source"}
 
@@ -50,7 +61,7 @@ def physics(run_keys, material, variant, scene_metadata):
     return {
         "run": {key: run_keys[key] for key in IDENTITY_KEYS},
         "material": _material_values(material.as_dict()),
-        "variant": {k: v for k, v in variant.as_dict().items() if k != "name"},
+        "variant": _variant_values(variant.as_dict()),
         "scene": {"spec": scene_metadata.get("spec"), "packing": scene_metadata.get("packing"),
                   "material": _material_values(scene_metadata.get("material", {}))},
     }
