@@ -8,7 +8,9 @@ from operator import attrgetter
 
 import numpy as np
 from yade import Omega
-from yade.wrapper import CohFrictPhys, InteractionLoop, Law2_ScGeom6D_CohFrictPhys_CohesionMoment
+from yade.wrapper import CohFrictPhys, InteractionLoop
+
+from yade_scripts.lib.contact_law import is_bond_law
 
 O = Omega()
 _MADE_REAL = attrgetter("iterMadeReal")
@@ -48,13 +50,21 @@ def _sorted_pairs(pairs):
 
 
 def cohesive_law():
-    """The CohFrictPhys law functor of the running scene's InteractionLoop."""
+    """The CohFrictPhys law functor of the running scene's InteractionLoop (the stock
+    Law2_ScGeom6D_CohFrictPhys_CohesionMoment or the plugin's compiled copy with dashpots)."""
     for engine in O.engines:
         if isinstance(engine, InteractionLoop):
             for functor in engine.lawDispatcher.functors:
-                if isinstance(functor, Law2_ScGeom6D_CohFrictPhys_CohesionMoment):
+                if is_bond_law(functor):
                     return functor
     raise RuntimeError("the scene has no Law2_ScGeom6D_CohFrictPhys_CohesionMoment")
+
+
+def _breakage_seen(law):
+    """What changes when the law breaks a bond in shear: its plastic dissipation, and for the compiled
+    law under the total-force criterion (which never caps the spring) its count of such breaks."""
+    breaks = getattr(law, "totalBreaks", None)
+    return law.plasticDissipation() if breaks is None else (law.plasticDissipation(), breaks())
 
 
 class _Gone:
@@ -123,13 +133,13 @@ class BondRegistry:
         bond's slope; the law's plastic dissipation grows while it slides.
         Bonds broken in tension are erased by the law itself and need no hurry.
         """
-        if cohesive_law().plasticDissipation() == self._dissipation_seen:
+        if _breakage_seen(cohesive_law()) == self._dissipation_seen:
             return 0
         return self.refresh()
 
     def refresh(self):
         """Make the bond list exact at this step; return how many broke since the last call."""
-        self._dissipation_seen = cohesive_law().plasticDissipation()
+        self._dissipation_seen = _breakage_seen(cohesive_law())
         if not self._bound_to_this_scene():
             self._bind()
         count = len(self._interactions)
@@ -159,5 +169,5 @@ class BondRegistry:
         if broken or not np.array_equal(intact, self.bonds):
             self.version += 1
         self._set_bonds(intact)
-        self._dissipation_seen = cohesive_law().plasticDissipation()
+        self._dissipation_seen = _breakage_seen(cohesive_law())
         return broken

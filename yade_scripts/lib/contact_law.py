@@ -7,10 +7,16 @@ Every other contact gets the variant's unbonded law (see variants.toml).
 The bond registry (bond_registry.py) finds broken bonds and erases their
 interactions, so that a broken pair still in contact comes back as an ordinary
 unbonded contact (mu, dashpot) instead of sliding on the bond's slope Ft0/Fn0.
+
+A variant with dashpot_engine = "compiled" uses the optional compiled laws of
+yade_scripts/plugin/ instead of the two stock Law2 functors: they add the
+paper's dashpots in C++ (the Python engine, dashpots.py, then does not run).
 """
 import math
+import os
 
 import numpy as np
+import yade.wrapper
 from yade import Omega, utils
 from yade.wrapper import (
     CohFrictMat,
@@ -32,7 +38,51 @@ from yade.wrapper import (
 )
 from yade.minieigenHP import Vector3
 
+from materials import params
+
 O = Omega()
+
+# The compiled laws of yade_scripts/plugin/ (libdashpotlaw.so), present in yade.wrapper only when
+# YADE booted with YADE_PREFIX pointing at the plugin's prefix.
+COMPILED_BOND_LAW = "Law2_ScGeom6D_CohFrictPhys_DashpotCohesion"
+COMPILED_CONTACT_LAW = "Law2_ScGeom_FrictViscoPhys_CundallStrackViscoDashpot"
+PLUGIN_PREFIX = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                             "build", "plugin", "prefix")
+
+
+def compiled_laws_loaded():
+    """The compiled dashpot laws are registered in this YADE (the plugin is built and YADE_PREFIX set)."""
+    return hasattr(yade.wrapper, COMPILED_BOND_LAW) and hasattr(yade.wrapper, COMPILED_CONTACT_LAW)
+
+
+def plugin_built():
+    return os.path.exists(os.path.join(PLUGIN_PREFIX, "lib", "x86_64-linux-gnu", "yade-double", "libdashpotlaw.so"))
+
+
+def why_compiled_laws_missing():
+    """One line: why yade.wrapper has no compiled dashpot law here (None if it has them)."""
+    if compiled_laws_loaded():
+        return None
+    if not plugin_built():
+        return ("the compiled dashpot law is not built: make plugin YADE_SRC=/path/to/yade-2023.02a "
+                "(optional; the default dashpot_engine = 'python' needs nothing)")
+    return (f"the compiled dashpot law is built but not loaded: run with YADE_PREFIX={PLUGIN_PREFIX} "
+            f"(make sets it; now YADE_PREFIX={os.environ.get('YADE_PREFIX', '(unset)')})")
+
+
+def check_dashpot_engine(variant):
+    """Refuse, with one line, a variant that needs the compiled law when this YADE has none."""
+    if variant.uses_compiled_laws:
+        why = why_compiled_laws_missing()
+        if why:
+            raise params.ParameterError(f"variant {variant.name!r} (dashpot_engine = 'compiled') needs the compiled "
+                                        f"dashpot law: {why}")
+
+
+def is_bond_law(functor):
+    """The CohFrictPhys law of a scene: the stock one or the compiled one with dashpots."""
+    return isinstance(functor, Law2_ScGeom6D_CohFrictPhys_CohesionMoment) or \
+        type(functor).__name__ == COMPILED_BOND_LAW
 
 # Cohesion used only during the bonding step, so that no bond breaks before
 # the per-bond thresholds are written (they replace it right after).
@@ -59,6 +109,7 @@ class ContactModel:
     def __init__(self, material, variant):
         self.material = material
         self.variant = variant
+        check_dashpot_engine(variant)
         self.bonding_materials = [self._bonding_material(size) for size in (SIZE_SMALL, SIZE_LARGE)]
         self.unbonded_materials = [self._unbonded_material(size) for size in (SIZE_SMALL, SIZE_LARGE)]
         self.ig2 = Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=1.0)
@@ -183,14 +234,23 @@ class ContactModel:
     # -- engines -----------------------------------------------------------
     def engines(self, extra=()):
         m = self.material
+        v = self.variant
         ip2 = [self.ip2_cohesive]
         # traceEnergy: its plastic dissipation jumps when a bond breaks in shear (BondRegistry)
-        law2 = [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True, always_use_moment_law=False,
-                                                          traceEnergy=True)]
-        if self.variant.unbonded_law == "frictvisco":
+        bond_options = dict(useIncrementalForm=True, always_use_moment_law=False, traceEnergy=True)
+        if v.uses_compiled_laws and v.bond_dashpots:
+            bond_law = getattr(yade.wrapper, COMPILED_BOND_LAW)(
+                etaN=m.eta_n, etaT=m.eta_t, totalForceCriterion=v.breakage_criterion == "total", **bond_options)
+        else:
+            bond_law = Law2_ScGeom6D_CohFrictPhys_CohesionMoment(**bond_options)
+        law2 = [bond_law]
+        if v.unbonded_law == "frictvisco":
             ip2.append(Ip2_FrictViscoMat_FrictViscoMat_FrictViscoPhys(
                 kn=MatchMaker(algo="val", val=m.kn), kRatio=MatchMaker(algo="val", val=m.kt_over_kn)))
-            law2.append(Law2_ScGeom_FrictViscoPhys_CundallStrackVisco(sphericalBodies=True))
+            if v.uses_compiled_laws and v.contact_dashpot:
+                law2.append(getattr(yade.wrapper, COMPILED_CONTACT_LAW)(sphericalBodies=True, etaT=m.eta_t))
+            else:
+                law2.append(Law2_ScGeom_FrictViscoPhys_CundallStrackVisco(sphericalBodies=True))
         elif self.variant.unbonded_law == "viscel":
             ip2.append(Ip2_ViscElMat_ViscElMat_ViscElPhys())
             law2.append(Law2_ScGeom_ViscElPhys_Basic())

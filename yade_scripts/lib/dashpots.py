@@ -406,6 +406,66 @@ class DashpotEnergyBalance:
         return gain / (inner.reference + abs(inner.work) + inner.floor)
 
 
+class CompiledDashpots:
+    """What the shear run reads of the dashpots when the compiled laws of yade_scripts/plugin/ add them
+    (variant dashpot_engine = "compiled"): the same stress(), power() and dissipation as Dashpots, read
+    from the laws (dashpotStress(), dashpotPower(), dashpotDissipation()), with no engine of its own.
+
+    Not kept: the per-pair forces. bond_forces and contact_forces stay empty, so the per-disk stress
+    of a snapshot (shear_state.per_disk_stress) has no dashpot part with this engine (the global
+    stress of the timeseries has it). The laws' cumulative dissipation is not saved with the scene:
+    this object carries it over a reload (sync), from its last reading; a resumed run starts again
+    from 0, as the Python engine does. Both matter only to the start-up energy check, which reads
+    it every step of the first steps of a new run."""
+
+    def __init__(self):
+        empty = DashpotForces()
+        self.bond_forces = empty
+        self.contact_forces = empty
+        self.body_totals = (None, None, None)
+        self._carried = 0.0
+        self._last = (None, 0.0, ())   # (repr of the laws read last, their dissipation then, the laws)
+
+    @staticmethod
+    def laws():
+        """The compiled dashpot law functors of the running scene (bond law, contact law; either may be None)."""
+        from yade.wrapper import InteractionLoop
+        from yade_scripts.lib.contact_law import COMPILED_BOND_LAW, COMPILED_CONTACT_LAW
+        bond = contact = None
+        for engine in O.engines:
+            if isinstance(engine, InteractionLoop):
+                for functor in engine.lawDispatcher.functors:
+                    name = type(functor).__name__
+                    if name == COMPILED_BOND_LAW:
+                        bond = functor
+                    elif name == COMPILED_CONTACT_LAW:
+                        contact = functor
+        return tuple(law for law in (bond, contact) if law is not None)
+
+    def virial(self):
+        total = np.zeros((2, 2))
+        for law in self.laws():
+            m = law.dashpotStress()
+            total += np.array([[m[0, 0], m[0, 1]], [m[1, 0], m[1, 1]]])
+        return total
+
+    def stress(self):
+        return self.virial() / cell_area()
+
+    def power(self):
+        return float(sum(law.dashpotPower() for law in self.laws()))
+
+    @property
+    def dissipation(self):
+        laws = self.laws()
+        now = float(sum(law.dashpotDissipation() for law in laws))
+        key = tuple(map(repr, laws))   # C++ addresses: the old laws are held, so a new one cannot reuse them
+        if self._last[0] is not None and key != self._last[0]:
+            self._carried += self._last[1]   # the scene was reloaded: new law objects, counting from 0
+        self._last = (key, now, laws)
+        return self._carried + now
+
+
 def install(registry, material, contacts=False, criterion="spring", bonds=True):
     """Create, install and return the engine for the running scene."""
     return Dashpots(registry, material, contacts=contacts, criterion=criterion, bonds=bonds).install()

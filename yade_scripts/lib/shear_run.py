@@ -21,7 +21,7 @@ from yade.minieigenHP import Matrix3, Vector3
 
 from materials import params
 from yade_scripts.lib.bond_registry import BondRegistry, scan_bonds
-from yade_scripts.lib.contact_law import ContactModel
+from yade_scripts.lib.contact_law import ContactModel, check_dashpot_engine
 from postproc import paths
 from postproc.files import write_text_atomic
 from postproc.fragments import fragment_stats
@@ -66,6 +66,7 @@ class ShearRun:
         self.folder = RunFolder(self.out)
         self.material = params.load_material(resolve(config.material))
         self.variant = params.load_variant(config.variant)
+        check_dashpot_engine(self.variant)  # a variant of the compiled law without it: refused now (exit 2)
         self.steps_total = int(round(config.gamma_max / (config.shear_rate * config.dt)))
         self.steps_per_record = max(1, int(round(config.record_interval / (config.shear_rate * config.dt))))
         self.check_steps = self.variant.broken_bond_check_steps
@@ -74,7 +75,9 @@ class ShearRun:
         self.sync_steps = self.sync_points_every(config.sync_steps)
         self.wall_time = lambda: 0.0  # seconds of wall time of the run so far; set by execute
         self.registry = None
-        self.dashpots = None  # the variant's dashpot engine (dashpots.Dashpots), if it has one
+        # the variant's dashpots: the Python engine (dashpots.Dashpots) or what the compiled laws
+        # report (dashpots.CompiledDashpots), if it has dashpots
+        self.dashpots = None
         self.energy_check = None  # an EnergyBalance over the first steps of a new run
         self._fragments = None  # (registry.version, FragmentStats)
         self.cluster_id = None
@@ -168,6 +171,8 @@ class ShearRun:
             self.dashpots = dashpots.install(self.registry, self.material, contacts=self.variant.contact_dashpot,
                                              criterion=self.variant.breakage_criterion,
                                              bonds=self.variant.bond_dashpots)
+        elif self.variant.uses_compiled_laws:
+            self.dashpots = dashpots.CompiledDashpots()
 
     def start_shear(self, scene):
         """Switch the shear on; the start option sets the velocities it begins with.

@@ -25,6 +25,10 @@ def run_checks(variant_names):
     checks_config = params.read_toml(paths.CONTACT_CHECKS)
     rows = []
     for variant in variants:
+        if variant.uses_compiled_laws:
+            raise params.ParameterError(f"variant {variant.name!r}: the compiled dashpot laws are checked by "
+                                        "tests/test_plugin.py (against the stock laws and the Python engine), "
+                                        "not by these pair checks")
         if variant.has_dashpot_engine:
             results = dashpot_pair_checks.run_all(material, variant)
         else:
