@@ -1,0 +1,222 @@
+"""The optional compiled dashpot laws (yade_scripts/plugin/, make plugin YADE_SRC=...).
+
+Skipped, saying why, when the plugin is not built or not loaded (a fresh clone: nothing here is
+needed). With it (make test sets YADE_PREFIX when build/plugin/ exists):
+(a) dashpots at zero: the compiled laws are byte-identical to the stock ones, every step, on a
+    bonded pair broken in shear and one broken in tension, and on a small hand-built scene of four
+    lattice clusters that touch and break for 300 steps; a stock run is byte-identical with and
+    without YADE_PREFIX (the plugin's prefix loaded);
+(b) the Python engine (dashpots.py) against the compiled laws, same scene and start, both breakage
+    criteria: positions within round-off over 300 steps. Measured here: max |dx| 7.1e-15 d (cell
+    L = 22 d: a few ulps), dissipation 4e-15 / 3.5e-14 relative, the same bonds broken; tolerance
+    1e-12 d and 1e-12.
+The refusal of a compiled variant without the plugin (exit 2, one line) runs in every case.
+"""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from yade import Omega
+from yade.minieigenHP import Vector3
+
+from materials import params
+from yade_scripts.lib import contact_law, dashpots, hand_built_scenes, shear_run
+from yade_scripts.lib.bench import benchmarks
+from yade_scripts.lib.pair_checks import KINEMATIC, PairScene
+from yade_scripts.lib.shear_run import ShearRun
+
+O = Omega()
+ROOT = Path(__file__).resolve().parent.parent
+WHY = contact_law.why_compiled_laws_missing()
+needs_plugin = pytest.mark.skipif(WHY is not None, reason=WHY or "")
+
+STEPS = 300
+# clusters 11 d apart: their edge disks touch, so contacts (FrictViscoPhys) form, slide and get capped,
+# and bonds break in shear and tension from the first steps; a row of clusters across y = 0
+LATTICE = dict(clusters_per_side=2, cluster_radius=6.0, spacing=11.0, y_shift=5.5)
+POSITION_TOLERANCE = 1e-12   # in d; measured 7.1e-15
+DISSIPATION_TOLERANCE = 1e-12  # relative; measured 4e-15 (spring), 3.5e-14 (total)
+
+
+@pytest.fixture(autouse=True)
+def _no_engine_left():
+    yield
+    dashpots.Dashpots.uninstall()
+
+
+@pytest.fixture(scope="module")
+def lattice(tmp_path_factory):
+    path = tmp_path_factory.mktemp("plugin") / "lattice.npz"
+    hand_built_scenes.lattice_cluster_scene(path, params.load_material(), **LATTICE)
+    return path
+
+
+@pytest.fixture
+def zero_dashpots(monkeypatch):
+    """ContactModel.engines() gives the compiled laws etaN = etaT = 0 (before the first step)."""
+    original = contact_law.ContactModel.engines
+
+    def engines(self, extra=()):
+        built = original(self, extra)
+        for engine in built:
+            if isinstance(engine, contact_law.InteractionLoop):
+                for law in engine.lawDispatcher.functors:
+                    name = type(law).__name__
+                    if name == contact_law.COMPILED_BOND_LAW:
+                        law.etaN = law.etaT = 0.0
+                    elif name == contact_law.COMPILED_CONTACT_LAW:
+                        law.etaT = 0.0
+        return built
+
+    monkeypatch.setattr(contact_law.ContactModel, "engines", engines)
+
+
+def _law_names():
+    loop = next(e for e in O.engines if isinstance(e, contact_law.InteractionLoop))
+    return sorted(type(f).__name__ for f in loop.lawDispatcher.functors)
+
+
+def _state():
+    """Every body's pos, vel, angVel, ori, force, torque and every real interaction's ids and phys
+    forces (sorted), as bytes."""
+    bodies = np.array([[*b.state.pos, *b.state.vel, *b.state.angVel, *b.state.ori, *O.forces.f(b.id),
+                        *O.forces.t(b.id)] for b in O.bodies], dtype=float)
+    inters = sorted([i.id1, i.id2, *i.phys.normalForce, *i.phys.shearForce,
+                     float(getattr(i.phys, "cohesionBroken", -1))] for i in O.interactions.all(True))
+    return bodies.tobytes() + np.array(inters, dtype=float).tobytes()
+
+
+def _pair_history(variant_name, velocity, steps=400, dt=0.01):
+    material = params.load_material()
+    scene = PairScene(material, params.load_variant(variant_name), 0, 0, material.diameter_small, dt, bonded=True)
+    O.bodies[1].state.blockedDOFs = KINEMATIC
+    O.bodies[1].state.vel = Vector3(velocity[0], velocity[1], 0.0)
+    history, first = [], {}
+    for k in range(steps):
+        scene.step()
+        history.append(_state())
+        inter = scene.interaction()
+        kind = "none" if inter is None else ("bond" if scene.bonded() else type(inter.phys).__name__)
+        first.setdefault(kind, k)
+    return history, first, _law_names()
+
+
+@needs_plugin
+@pytest.mark.parametrize("how, velocity", [("shear", (0.5e-3, 1.0e-2)), ("tension", (1.0e-2, 2.0e-3))])
+def test_zero_dashpots_are_the_stock_law_on_a_pair_through_breakage(zero_dashpots, how, velocity):
+    stock, events, stock_laws = _pair_history("frictvisco", velocity)
+    compiled, compiled_events, compiled_laws = _pair_history("paper_dashpots_compiled", velocity)
+    assert contact_law.COMPILED_BOND_LAW in compiled_laws and contact_law.COMPILED_BOND_LAW not in stock_laws
+    assert "bond" in events and "none" in events and events == compiled_events, (events, compiled_events)
+    differing = [k for k, (a, b) in enumerate(zip(stock, compiled)) if a != b]
+    assert not differing, f"broken in {how}: first differing step {differing[0]} of {len(stock)}"
+
+
+def _scene_history(scene, tmp, variant_name, steps=STEPS):
+    tmp.mkdir()
+    config = benchmarks.bench_config(scene, tmp, 10.0, variant=variant_name)
+    run = ShearRun(config)
+    run.build()
+    history, contacts = [], 0
+    for k in range(steps):
+        shear_run.steps(1)
+        if (k + 1) % run.check_steps == 0:
+            run.registry.update_if_sheared()
+        history.append(_state())
+        if k % 50 == 0:
+            contacts = max(contacts, sum(type(i.phys).__name__ == "FrictViscoPhys" for i in O.interactions.all(True)))
+    run.registry.refresh()
+    return history, (run.registry.initial_count, len(run.registry.bonds), contacts), _law_names()
+
+
+@needs_plugin
+def test_zero_dashpots_are_the_stock_laws_on_a_sheared_lattice_scene(zero_dashpots, lattice, tmp_path):
+    stock, info, _ = _scene_history(lattice, tmp_path / "stock", "frictvisco")
+    compiled, compiled_info, laws = _scene_history(lattice, tmp_path / "compiled", "paper_dashpots_compiled")
+    assert laws == sorted([contact_law.COMPILED_BOND_LAW, contact_law.COMPILED_CONTACT_LAW])
+    assert info == compiled_info
+    initial, left, contacts = info
+    assert left < initial - 100 and contacts > 50, f"the scene must break bonds and make contacts: {info}"
+    differing = [k for k, (a, b) in enumerate(zip(stock, compiled)) if a != b]
+    assert not differing, f"first differing step {differing[0]} of {STEPS}"
+
+
+def _python_engine_run(scene, tmp, variant_name, steps=STEPS):
+    tmp.mkdir()
+    config = benchmarks.bench_config(scene, tmp, 10.0, variant=variant_name)
+    run = ShearRun(config)
+    run.build()
+    positions = []
+    for k in range(steps):
+        O.step()
+        if run.energy_check is not None:
+            assert run.energy_check.step() < config.max_energy_gain
+        if (k + 1) % run.check_steps == 0:
+            run.registry.update_if_sheared()
+        positions.append(np.array([[b.state.pos[0], b.state.pos[1]] for b in O.bodies]))
+    run.registry.refresh()
+    engine = run.dashpots
+    result = {"positions": np.array(positions), "dissipation": engine.dissipation, "stress": engine.stress(),
+              "bonds": run.registry.bonds.copy(), "power": engine.power()}
+    dashpots.Dashpots.uninstall()
+    return result
+
+
+@needs_plugin
+@pytest.mark.parametrize("python_variant", ["paper_dashpots", "bond_dashpots_total"])
+def test_python_engine_matches_the_compiled_law(lattice, tmp_path, python_variant):
+    """Same scene, same start; the energy check (with the dashpots' dissipation) runs in both."""
+    python = _python_engine_run(lattice, tmp_path / "python", python_variant)
+    compiled = _python_engine_run(lattice, tmp_path / "compiled", python_variant + "_compiled")
+    np.testing.assert_array_equal(python["bonds"], compiled["bonds"])
+    assert len(python["bonds"]) < 1152 - 100
+    dx = np.abs(python["positions"] - compiled["positions"]).max()
+    print(f"{python_variant}: max |dx| {dx:.2e} d over {STEPS} steps, dissipation {python['dissipation']:.6g} "
+          f"(relative difference {abs(python['dissipation'] - compiled['dissipation']) / python['dissipation']:.1e}), "
+          f"bonds {len(python['bonds'])} of 1152 left in both")
+    assert dx <= POSITION_TOLERANCE, f"max |position difference| {dx:.3g} d over {STEPS} steps"
+    assert python["dissipation"] > 0
+    assert abs(python["dissipation"] - compiled["dissipation"]) <= DISSIPATION_TOLERANCE * python["dissipation"]
+    scale = np.abs(python["stress"]).max()
+    np.testing.assert_allclose(compiled["stress"], python["stress"], rtol=0, atol=1e-9 * scale)
+    assert compiled["power"] == pytest.approx(python["power"], rel=1e-9)
+
+
+def _environment(with_prefix):
+    env = dict(os.environ, PYTHONPATH=f"{ROOT}:/usr/lib/x86_64-linux-gnu/yade-double/py", OMP_NUM_THREADS="1")
+    env.pop("YADE_PREFIX", None)
+    if with_prefix:
+        env["YADE_PREFIX"] = contact_law.PLUGIN_PREFIX
+    return env
+
+
+@pytest.mark.skipif(not contact_law.plugin_built(), reason="the compiled dashpot law is not built "
+                    "(make plugin YADE_SRC=/path/to/yade-2023.02a)")
+def test_a_stock_run_is_byte_identical_with_the_plugin_prefix(lattice, tmp_path):
+    files = []
+    for with_prefix in (False, True):
+        out = tmp_path / f"state_{with_prefix}.npy"
+        done = subprocess.run([sys.executable, str(ROOT / "tests" / "plugin_stock_state.py"), str(lattice), str(out),
+                               "200"], env=_environment(with_prefix), capture_output=True, text=True, timeout=600)
+        assert done.returncode == 0, done.stderr
+        assert f"plugin loaded: {with_prefix}" in done.stdout
+        files.append(out.read_bytes())
+    assert files[0] == files[1]
+
+
+def test_a_compiled_variant_without_the_plugin_is_refused_before_it_runs(lattice, tmp_path):
+    run_file = tmp_path / "run.toml"
+    run_file.write_text(f'scene = "{lattice}"\nshear_rate = 0.01\ngamma_max = 0.1\noutput = "{tmp_path / "out"}"\n'
+                        'variant = "paper_dashpots_compiled"\n')
+    done = subprocess.run(["yade", "-n", "-x", str(ROOT / "yade_scripts" / "shear.py"), str(run_file)],
+                          env=_environment(False), capture_output=True, text=True, timeout=300)
+    assert done.returncode == 2, done.stderr
+    lines = [line for line in done.stderr.splitlines() if line.startswith("shear:")]
+    assert len(lines) == 1, done.stderr
+    assert "paper_dashpots_compiled" in lines[0] and "needs the compiled dashpot law" in lines[0]
+    # not built: "make plugin YADE_SRC=..."; built (this machine) but started without the prefix: "YADE_PREFIX=..."
+    assert ("make plugin" in lines[0]) if not contact_law.plugin_built() else ("YADE_PREFIX=" in lines[0])
+    assert not (tmp_path / "out" / "timeseries.csv").exists()
