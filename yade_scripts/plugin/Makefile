@@ -76,10 +76,13 @@ $(SO): $(SRCS) $(HDRS)
 
 # Shadow prefix: symlinks (not copies: a copied libpkg_dem.so double-frees at exit) to every installed
 # lib*.so and to py/, plus the plugin. YADE loads every lib*.so under yade.config.libDir = $YADE_PREFIX/...
+# bin/ and share/doc/: yade-batch starts $YADE_PREFIX/bin/yade-double and reads $YADE_PREFIX/share/doc.
 prefix: $(SO)
-	mkdir -p $(SHADOW)
+	mkdir -p $(SHADOW) $(PREFIX)/bin $(PREFIX)/share/doc
 	for f in $(SYS_LIBDIR)/lib*.so; do ln -sfn $$f $(SHADOW)/$$(basename $$f); done
 	ln -sfn $(SYS_LIBDIR)/py $(SHADOW)/py
+	for f in /usr/bin/yade-double /usr/bin/yade-double-batch; do ln -sfn $$f $(PREFIX)/bin/$$(basename $$f); done
+	if [ -d /usr/share/doc/yade-double ]; then ln -sfn /usr/share/doc/yade-double $(PREFIX)/share/doc/yade-double; fi
 	ln -sfn $(SO) $(SHADOW)/libdashpotlaw.so
 	@echo "plugin: built; run with YADE_PREFIX=$(PREFIX) (the top-level Makefile sets it when this folder exists)"
 
