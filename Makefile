@@ -107,7 +107,7 @@ plugin-deps: ## install the Debian -dev packages the plugin's compile needs (onl
 plugin-test: ## its tests alone (stock identity, against the Python engine); they skip, saying why, if it is not built
 	cd $(ROOT) && $(PYTHON) -m pytest -q -rs -p no:cacheprovider tests/test_plugin.py
 
-plugin-cost: have-yade ## instructions per step, stock / compiled / Python dashpots (callgrind, ~15 min) -> results/plugin_cost.json
+plugin-cost: have-yade ## instructions per step, stock / compiled / Python dashpots (callgrind, ~8 min) -> results/plugin_cost.json
 	cd $(ROOT) && $(PYTHON) yade_scripts/plugin/count_cost.py
 
 plugin-clean: ## remove build/plugin/
