@@ -127,8 +127,10 @@ def measure(study):
                 effects.setdefault(scene, {})[str(log_rate)] = {
                     arm: {name: welch(v, values[BASELINE][name]) for name, v in q.items()}
                     for arm, q in values.items() if arm != BASELINE}
+    failed = {cell: len(runs) for cell, runs in group_by(
+        [r for r in study.runs if r.failed], lambda r: f"{scene_of(r)} 10^{r.log_rate:g} {arm_of(r)}").items()}
     return {"baseline": BASELINE, "level": estimates.LEVEL, "quantities": {k: d for k, (d, _) in quantities().items()},
-            "cells": cells, "effects": effects, "pxy_rate_slopes": slopes}
+            "cells": cells, "effects": effects, "pxy_rate_slopes": slopes, "failed_runs": failed}
 
 
 def result_file(figures_dir=None):
@@ -163,6 +165,9 @@ def report_section(output, source=None):
               f"{fmt(100 * data['level'])} % Welch interval; * marks an interval that excludes 0 (the reading "
               "matters there). An onset of a run that never reaches its threshold counts at the run's last strain, "
               "so its mean is then a lower bound.", ""]
+    if data["failed_runs"]:
+        lines += ["Runs stopped by a numerical failure (counted, not used): "
+                  + "; ".join(f"{cell}: {n}" for cell, n in sorted(data["failed_runs"].items())) + ".", ""]
     for name, description in data["quantities"].items():
         rows = []
         for scene, rates in data["effects"].items():
