@@ -20,14 +20,14 @@ from yade import Omega
 from yade.minieigenHP import Matrix3, Vector3
 
 from materials import params
-from yade_scripts.lib.bond_registry import BondRegistry, scan_bonds
-from yade_scripts.lib.contact_law import ContactModel, check_dashpot_engine
 from postproc import paths
 from postproc.files import write_text_atomic
 from postproc.fragments import fragment_stats
-from postproc.vtk_files import write_vtk
 from postproc.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
+from postproc.vtk_files import write_vtk
 from yade_scripts.lib import dashpots, scene_builder, shear_state
+from yade_scripts.lib.bond_registry import BondRegistry, scan_bonds
+from yade_scripts.lib.contact_law import ContactModel, check_dashpot_engine
 from yade_scripts.lib.energy_balance import CHECKED_LAWS, EnergyBalance
 from yade_scripts.lib.provenance import now, project_commit
 from yade_scripts.lib.run_config import BOOKKEEPING_KEYS, identity_hash, resolve, same_run
