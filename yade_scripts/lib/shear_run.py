@@ -20,7 +20,6 @@ from yade import Omega
 from yade.minieigenHP import Matrix3, Vector3
 
 from materials import params
-from postproc import paths
 from postproc.files import write_text_atomic
 from postproc.fragments import fragment_stats
 from postproc.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
