@@ -6,7 +6,6 @@ check (benchmarks.engine_loop's loop) with O.timingEnabled: each engine's share
 of the engine time, the collider's runs per 1000 steps, and disk-steps per
 second of CPU time (the machine may be shared: shares and counts stay valid).
 """
-import json
 import os
 import tempfile
 import time
