@@ -161,9 +161,11 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_variants runs/accuracy_variants
 	cd $(ROOT) && $(PYTHON) -m postproc.report runs/accuracy_variants
 
-stability: have-yade ## pair-level dt scan and critical time steps against theory -> results/stability.json, figures/stability.png
-	cd $(ROOT) && $(YADE) -n -x yade_scripts/stability_scan.py
-	cd $(ROOT) && $(PYTHON) -m postproc.figures.stability
+STABILITY_OUT = $(if $(VARIANT),results/stability_$(VARIANT),results)
+stability: have-yade ## pair-level dt scan and critical time steps against theory -> results/stability.json (VARIANT=v: results/stability_v/)
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/stability_scan.py $(VARIANT)
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.stability --stability $(STABILITY_OUT)/stability.json \
+	  --pair $(STABILITY_OUT)/pair_time_step.json $(if $(VARIANT),--figures figures/stability_$(VARIANT))
 
 verify-contact: have-yade ## pair-level checks of the contact law against the paper -> results/contact_law.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/verify_contact.py $(VARIANTS)

@@ -34,6 +34,13 @@ def report_file(study):
     return REPORTS / f"{study}.md"
 
 
+def stability_results(variant=None):
+    """Where make stability writes (stability.json, pair_time_step.json): results/ for the
+    default variant, results/stability_<variant>/ for another one."""
+    folder = RESULTS if variant is None else RESULTS / f"stability_{variant}"
+    return folder / STABILITY_RESULTS.name, folder / PAIR_TIME_STEP_RESULTS.name
+
+
 def scene_file(preset, seed):
     """The scene file built from a preset and a seed."""
     return SCENES / f"{preset}_seed{seed:02d}.npz"

@@ -166,17 +166,18 @@ def yade_run(path, **kwargs):
                             env=dict(os.environ, OMP_NUM_THREADS="1"), **kwargs)
 
 
-@pytest.mark.parametrize("variant, gamma_max", [
-    ("frictvisco", 1.5),
+@pytest.mark.parametrize("variant, gamma_max, dt", [
+    ("frictvisco", 1.5, 0.05),
     # the Python dashpot engine is a PyRunner in the saved scene: resumed, it must link to the new
-    # registry; "total" breaks bonds itself. Shorter: the engine makes a step ~10x dearer.
-    ("paper_dashpots", 0.6), ("bond_dashpots_total", 0.6)])
-def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, scenes, variant, gamma_max):
+    # registry; "total" breaks bonds itself. Shorter: the engine makes a step ~10x dearer. The bond
+    # dashpots bring the lattice network's limit to 0.082 t0, so the run accepts dt <= 0.041.
+    ("paper_dashpots", 0.6, 0.04), ("bond_dashpots_total", 0.6, 0.04)])
+def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, scenes, variant, gamma_max, dt):
     """A run killed with SIGKILL after some checkpoints and started again ends with a
     timeseries.csv byte-identical to an uninterrupted run (one thread), even when the
     run file's sync_steps changed in between (a new default): the folder's are kept."""
     keys = dict(shear_rate=0.01, gamma_max=gamma_max, start="affine", snapshot_strains=[0.0, 0.5], sync_steps=200,
-                checkpoint_interval_s=1e-6, variant=variant)
+                checkpoint_interval_s=1e-6, variant=variant, dt=dt)
     reference = write_run(tmp_path, "reference", scenes["lattice9"][0], **keys)
     done = yade_run(reference)
     _, err = done.communicate(timeout=300)
@@ -225,6 +226,21 @@ def test_bad_input_is_refused_before_anything_runs(tmp_path, scenes, key, value,
         run_config.load_run_config(path)
     assert message in str(error.value) and str(path) in str(error.value), str(error.value)
     assert not (tmp_path / "bad").exists()
+
+
+def test_bond_dashpots_lower_the_stability_limit(tmp_path, scenes):
+    """The lattice clusters' network (2/omega_max = 0.412 t0, omega 4.85) with the paper's bond dashpots
+    (eta = k: zeta = 2.43) has the half-step limit 0.0816, so 0.5 x that refuses dt = 0.05, which the
+    stock bonds accept (limit 0.206). 1e-3 on the printed limit: it is rounded to 3 digits."""
+    keys = dict(shear_rate=0.01, gamma_max=1.0, dt=0.05)
+    run_config.load_run_config(write_run(tmp_path, "stock", scenes["lattice"][0], **keys))
+    path = write_run(tmp_path, "dashpots", scenes["lattice"][0], variant="bond_dashpots", **keys)
+    with pytest.raises(params.ParameterError) as error:
+        run_config.load_run_config(path)
+    message = str(error.value)
+    assert "'dt' = 0.05 is above the stability limit" in message and "with the bond dashpots" in message, message
+    limit = float(message.split("stability limit ")[1].split(" ")[0])
+    assert abs(limit - 0.0408) <= 1e-3, message
 
 
 def test_missing_required_key_and_bad_input_exit_code(tmp_path, scenes):

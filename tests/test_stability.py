@@ -15,7 +15,7 @@ import pytest
 
 from materials import params
 from postproc.figures import stability as stability_figure
-from yade_scripts.lib import hand_built_scenes, run_config, stability
+from yade_scripts.lib import bond_network, hand_built_scenes, run_config, stability
 from yade_scripts.lib.scene_builder import Scene
 from yade_scripts.lib.shear_run import RunError, ShearRun
 
@@ -53,6 +53,42 @@ def test_theoretical_limits_in_reduced_units(limits, material):
                       np.array([0, 0]), np.array([[0, 1]]), 100.0, {})
     network = stability.bond_network_critical_dt(two_disks, material)
     assert abs(network["dt"] - 2 / math.sqrt(6)) <= 1e-9, network
+
+
+def _leapfrog_is_stable(omega, c, dt):
+    """Spectral radius <= 1 of YADE's step for x'' = -omega^2 x - c x', the dashpot on v(t - dt/2):
+    v' = (1 - c dt) v - omega^2 dt x, x' = x + dt v'."""
+    step = np.array([[1.0 - c * dt, -omega ** 2 * dt], [dt * (1.0 - c * dt), 1.0 - (omega * dt) ** 2]])
+    return max(abs(np.linalg.eigvals(step))) <= 1.0 + 1e-12
+
+
+@pytest.mark.parametrize("omega, beta", [(math.sqrt(2), 0.0), (math.sqrt(2), 1.0), (math.sqrt(6), 1.0),
+                                         (4.1, 1.0), (4.1, 0.3)])
+def test_half_step_dashpot_limit_is_the_leapfrog_boundary(omega, beta):
+    """The refusal's formula (2/omega)(sqrt(1+zeta^2)-zeta), zeta = beta omega / 2 (a dashpot eta = beta k),
+    against the spectral radius of the scheme itself, 0.1 % either side. The cases: a pair's normal mode
+    without and with its bond dashpot, its tangential mode, and the demo network's fastest mode (4.1),
+    where eta = k cuts the limit from 0.49 to 0.11 t0."""
+    c = beta * omega ** 2
+    limit = bond_network.damped_critical_dt(omega, 0.5 * beta * omega)
+    assert _leapfrog_is_stable(omega, c, 0.999 * limit) and not _leapfrog_is_stable(omega, c, 1.001 * limit)
+
+
+def test_bond_dashpots_lower_the_network_limit(material):
+    """Two bonded disks: with the paper's dashpots (eta = k, beta = 1) the fastest mode, the tangential
+    one with rotation (omega = sqrt 6), gets zeta = sqrt(6)/2 and the limit (2/sqrt 6)(sqrt(5/2) - sqrt(3/2))
+    = 0.291, from 2/sqrt 6 = 0.816 without them; the one-contact limit with the contact's tangential
+    dashpot too. Rounding only (1e-9)."""
+    two_disks = Scene(np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([0.5, 0.5]), np.array([1.0, 1.0]),
+                      np.array([0, 0]), np.array([[0, 1]]), 100.0, {})
+    expected = 2 / math.sqrt(6) * (math.sqrt(2.5) - math.sqrt(1.5))
+    damped = stability.bond_network_critical_dt(two_disks, material, 1.0)
+    assert abs(damped["dt"] - expected) <= 1e-9 and abs(damped["zeta"] - math.sqrt(6) / 2) <= 1e-9, damped
+    paper = params.load_variant("paper_dashpots")
+    assert run_config.bond_dashpot_ratio(material, paper) == 1.0
+    assert run_config.bond_dashpot_ratio(material, params.load_variant()) == 0.0
+    assert abs(run_config.critical_time_step(material, paper) - expected) <= 1e-12
+    assert abs(run_config.critical_time_step(material, params.load_variant("bond_dashpots")) - (math.sqrt(3) - 1)) <= 1e-12
 
 
 # ---------------------------------------------------------------- binary collision

@@ -22,8 +22,9 @@ def bond_network_dynamical_matrix(scene, material):
     """M^-1/2 K M^-1/2 of a scene's bonds: normal (kn) and tangential (kt, with disk
     rotation) springs; degrees of freedom x, y, theta per disk; masses and m r^2/2.
 
-    Undamped: bonds have no dashpot. Unbonded contacts are left out (none at the
-    start: clusters are placed apart).
+    Undamped; bond dashpots proportional to these springs damp each mode by
+    zeta = beta omega / 2 (bond_network_critical_dt). Unbonded contacts are left
+    out (none at the start: clusters are placed apart).
     """
     pos, radii, mass = scene.positions, scene.radii, scene.masses
     i, j = scene.bonds[:, 0], scene.bonds[:, 1]
@@ -55,16 +56,31 @@ def bond_network_dynamical_matrix(scene, material):
     return inverse_sqrt_mass @ stiffness_matrix @ inverse_sqrt_mass
 
 
-def bond_network_critical_dt(scene, material):
-    """2/omega_max of the bond network, and how many disks its fastest mode involves
-    (participation number: 1 / sum of squared shares of the mode's norm)."""
+def damped_critical_dt(omega, zeta):
+    """Leapfrog with a half-step dashpot: dt_c = (2/omega)(sqrt(1 + zeta^2) - zeta)."""
+    return 2.0 / omega * (math.sqrt(1.0 + zeta ** 2) - zeta)
+
+
+def bond_network_critical_dt(scene, material, dashpot_ratio=0.0):
+    """Critical dt of the bond network, and how many disks its fastest mode involves
+    (participation number: 1 / sum of squared shares of the mode's norm).
+
+    dashpot_ratio beta = eta / k of the bonds' dashpots (0: none, the stock bonds).
+    A damping matrix beta K damps each mode by zeta = beta omega / 2, and the
+    half-step dashpot's limit (2/omega)(sqrt(1 + zeta^2) - zeta) falls with omega,
+    so the fastest mode sets it: 2/omega_max without dashpots.
+    """
     if len(scene.bonds) == 0:  # no network: the contacts alone set the limit
         return {"dt": math.inf, "omega": 0.0, "zeta": 0.0, "bonds_per_disk": 0.0, "fastest_mode_disks": 0.0,
                 "disks": len(scene.radii), "formula": "no bonds"}
     values, vectors = eigsh(bond_network_dynamical_matrix(scene, material), k=1, which="LA")
     omega_max = math.sqrt(float(values[0]))
+    zeta = 0.5 * dashpot_ratio * omega_max
     share = np.sum(vectors[:, 0].reshape(-1, 3) ** 2, axis=1)
-    return {"dt": 2.0 / omega_max, "omega": omega_max, "zeta": 0.0,
+    formula = "2/omega_max of the bond network (kn, kt with rotation; masses and m r^2/2)"
+    if dashpot_ratio:
+        formula = ("(2/omega_max)(sqrt(1+zeta^2)-zeta), zeta = beta omega_max / 2, of the bond network with "
+                   f"dashpots eta = beta k, beta = {dashpot_ratio:g}")
+    return {"dt": damped_critical_dt(omega_max, zeta), "omega": omega_max, "zeta": zeta,
             "bonds_per_disk": 2 * len(scene.bonds) / len(scene.radii),
-            "fastest_mode_disks": float(1.0 / np.sum(share ** 2)), "disks": len(scene.radii),
-            "formula": "2/omega_max of the bond network (kn, kt with rotation; masses and m r^2/2)"}
+            "fastest_mode_disks": float(1.0 / np.sum(share ** 2)), "disks": len(scene.radii), "formula": formula}

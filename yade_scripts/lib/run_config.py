@@ -20,7 +20,7 @@ import numpy as np
 
 from materials import params
 from postproc import paths
-from yade_scripts.lib.bond_network import bond_network_critical_dt, load_scene_arrays
+from yade_scripts.lib.bond_network import bond_network_critical_dt, damped_critical_dt, load_scene_arrays
 
 STARTS = ("affine", "rest", "rigid_clusters")
 REQUIRED = ("scene", "shear_rate", "gamma_max", "output")
@@ -157,29 +157,41 @@ def resolve(path):
     return path if path.is_absolute() else paths.ROOT / path
 
 
-def critical_time_step(material):
-    """Critical dt of one contact between two small disks (central-difference scheme).
+def bond_dashpot_ratio(material, variant):
+    """beta = eta / k of the bonds' dashpots: 0 for the stock bonds; the larger of
+    eta_n / kn and eta_t / kt (exact for a network when they are equal, as in the
+    paper: the damping matrix is then beta K)."""
+    if not variant.bond_dashpots:
+        return 0.0
+    return max(material.eta_n / material.kn, material.eta_t / material.kt)
 
-    Stiffest mode: tangential, 1/m_t = 1/m1 + 1/m2 + r1^2/I1 + r2^2/I2 = 6/m;
-    the normal mode has 1/m_n = 2/m and a dashpot of ratio zeta, which lowers
-    its bound to (2/omega)(sqrt(1 + zeta^2) - zeta).
+
+def critical_time_step(material, variant=None):
+    """Critical dt of one contact between two small disks (leapfrog, half-step dashpot).
+
+    Modes: tangential, 1/m_t = 1/m1 + 1/m2 + r1^2/I1 + r2^2/I2 = 6/m, damped by
+    eta_t when the variant has the contact's tangential dashpot; normal, 1/m_n =
+    2/m, damped by eta_n. A dashpot of ratio zeta lowers a mode's bound 2/omega to
+    (2/omega)(sqrt(1 + zeta^2) - zeta).
     """
     m = material.mass_small
     omega_t = math.sqrt(material.kt * 6.0 / m)
     omega_n = math.sqrt(material.kn * 2.0 / m)
-    zeta = material.eta_n / (2.0 * math.sqrt(material.kn * m / 2.0))
-    return min(2.0 / omega_t, 2.0 / omega_n * (math.sqrt(1.0 + zeta ** 2) - zeta))
+    zeta_n = material.eta_n / (2.0 * math.sqrt(material.kn * m / 2.0))
+    zeta_t = material.eta_t / (2.0 * math.sqrt(material.kt * m / 6.0)) if variant and variant.contact_dashpot else 0.0
+    return min(damped_critical_dt(omega_t, zeta_t), damped_critical_dt(omega_n, zeta_n))
 
 
-def stability_limit(material, scene_path, fraction):
+def stability_limit(material, scene_path, fraction, variant=None):
     """The largest dt a run accepts on this scene, with the two critical steps it comes from:
-    fraction x min(one contact, the scene's bond network)."""
-    one_contact = critical_time_step(material)
+    fraction x min(one contact, the scene's bond network), both with the variant's dashpots."""
+    one_contact = critical_time_step(material, variant)
     try:
         arrays = load_scene_arrays(scene_path)
     except SCENE_READ_ERRORS as error:
         raise params.ParameterError(f"{scene_path}: not a readable scene file ({type(error).__name__}: {error})") from None
-    network = bond_network_critical_dt(arrays, material)["dt"]
+    ratio = bond_dashpot_ratio(material, variant) if variant else 0.0
+    network = bond_network_critical_dt(arrays, material, ratio)["dt"]
     return fraction * min(one_contact, network), one_contact, network
 
 
@@ -225,12 +237,13 @@ def load_run_config(path):
     known = params.variant_names()
     if merged["variant"] not in known:
         _fail(path, "variant", merged["variant"], f"is not a variant of materials/variants.toml ({', '.join(known)})")
-    params.load_variant(merged["variant"])
-    limit, one_contact, network = stability_limit(material, scene, merged["stability_fraction"])
+    variant = params.load_variant(merged["variant"])
+    limit, one_contact, network = stability_limit(material, scene, merged["stability_fraction"], variant)
     if merged["dt"] > limit:
         _fail(path, "dt", merged["dt"], f"is above the stability limit {limit:.3g} t0 ({merged['stability_fraction']} "
                                         f"x the smaller critical step of one contact, {one_contact:.3g}, and of the "
-                                        f"scene's bond network, {network:.3g})")
+                                        f"scene's bond network, {network:.3g}"
+                                        f"{', with the bond dashpots' if variant.bond_dashpots else ''})")
     if not isinstance(merged["energy_check_steps"], int) or merged["energy_check_steps"] < 0:
         _fail(path, "energy_check_steps", merged["energy_check_steps"], "must be an integer >= 0")
     if not isinstance(merged["sync_steps"], int) or merged["sync_steps"] < 1:

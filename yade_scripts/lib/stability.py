@@ -41,7 +41,7 @@ from materials import params
 from yade_scripts.lib.contact_law import SIZE_SMALL, ContactModel
 from postproc import paths, reference_contact
 from yade_scripts.lib import pair_checks, run_config, scene_builder
-from yade_scripts.lib.bond_network import bond_network_critical_dt, bond_network_dynamical_matrix
+from yade_scripts.lib.bond_network import bond_network_critical_dt, bond_network_dynamical_matrix, damped_critical_dt
 from yade_scripts.lib.pair_checks import PairScene
 from yade_scripts.lib.shear_run import RunError, ShearRun
 
@@ -95,11 +95,6 @@ def load_checks_config(path=CONTACT_CHECKS):
 
 # ---------------------------------------------------------------- theory
 
-def damped_critical_dt(omega, zeta):
-    """Leapfrog with a half-step dashpot: dt_c = (2/omega)(sqrt(1 + zeta^2) - zeta)."""
-    return 2.0 / omega * (math.sqrt(1.0 + zeta ** 2) - zeta)
-
-
 def one_step_contact_energy_gain_dt(omega, zeta, phase):
     """dt above which a one-step contact whose overlap is phase * v dt gives en > 1.
 
@@ -121,8 +116,8 @@ def theoretical_limits(material, variant=None):
     """Critical steps of one contact between two small disks, by mode, from the formulas above.
 
     variant (default: the default variant) sets the unbonded contact's normal
-    dashpot; bonds (CohFrictPhys) have none. Keys are case names; each entry
-    gives dt, omega, zeta and the formula.
+    dashpot, and the bonds' dashpots when it has them (stock CohFrictPhys bonds
+    have none). Keys are case names; each entry gives dt, omega, zeta and the formula.
     """
     variant = variant or params.load_variant()
     m, r, inertia = _small_pair(material)
@@ -132,27 +127,34 @@ def theoretical_limits(material, variant=None):
     omega_t = math.sqrt(material.kt / m_tangential)
     eta_n = ContactModel(material, variant).unbonded_eta_n(SIZE_SMALL, SIZE_SMALL)
     zeta_n = eta_n / (2.0 * math.sqrt(m_normal * material.kn))
+    bond_eta_n, bond_eta_t = (material.eta_n, material.eta_t) if variant.bond_dashpots else (0.0, 0.0)
+    bond_zeta_n = bond_eta_n / (2.0 * math.sqrt(m_normal * material.kn))
+    bond_zeta_t = bond_eta_t / (2.0 * math.sqrt(m_tangential * material.kt))
+    which = "bond with dashpot" if variant.bond_dashpots else "bond without dashpot"
     limits = {
         "binary_collision": dict(dt=damped_critical_dt(omega_n, zeta_n), omega=omega_n, zeta=zeta_n,
                                  formula="(2/omega_n)(sqrt(1+zeta^2)-zeta), m_eff = m/2"),
         "dashpot_alone": dict(dt=2.0 * m_normal / eta_n if eta_n > 0 else math.inf, omega=omega_n, zeta=zeta_n,
                               formula="2 m_eff / eta_n (b = 2)"),
-        "bonded_pair_normal": dict(dt=2.0 / omega_n, omega=omega_n, zeta=0.0,
-                                   formula="2/omega_n, bond without dashpot"),
-        "bonded_pair_tangential": dict(dt=2.0 / omega_t, omega=omega_t, zeta=0.0,
-                                       formula="2/omega_t, 1/m_t = 2/m + 2 r^2/I (disk rotation)"),
-        "run_config_critical_time_step": dict(dt=run_config.critical_time_step(material), omega=math.nan,
+        "bonded_pair_normal": dict(dt=damped_critical_dt(omega_n, bond_zeta_n), omega=omega_n, zeta=bond_zeta_n,
+                                   formula=f"(2/omega_n)(sqrt(1+zeta^2)-zeta), {which}"),
+        "bonded_pair_tangential": dict(dt=damped_critical_dt(omega_t, bond_zeta_t), omega=omega_t, zeta=bond_zeta_t,
+                                       formula=f"(2/omega_t)(sqrt(1+zeta^2)-zeta), 1/m_t = 2/m + 2 r^2/I "
+                                               f"(disk rotation), {which}"),
+        "run_config_critical_time_step": dict(dt=run_config.critical_time_step(material, variant), omega=math.nan,
                                               zeta=math.nan, formula="yade_scripts.run_config.critical_time_step"),
     }
-    limits["bonded_pair"] = dict(limits["bonded_pair_tangential"], formula="min(normal, tangential) = tangential")
+    limits["bonded_pair"] = min(limits["bonded_pair_normal"], limits["bonded_pair_tangential"], key=lambda x: x["dt"])
     return limits
 
 
-def unstable_mode_fractions(scene, material, dts):
-    """Fraction of the bond network's vibration modes with 2/omega < dt, for each dt (dense)."""
+def unstable_mode_fractions(scene, material, dts, dashpot_ratio=0.0):
+    """Fraction of the bond network's vibration modes whose critical step is below dt, for
+    each dt (dense); with bond dashpots eta = beta k, a mode's zeta is beta omega / 2."""
     omega_squared = np.linalg.eigvalsh(bond_network_dynamical_matrix(scene, material).toarray())
-    omega = np.sqrt(np.clip(omega_squared, 0.0, None))
-    return [float(np.mean(omega * dt > 2.0)) for dt in dts]
+    omega = np.sqrt(np.clip(omega_squared, 1e-300, None))
+    critical = 2.0 / omega * (np.sqrt(1.0 + (0.5 * dashpot_ratio * omega) ** 2) - 0.5 * dashpot_ratio * omega)
+    return [float(np.mean(critical < dt)) for dt in dts]
 
 
 # ---------------------------------------------------------------- bisection
@@ -417,9 +419,13 @@ def critical_dt_sheared_cluster(material, variant, scene_path, cfg=None):
             outcomes[dt] = shear_outcome(material, variant, scene_path, dt, sc)
         return outcomes[dt]
 
-    reference = run(sc["dt_low"])
+    scene = scene_builder.load_scene(scene_path)
+    theory = bond_network_critical_dt(scene, material, run_config.bond_dashpot_ratio(material, variant))
+    # The reference run must be well inside the stable range; the bond dashpots bring the limit near dt_low.
+    dt_low = min(sc["dt_low"], 0.5 * theory["dt"])
+    reference = run(dt_low)
     if reference["failed"]:
-        raise StabilityError(f"the run at dt_low = {sc['dt_low']} failed: {reference['message']}")
+        raise StabilityError(f"the run at dt_low = {dt_low} failed: {reference['message']}")
     allowed = reference["bonds_broken_fraction"] + sc["spurious_breakage"]
 
     def breaks_or_fails(dt):
@@ -430,11 +436,9 @@ def critical_dt_sheared_cluster(material, variant, scene_path, cfg=None):
         outcome = run(dt)
         return outcome["failed"], outcome
 
-    onset = bisect_critical_dt(breaks_or_fails, sc["dt_low"], sc["dt_high"], sc["resolution"])
+    onset = bisect_critical_dt(breaks_or_fails, dt_low, sc["dt_high"], sc["resolution"])
     # The run may detect right at the onset (its start-up energy check): from the onset's stable side.
     detection = bisect_critical_dt(fails, onset.stable_dt, sc["dt_high"], sc["resolution"])
-    scene = scene_builder.load_scene(scene_path)
-    theory = bond_network_critical_dt(scene, material)
     past, below = cfg["past_factor"], cfg["below_factor"]
     run_error = {"measured_dt": detection.critical_dt, "bracket": [detection.stable_dt, detection.unstable_dt],
                  "past_limit": run(past * detection.critical_dt), "below_limit": run(below * detection.critical_dt),
@@ -443,7 +447,8 @@ def critical_dt_sheared_cluster(material, variant, scene_path, cfg=None):
     if len(scene.radii) <= sc["spectrum_max_disks"]:
         at = {"measured_critical_dt": onset.critical_dt, "past_limit": past * onset.critical_dt,
               "run_error_dt": detection.critical_dt}
-        spectrum = dict(zip(at, unstable_mode_fractions(scene, material, list(at.values()))))
+        ratio = run_config.bond_dashpot_ratio(material, variant)
+        spectrum = dict(zip(at, unstable_mode_fractions(scene, material, list(at.values()), ratio)))
     return case_result("sheared_cluster", onset, theory, run(past * onset.critical_dt),
                        run(below * onset.critical_dt), variant=variant.name, scene=str(scene_path),
                        criterion=f"RunError, or bonds broken > run at dt_low + {sc['spurious_breakage']}",

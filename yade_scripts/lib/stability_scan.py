@@ -7,7 +7,6 @@ import yade
 
 from materials import params
 from postproc import paths
-from postproc.paths import PAIR_TIME_STEP_RESULTS, STABILITY_RESULTS
 from yade_scripts.lib import hand_built_scenes, run_config, scene_builder, stability
 from yade_scripts.lib.provenance import project_commit
 
@@ -26,7 +25,7 @@ def demo_scene(sc):
 
 
 def write_json(path, data):
-    paths.RESULTS.mkdir(exist_ok=True)
+    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(data, indent=1))
     tmp.replace(path)
@@ -92,6 +91,7 @@ def main(argv):
         print(f"stability_scan: {error}", file=sys.stderr)
         sys.exit(2)
     sc = cfg["sheared_cluster"]
+    stability_results, pair_results = paths.stability_results(names[0] if names else None)
     defaults = params.read_toml(run_config.DEFAULTS_FILE)
     header = {"variant": variant.as_dict(), "material": material.as_dict(), "config": cfg,
               "yade_version": yade.config.version, "project_commit": project_commit()}
@@ -99,7 +99,7 @@ def main(argv):
 
     rows, seconds["pair_time_step"] = timed("pair time-step scan", stability.pair_time_step_scan, material, variant,
                                             cfg["pair_time_step"]["dts"])
-    write_json(PAIR_TIME_STEP_RESULTS, dict(header, rows=rows))
+    write_json(pair_results, dict(header, rows=rows))
 
     cases = []
     collision, seconds["binary_collision"] = timed("binary collision", stability.critical_dt_binary_collision,
@@ -116,8 +116,9 @@ def main(argv):
                                         cfg)
         cases.append(dict(cluster, label=label))
     limits = stability.theoretical_limits(material, variant)
-    refusal, one_contact, network = run_config.stability_limit(material, demo_scene(sc), defaults["stability_fraction"])
-    write_json(STABILITY_RESULTS, dict(header, theory=limits, cases=cases, wall_s=seconds,
+    refusal, one_contact, network = run_config.stability_limit(material, demo_scene(sc), defaults["stability_fraction"],
+                                                             variant)
+    write_json(stability_results, dict(header, theory=limits, cases=cases, wall_s=seconds,
                                        run_refusal_dt=refusal, run_default_dt=defaults["dt"]))
 
     print_pair_table(rows)
@@ -126,6 +127,6 @@ def main(argv):
     print(f"on the demo scene the shear run refuses dt > {refusal:.4g} t0 (stability_fraction "
           f"{defaults['stability_fraction']} x min(one contact {one_contact:.4g}, bond network {network:.4g})); "
           f"runs use dt = {defaults['dt']}")
-    print(f"wrote {STABILITY_RESULTS.relative_to(paths.ROOT)} and {PAIR_TIME_STEP_RESULTS.relative_to(paths.ROOT)}")
+    print(f"wrote {paths.display(stability_results)} and {paths.display(pair_results)}")
     sys.exit(0)
 
