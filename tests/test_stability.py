@@ -207,6 +207,25 @@ def test_below_the_limit_the_sheared_clusters_run_completes_intact(tmp_path, mat
     assert rows.intact_bonds.iloc[-1] == rows.intact_bonds.iloc[0]
 
 
+@pytest.mark.parametrize("factor, stable", [(0.85, True), (1.15, False)])
+def test_bond_dashpots_move_the_sheared_lattice_limit_to_the_damped_one(material, cfg, lattice_scene, factor,
+                                                                        stable):
+    """With the paper's bond dashpots (Python engine) the lattice's network limit is the half-step
+    dashpot's (2/omega)(sqrt(1+zeta^2)-zeta) at omega_max, 0.0816 t0, not 0.412: at 0.85 x it the
+    run keeps every bond, at 1.15 x the start-up energy check stops it. +-15 %: the measured limit
+    is 0.0839 (+2.8 %, make stability VARIANT=bond_dashpots_compiled), and the divergence must show
+    within the 100 t0 of the run."""
+    variant = params.load_variant("bond_dashpots")
+    theory = stability.bond_network_critical_dt(stability.scene_builder.load_scene(lattice_scene), material,
+                                                run_config.bond_dashpot_ratio(material, variant))["dt"]
+    assert abs(theory - 0.0816) <= 5e-4, theory
+    outcome = stability.shear_outcome(material, variant, lattice_scene, factor * theory, cfg["sheared_cluster"])
+    if stable:
+        assert not outcome["failed"] and outcome["bonds_broken_fraction"] == 0.0, outcome
+    else:
+        assert outcome["failed"] and "beyond the boundary's work" in outcome["message"], outcome
+
+
 def test_past_its_detection_limit_the_shear_run_stops_with_a_clear_message(tmp_path, material, variant, cfg,
                                                                              lattice_scene, sheared_lattice):
     """At 1.2 x the smallest dt the run detects (the bond network's limit since the start-up

@@ -345,9 +345,11 @@ def critical_dt_bonded_pair(material, variant, cfg=None, tangential_speed=None):
         outcome = run(dt)
         return outcome.unstable, outcome.as_dict()
 
-    found = bisect_critical_dt(is_unstable, bp["dt_low"], bp["dt_high"], bp["resolution"])
     limits = theoretical_limits(material, variant)
     name = "bonded_pair" if speed > 0 else "bonded_pair_normal"
+    # the bracket's stable end must stay below the limit, which the bond dashpots lower to 0.29 t0
+    found = bisect_critical_dt(is_unstable, min(bp["dt_low"], 0.5 * limits[name]["dt"]), bp["dt_high"],
+                               bp["resolution"])
     return case_result(name, found, limits[name], run(cfg["past_factor"] * found.critical_dt).as_dict(),
                        run(cfg["below_factor"] * found.critical_dt).as_dict(), variant=variant.name,
                        criterion=f"bond breaks, non-finite, or energy growth > {bp['growth_threshold']} "
