@@ -108,7 +108,10 @@ def collide(model, m1, m2, r1, r2, vn, vt, dt, max_time=100.0):
             else:
                 total = shear + viscous
         if overlap <= 0:
-            total = fn = 0.0
+            # Not touching (the first step starts at zero overlap): no force and no spring
+            # history. The cap above, at limit 0, set the spring to -viscous = eta_t vt: kept,
+            # that preload made the paper model's et -0.036 instead of +0.009.
+            total = fn = shear = 0.0
         force_on_2 = fn * n + total * t
         damp = model.newton_damping
         v1 = v1 + non_viscous_damping(-force_on_2, v1, m1, dt, damp) / m1 * dt
