@@ -90,12 +90,14 @@ def check_ringdown(material, variant):
 
 
 def integrate_collision(material, vn, vt, dt=REFERENCE_DT, cap="dashpot"):
-    """Two free small disks, the paper's force model with rotation, semi-implicit Euler.
+    """Two free small disks, the force model of the dashpot engine with rotation, semi-implicit Euler.
 
     Normal: kn overlap - eta_n v_n, unclamped, while overlapping. Tangential spring
-    incremental, capped at mu |Fn|; dashpot -eta_t v_t; if |spring + dashpot| > mu |Fn|:
+    incremental, capped alone at mu |Fn| (the law's Coulomb, not in the paper's Eq. 2);
+    dashpot -eta_t v_t; if |spring + dashpot| > mu |Fn|:
     cap = "dashpot": the dashpot is cut (what dashpots.py does on top of the law);
-    cap = "spring": the spring is reset to cap - dashpot (postproc.reference_contact).
+    cap = "spring": the spring is reset to cap - dashpot (as postproc.reference_contact,
+    which has no cap of the spring alone).
     Returns (en, et) at the contact point.
     """
     m = material.disk_mass(material.diameter_small)
@@ -170,6 +172,9 @@ def check_restitution(material, variant):
     en_ref, _ = integrate_collision(material, -APPROACH, 0.0)
     _, et_ref = integrate_collision(material, -APPROACH, TANGENTIAL)
     _, et_reset = integrate_collision(material, -APPROACH, TANGENTIAL, cap="spring")
+    m, r = material.disk_mass(material.diameter_small), 0.5 * material.diameter_small
+    _, et_paper = reference_contact.collide(reference_contact.paper_model(material), m, m, r, r, -APPROACH,
+                                            TANGENTIAL, REFERENCE_DT)
     return [
         judge("head-on en, contact dashpots on", en, 0.043, 0.02, expected=en_ref,
               note=f"paper states 0.043 (exp(-pi) = 0.0432); reference integration {en_ref:.4f}; tolerance 2 %: "
@@ -177,7 +182,8 @@ def check_restitution(material, variant):
                    f"FrictViscoPhys dashpot uses the ratcheting-free velocity (1 + overlap/d, < 1 %)"),
         judge("oblique et, contact tangential dashpot on", et, 0.043, 0.01, expected=et_ref, kind="absolute",
               note=f"paper states 0.043; reference integration with rotation {et_ref:.4f} (dashpot-cut cap; "
-                   f"with the spring reset instead {et_reset:.4f}); without the added dashpot YADE gives "
+                   f"with the spring reset instead {et_reset:.4f}); Eq. 2 without the law's cap of the spring "
+                   f"alone (postproc.reference_contact) {et_paper:.4f}; without the added dashpot YADE gives "
                    f"{et_stock:.4f}; {capped} capped contact-steps; absolute 0.01 as pair_checks (et near 0)"),
     ]
 
