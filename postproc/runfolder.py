@@ -11,12 +11,18 @@ sweep summary, the tests) take names from here; nothing else spells them.
     <run>/checkpoint_<iter>.yade.gz
     <run>/vtk/gamma_<g>.vtk   optional (vtk = true), for ParaView
     <run>/.done-gamma<g>      stamp of a sweep line finished to gamma_max = g
+
+The archived form of a run folder (postproc/archive.py, results/<study>/<run>/)
+holds run.json as is, timeseries.csv.gz (the csv, gzipped) and snapshots
+reduced to ARCHIVED_KEYS, with the FIELD_KEYS only in some runs (no
+cluster_id.npy: the snapshots carry cluster_id). The readers take either form.
 """
 import re
 from pathlib import Path
 
 RUN_JSON = "run.json"
 TIMESERIES = "timeseries.csv"
+TIMESERIES_ARCHIVED = TIMESERIES + ".gz"
 SNAPSHOTS = "snapshots"
 CLUSTER_ID = "cluster_id.npy"
 CHECKPOINT_JSON = "checkpoint.json"
@@ -34,6 +40,10 @@ SNAPSHOT_KEYS = (
     "cluster_id", "fragment_id", "velocities", "fluctuation_velocities", "angular_velocities",
     "disk_stress", "bonds",
 )
+# what an archived snapshot keeps: the scalars and per-disk arrays the figures and report read
+ARCHIVED_SCALARS = ("target_gamma", "gamma", "time", "L", "cell_shear")
+FIELD_KEYS = ("positions", "disk_stress")
+ARCHIVED_KEYS = ARCHIVED_SCALARS + ("radii", "bonds", "cluster_id") + FIELD_KEYS
 SNAPSHOT_NAME = re.compile(r"^gamma_(?P<gamma>[0-9.eE+-]+)\.npz$")
 
 
@@ -58,6 +68,16 @@ class RunFolder:
     @property
     def timeseries(self):
         return self.path / TIMESERIES
+
+    @property
+    def timeseries_archived(self):
+        return self.path / TIMESERIES_ARCHIVED
+
+    @property
+    def readable_timeseries(self):
+        """The time series to read: timeseries.csv, else the archive's timeseries.csv.gz."""
+        return self.timeseries if self.timeseries.is_file() or not self.timeseries_archived.is_file() \
+            else self.timeseries_archived
 
     @property
     def snapshots(self):

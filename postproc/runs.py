@@ -3,8 +3,9 @@
 A study is a folder (runs/<study>/) whose sub-folders are runs; each run folder
 is in the format of postproc/runfolder.py (run.json: frozen configuration and
 status; timeseries.csv: one row per 0.01 of strain; snapshots/gamma_<g>.npz),
-whose names are taken from there. Nothing here writes into a run folder: raw
-outputs are only read.
+whose names are taken from there, or in its archived form (results/<study>/:
+timeseries.csv.gz, snapshots without some arrays; see Run.has_fields).
+Nothing here writes into a run folder: raw outputs are only read.
 
 Which runs a figure may use (see Run.usable):
 - status "finished": used;
@@ -25,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from postproc import paths
-from postproc.runfolder import RUN_JSON, SNAPSHOT_NAME, TIMESERIES, TIMESERIES_COLUMNS, RunFolder
+from postproc.runfolder import FIELD_KEYS, RUN_JSON, SNAPSHOT_NAME, TIMESERIES_COLUMNS, RunFolder
 # a snapshot file is named after its target strain; a request matches it when
 # closer than this (the targets of one run are at least 0.1 apart)
 SNAPSHOT_TOLERANCE = 0.05
@@ -199,6 +200,20 @@ class Run:
         data.setdefault("target_gamma", target)
         return data
 
+    def snapshot_keys(self, gamma, tolerance=SNAPSHOT_TOLERANCE):
+        """The array names of the snapshot nearest to gamma (empty if none within tolerance)."""
+        target = self.nearest_snapshot_strain(gamma, tolerance)
+        if target is None:
+            return ()
+        with np.load(self.snapshot_files()[target]) as npz:  # reads the zip directory only
+            return tuple(npz.files)
+
+    def has_fields(self, gamma, keys=FIELD_KEYS, tolerance=SNAPSHOT_TOLERANCE):
+        """Whether the snapshot nearest to gamma holds these per-disk fields: every snapshot
+        of a run folder does, an archived one only in the runs the archive keeps them for."""
+        found = self.snapshot_keys(gamma, tolerance)
+        return bool(found) and all(k in found for k in keys)
+
     def describe(self):
         """One line for logs: name, rate, seed, status, rows, strain reached."""
         return (f"{self.name}: rate 10^{self.log_rate:g}, seed {self.seed}, {self.status}, "
@@ -212,7 +227,7 @@ def scene_preset(scene_path):
 
 
 def read_timeseries(path):
-    """timeseries.csv as a DataFrame of complete rows with strictly increasing strain.
+    """timeseries.csv (or its .gz) as a DataFrame of complete rows with strictly increasing strain.
 
     A run still being written may end in a half-written line, and a resumed
     run rewrites its file; such rows are dropped here (in memory only, the
@@ -244,7 +259,7 @@ def read_run(folder):
     """A Run from a folder, or a SkippedFolder saying why it cannot be read."""
     folder = Path(folder)
     files = RunFolder(folder)
-    absent = [p.name for p in (files.run_json, files.timeseries) if not p.is_file()]
+    absent = [p.name for p in (files.run_json, files.readable_timeseries) if not p.is_file()]
     if absent:
         return SkippedFolder(folder, "no " + " and no ".join(absent))
     try:
@@ -253,9 +268,10 @@ def read_run(folder):
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as error:
         return SkippedFolder(folder, f"{RUN_JSON} unreadable ({type(error).__name__}: {error})")
     try:
-        frame, notes = read_timeseries(files.timeseries)
-    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError) as error:
-        return SkippedFolder(folder, f"{TIMESERIES} unreadable ({error})")
+        frame, notes = read_timeseries(files.readable_timeseries)
+    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError, EOFError, OSError) as error:
+        # EOFError, OSError: a truncated or corrupt timeseries.csv.gz
+        return SkippedFolder(folder, f"{files.readable_timeseries.name} unreadable ({error})")
     return Run(folder.name, folder, info, frame, notes)
 
 
