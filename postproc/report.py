@@ -92,18 +92,25 @@ def consistency_rows(study):
     For xx, yy, xy of sum(disk_stress)/L^2 against Pxx, Pyy, Pxy, and for
     <k> from the snapshot's bonds against mean_fragment_size: the largest
     relative difference and where it occurs. They should agree to rounding.
+    Returns (rows, skipped): the stress rows skip the snapshots without
+    disk_stress (an archived study keeps it only in some runs), counted in
+    skipped; <k> is compared in every snapshot.
     """
-    worst = {}
+    worst, skipped = {}, 0
     for run in study.used:
         gamma = run.column("gamma")
         for target in run.snapshot_strains():
-            snap = run.snapshot(target, keys=("disk_stress", "L", "gamma", "radii", "bonds"))
+            with_stress = run.has_fields(target, ("disk_stress",))
+            skipped += not with_stress
+            snap = run.snapshot(target, keys=("L", "gamma", "radii", "bonds") + (("disk_stress",) if with_stress else ()))
             row = int(np.argmin(np.abs(gamma - snap["gamma"])))
             if abs(gamma[row] - snap["gamma"]) > 1e-9 * max(1.0, gamma[row]):
                 continue  # no row at the snapshot's strain
-            tensor = snap["disk_stress"].sum(axis=0) / snap["L"] ** 2
             sizes = fragment_stats(len(snap["radii"]), snap["bonds"])
-            pairs = {"Pxx": tensor[0], "Pyy": tensor[1], "Pxy": tensor[2], "mean_fragment_size": sizes.mean_size}
+            pairs = {"mean_fragment_size": sizes.mean_size}
+            if with_stress:
+                tensor = snap["disk_stress"].sum(axis=0) / snap["L"] ** 2
+                pairs.update(Pxx=tensor[0], Pyy=tensor[1], Pxy=tensor[2])
             for column, value in pairs.items():
                 reference = float(run.column(column)[row])
                 diff = abs(value - reference) / max(abs(reference), 1e-300)
@@ -111,7 +118,8 @@ def consistency_rows(study):
                     worst[column] = (diff, f"{run.name}, gamma {fmt(target)}: {fmt(value, 6)} vs {fmt(reference, 6)}")
     labels = {"Pxx": "sum(disk_stress[:, xx]) / L^2 vs Pxx", "Pyy": "sum(disk_stress[:, yy]) / L^2 vs Pyy",
               "Pxy": "sum(disk_stress[:, xy]) / L^2 vs Pxy", "mean_fragment_size": "<k> from snapshot bonds vs mean_fragment_size"}
-    return [[labels[c], fmt(d, 2), where] for c, (d, where) in worst.items()]
+    order = [c for c in labels if c in worst]  # the stress rows first, as before
+    return [[labels[c], fmt(worst[c][0], 2), worst[c][1]] for c in order], skipped
 
 
 FIGURE_STEMS = (
@@ -172,6 +180,7 @@ def build(study, figures, output, n_boot=estimates.N_BOOTSTRAP):
     """The report of a study of rates: its text and its claims."""
     readings = claims.compute_readings(study, n_boot)
     found, notes = claims.compute_claims(study, n_boot, readings)
+    consistency, skipped = consistency_rows(study)
     lines = header(study, "crushable clusters under constant-volume shear") + [
         "## Scenes",
         "",
@@ -206,8 +215,12 @@ def build(study, figures, output, n_boot=estimates.N_BOOTSTRAP):
         "",
         "Snapshots and time-series rows at the same strain should give the same numbers (to rounding, ~1e-12).",
         "",
-        table(["quantity", "largest relative difference", "where"], consistency_rows(study)),
+        table(["quantity", "largest relative difference", "where"], consistency),
         "",
+    ] + ([f"The stress rows skip {skipped} snapshot(s) without disk_stress: an archived study "
+          "(postproc/archive.py) keeps it only for the lowest seed of each rate and variant, as float32, "
+          "so the stress rows agree there to float32 rounding of the per-disk shares instead.", ""]
+         if skipped else []) + [
         "## Figures",
         "",
         figure_section(study, figures, output),

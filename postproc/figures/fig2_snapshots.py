@@ -3,7 +3,9 @@
 (a) gamma = 0 and (b) gamma = 1 at the slowest rate; (c) gamma = 1 and (d) the
 largest snapshot strain (10 in the paper, else the run's last snapshot) at
 the fastest rate. Each panel is one run: the lowest seed having that
-snapshot. Disks are drawn in the Lees-Edwards square [0, L)^2.
+snapshot with its positions (an archived study keeps them only for the lowest
+seed of each rate and variant: postproc/archive.py). Disks are drawn in the
+Lees-Edwards square [0, L)^2.
 Run: python3 -m postproc.figures.fig2_snapshots runs/demo
 """
 import math
@@ -18,9 +20,12 @@ STEM = "fig2_snapshots"
 PAPER_LAST_STRAIN = 10.0
 
 
+FIELDS = ("positions",)
+
+
 def first_with_snapshot(runs, gamma):
-    """The first run (lowest seed) with a snapshot near gamma, or None."""
-    return next((r for r in runs if r.nearest_snapshot_strain(gamma) is not None), None)
+    """The first run (lowest seed) with a snapshot near gamma that holds the positions, or None."""
+    return next((r for r in runs if r.has_fields(gamma, FIELDS)), None)
 
 
 def panels(by_rate):
@@ -31,7 +36,8 @@ def panels(by_rate):
     # panel d: the paper's gamma = 10 if present, else the largest snapshot of a fast run
     run = first_with_snapshot(by_rate[fast], PAPER_LAST_STRAIN)
     if run is None:
-        candidates = [r for r in by_rate[fast] if r.snapshot_strains()]
+        candidates = [r for r in by_rate[fast]
+                      if r.snapshot_strains() and r.has_fields(r.snapshot_strains()[-1], FIELDS)]
         run = max(candidates, key=lambda r: r.snapshot_strains()[-1], default=None)
     last = run.snapshot_strains()[-1] if run is not None else PAPER_LAST_STRAIN
     out.append(("d", fast, run, last))

@@ -41,10 +41,11 @@ def main(argv=None):
     args, study = common.start(argv, __doc__.splitlines()[0], add_arguments)
     log_rate = estimates.field_rate(study.by_rate, args.rate)
     runs = study.by_rate[log_rate]
-    run = next((r for r in runs if r.nearest_snapshot_strain(args.strain) is not None), None)
+    # the lowest seed whose snapshot holds the fields (an archive keeps them for the lowest seed)
+    run = next((r for r in runs if r.has_fields(args.strain)), None)
     if run is None:
-        raise SystemExit(f"{STEM}: no run of rate {text.rate_text(log_rate)} has a snapshot "
-                         f"at gamma = {args.strain:g}")
+        raise SystemExit(f"{STEM}: no run of rate {text.rate_text(log_rate)} has a snapshot with "
+                         f"positions and disk_stress at gamma = {args.strain:g}")
     snap = run.snapshot(args.strain, keys=("positions", "disk_stress", "L", "gamma"))
     field, n_cells, global_value = shear_field(snap, args.cell_size, args.sigma)
     row = int(np.argmin(np.abs(run.column("gamma") - snap["gamma"])))
