@@ -87,6 +87,18 @@ slurm: ## write runs/<study>/sweep.sbatch, a SLURM job array for TABLE (submit i
 reference: have-yade ## regenerate the stored regression run of tests/reference/ (after a deliberate physics change)
 	cd $(ROOT) && $(PYTHON) tests/regression_reference.py --write
 
+##@ Archives: a study's compact, committed form, results/<study>/ (postproc/archive.py)
+.PHONY: archive unpack redraw
+archive: ## pack the usable runs of runs/<study> into results/<study>/, no checkpoints (over 50 MB refused; MAX_MB=n): make archive STUDY=x
+	cd $(ROOT) && $(PYTHON) -m postproc.archive pack runs/$(STUDY) results/$(STUDY) $(if $(MAX_MB),--max-mb $(MAX_MB))
+
+unpack: ## copy the archived runs absent from runs/<study>/ there, stamped done so that make sweep skips them: make unpack STUDY=x
+	cd $(ROOT) && $(PYTHON) -m postproc.archive unpack results/$(STUDY) runs/$(STUDY)
+
+redraw: ## figures and report of a study from its archive only, no YADE: make redraw STUDY=x -> figures/x/, reports/x.md
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.all results/$(STUDY) --figures figures/$(STUDY)
+	cd $(ROOT) && $(PYTHON) -m postproc.report results/$(STUDY)
+
 # made on first use by measuring the presets of TABLE (make bench-throughput adds the others)
 TABLE_PRESETS = $(shell cd $(ROOT) && PYTHONPATH=$(ROOT):$(YADE_PY) $(PYTHON) -c 'from yade_scripts.lib import sweeps; \
   print(*dict.fromkeys(line.preset for line in sweeps.parse_table("$(TABLE)")))')

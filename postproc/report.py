@@ -102,7 +102,8 @@ def consistency_rows(study):
         for target in run.snapshot_strains():
             with_stress = run.has_fields(target, ("disk_stress",))
             skipped += not with_stress
-            snap = run.snapshot(target, keys=("L", "gamma", "radii", "bonds") + (("disk_stress",) if with_stress else ()))
+            keys = ("L", "gamma", "radii", "bonds") + (("disk_stress",) if with_stress else ())
+            snap = run.snapshot(target, keys=keys)
             row = int(np.argmin(np.abs(gamma - snap["gamma"])))
             if abs(gamma[row] - snap["gamma"]) > 1e-9 * max(1.0, gamma[row]):
                 continue  # no row at the snapshot's strain

@@ -217,15 +217,22 @@ def relative(path):
 
 
 def write_makefile(table):
-    """runs/<study>/sweep.mk: one target per run folder (its .done stamp), slowest first."""
+    """runs/<study>/sweep.mk: one target per run folder (its .done stamp), slowest first.
+
+    `all` leaves out the lines whose run is already done (run_status): a run
+    unpacked from an archive (postproc/archive.py) or finished by another
+    executor is never started again, and its scene (30 000 disks for the paper
+    preset) is not built for it. Their rules stay, to be made by name.
+    """
     lines = sorted(parse_table(table), key=lambda l: -l.steps * disks_of(l.preset))
+    pending = [l for l in lines if run_status(l) != "done"]
     target = study_dir(table) / "sweep.mk"
     target.parent.mkdir(parents=True, exist_ok=True)
     (study_dir(table) / paths.STUDY_LOGS).mkdir(exist_ok=True)
     table_arg = relative(Path(table).resolve())
     out = [f"# Written by yade_scripts/sweep.py from {table_arg}; run from the repository root.",
            "YADE ?= yade", "SHELL := /bin/bash", ".SHELLFLAGS := -o pipefail -c", "",
-           "all: " + " ".join(relative(l.done_stamp) for l in lines), ""]
+           "all: " + " ".join(relative(l.done_stamp) for l in pending), ""]
     for line in lines:
         out += [f"{relative(line.done_stamp)}: {relative(line.scene)}",
                 f"\t$(YADE) -n -x yade_scripts/sweep_run.py {table_arg} {line.lineno} 2>&1 | tee {relative(line.log_file)}"
