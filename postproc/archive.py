@@ -1,0 +1,334 @@
+"""A study's compact, committed form (results/<study>/) and its way back into runs/<study>/.
+
+    python3 -m postproc.archive pack runs/<study> results/<study> [--max-mb 50]
+    python3 -m postproc.archive unpack results/<study> runs/<study>
+
+Run outputs (runs/) are git-ignored and a paper-scene study is tens of GB with
+its checkpoints; its archive is what the figures and the report read, small
+enough to commit, so that the study survives a move to a fresh machine.
+
+pack writes, for every usable run (postproc.runs: finished, or running with
+rows; a failed run is not packed), a folder of the same name with
+- run.json as is;
+- timeseries.csv.gz: the csv's bytes, gzipped with mtime 0 (lossless);
+- snapshots/gamma_<g>.npz reduced to runfolder.ARCHIVED_KEYS: the scalars,
+  radii as float32, bonds in the smallest unsigned and cluster_id in the
+  smallest signed integer type that holds them. No cluster_id.npy: every
+  snapshot carries cluster_id, which Run.cluster_id reads when the file is
+  absent. The fields (positions, disk_stress: float32) are kept only in
+  field_carriers: per rate, variant and snapshot strain, the lowest seed that
+  has that snapshot, which is the run fig2_snapshots and fig5_stress_field
+  pick (they take the lowest seed whose snapshot holds the fields).
+Checkpoints, logs, run files, vtk and the other snapshot arrays are not
+packed. Every file is byte-deterministic (gzip mtime 0; npz members with a
+fixed date and mode, in a fixed order), so packing twice gives the same
+bytes, and a file is written only when its bytes change. A run whose
+archived run.json and time series match its folder's, with the same
+snapshots carrying the same fields, is not read again. The archive's total
+size is printed; over --max-mb (10^6 bytes) nothing is written and pack
+exits 2 with one line.
+
+unpack copies every archived run absent from runs/<study>/ there (a present
+folder is never touched), with timeseries.csv decompressed (the run-folder
+format, which the Makefile's figure target watches), and writes the sweep's
+stamp (.done-gamma<gamma_max>) of each finished run, so that `make sweep`
+sees it done and leaves it out (yade_scripts/lib/sweeps.py). An unpacked run
+has no checkpoint: a larger gamma_max cannot extend it, and an unpacked
+partial run would be started again from gamma = 0 by the sweep.
+"""
+import argparse
+import gzip
+import io
+import shutil
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from postproc import paths
+from postproc.runfolder import (ARCHIVED_KEYS, ARCHIVED_SCALARS, FIELD_KEYS, RUN_JSON, SNAPSHOTS,
+                                TIMESERIES_ARCHIVED, RunFolder)
+from postproc.runs import SkippedFolder, read_run, scan_study, usable_runs
+
+DEFAULT_MAX_MB = 50.0
+MB = 1e6
+FLOAT_KEYS = ("radii",) + FIELD_KEYS        # stored as float32: drawn and summed, not integrated further
+# the zip members' date and mode: fixed, so that the bytes depend on the arrays only
+ZIP_DATE = (1980, 1, 1, 0, 0, 0)
+ZIP_MODE = 0o644 << 16
+COMPRESS_LEVEL = 9
+
+
+class ArchiveError(ValueError):
+    """Input that cannot be packed or unpacked (one line, exit 2)."""
+
+
+# ---------------------------------------------------------------- deterministic files
+
+def smallest_integer_type(values, unsigned):
+    """The smallest integer dtype holding every value (uint8/16/32/64 or int8/16/32/64)."""
+    values = np.asarray(values)
+    low, high = (int(values.min()), int(values.max())) if values.size else (0, 0)
+    if unsigned and low < 0:
+        raise ArchiveError(f"negative value {low} where indices are expected")
+    kinds = (np.uint8, np.uint16, np.uint32, np.uint64) if unsigned else (np.int8, np.int16, np.int32, np.int64)
+    return next(k for k in kinds if np.iinfo(k).min <= low and high <= np.iinfo(k).max)
+
+
+def reduced_snapshot(arrays, with_fields):
+    """The archived arrays of one snapshot, in ARCHIVED_KEYS order (fields only if with_fields)."""
+    out = {}
+    for key in ARCHIVED_KEYS:
+        if key in FIELD_KEYS and not with_fields:
+            continue
+        value = np.asarray(arrays[key])
+        if key in FLOAT_KEYS:
+            value = value.astype(np.float32)
+        elif key == "bonds":
+            value = value.astype(smallest_integer_type(value, unsigned=True))
+        elif key == "cluster_id":
+            value = value.astype(smallest_integer_type(value, unsigned=False))
+        elif key not in ARCHIVED_SCALARS:
+            raise ArchiveError(f"no archived type for snapshot key {key}")
+        out[key] = np.ascontiguousarray(value)
+    return out
+
+
+def npz_bytes(arrays):
+    """An .npz (readable by np.load) whose bytes depend only on the arrays and their order."""
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as archive:
+        for key, value in arrays.items():
+            member = io.BytesIO()
+            np.lib.format.write_array(member, value, allow_pickle=False)
+            info = zipfile.ZipInfo(f"{key}.npy", date_time=ZIP_DATE)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = ZIP_MODE
+            archive.writestr(info, member.getvalue(), compresslevel=COMPRESS_LEVEL)
+    return buffer.getvalue()
+
+
+def gzip_bytes(data):
+    """gzip of data with mtime 0 and no file name in its header: the same bytes every time."""
+    return gzip.compress(data, compresslevel=COMPRESS_LEVEL, mtime=0)
+
+
+# ---------------------------------------------------------------- pack
+
+def field_carriers(runs):
+    """{(run name, snapshot strain)}: where the archive keeps positions and disk_stress.
+
+    Per (log_rate, variant, snapshot strain), the first run in (seed, name)
+    order that has the snapshot: the run the field figures pick. With every
+    run holding every snapshot, that is the lowest seed of each rate and variant.
+    """
+    carriers, taken = set(), set()
+    for run in sorted(runs, key=lambda r: (r.rate, r.seed, r.name)):
+        for strain in run.snapshot_strains():
+            group = (run.log_rate, run.config.get("variant"), strain)
+            if group not in taken:
+                taken.add(group)
+                carriers.add((run.name, strain))
+    return carriers
+
+
+def archived_files(run, carriers):
+    """{relative path: bytes} of a run's archived folder."""
+    files = {RUN_JSON: run.folder.run_json.read_bytes(),
+             TIMESERIES_ARCHIVED: gzip_bytes(run.folder.timeseries.read_bytes())}
+    for strain, path in run.snapshot_files().items():
+        with np.load(path) as npz:
+            missing = [k for k in ARCHIVED_KEYS if k not in npz.files]
+            if missing:
+                raise ArchiveError(f"{path}: lacks {missing}")
+            arrays = reduced_snapshot(npz, (run.name, strain) in carriers)
+        files[f"{SNAPSHOTS}/{path.name}"] = npz_bytes(arrays)
+    return files
+
+
+def up_to_date(run, target, carriers):
+    """Whether target already holds this run as pack would write it, judged without reading
+    the run's snapshots: same run.json and time series, same snapshots with the same fields."""
+    archived = RunFolder(target)
+    if not archived.run_json.is_file() or archived.run_json.read_bytes() != run.folder.run_json.read_bytes():
+        return False
+    if not archived.timeseries_archived.is_file() or \
+            archived.timeseries_archived.read_bytes() != gzip_bytes(run.folder.timeseries.read_bytes()):
+        return False
+    present = sorted(p.name for p in archived.snapshots.glob("*.npz")) if archived.snapshots.is_dir() else []
+    if present != sorted(p.name for p in run.snapshot_files().values()):
+        return False
+    for strain, path in run.snapshot_files().items():
+        with np.load(archived.snapshots / path.name) as npz:
+            if all(k in npz.files for k in FIELD_KEYS) != ((run.name, strain) in carriers):
+                return False
+    return True
+
+
+def folder_bytes(folder):
+    return sum(p.stat().st_size for p in Path(folder).rglob("*") if p.is_file())
+
+
+def archived_runs(archive_dir):
+    """The run folders of an archive (sub-folders holding a run.json), by name."""
+    archive_dir = Path(archive_dir)
+    if not archive_dir.is_dir():
+        return {}
+    return {p.name: p for p in sorted(archive_dir.iterdir()) if RunFolder(p).run_json.is_file()}
+
+
+def write_if_changed(path, data):
+    """Write bytes unless the file already holds them; True if written."""
+    if path.is_file() and path.read_bytes() == data:
+        return False
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_bytes(data)
+    tmp.replace(path)
+    return True
+
+
+def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB):
+    """Pack the usable runs of study_dir into archive_dir; returns the summary dict.
+
+    Raises ArchiveError, having written nothing, when the archive would exceed max_mb.
+    Archived runs whose folder is in the study but no longer usable (failed) are
+    removed; archived runs absent from the study are kept and listed.
+    """
+    study_dir, archive_dir = Path(study_dir), Path(archive_dir)
+    if study_dir.resolve() == archive_dir.resolve():
+        raise ArchiveError(f"{archive_dir}: the archive cannot be the study folder itself")
+    try:
+        runs, _ = scan_study(study_dir)
+    except FileNotFoundError as error:
+        raise ArchiveError(str(error)) from None
+    used = usable_runs(runs)
+    if not used:
+        raise ArchiveError(f"{study_dir}: no usable run to pack (of {len(runs)} read)")
+    carriers = field_carriers(used)
+    existing = archived_runs(archive_dir)
+    source_names = {p.name for p in study_dir.iterdir() if p.is_dir()}
+    used_names = {r.name for r in used}
+    dropped = sorted(n for n in existing if n in source_names and n not in used_names)
+    absent = sorted(n for n in existing if n not in source_names)
+    planned, sizes, snapshot_sizes = {}, {}, {True: [], False: []}
+    for run in used:
+        target = archive_dir / run.name
+        if up_to_date(run, target, carriers):
+            files = {str(p.relative_to(target)): p.stat().st_size for p in target.rglob("*") if p.is_file()}
+        else:
+            planned[run.name] = archived_files(run, carriers)
+            files = {name: len(data) for name, data in planned[run.name].items()}
+        sizes[run.name] = sum(files.values())
+        for strain, path in run.snapshot_files().items():
+            snapshot_sizes[(run.name, strain) in carriers].append(files[f"{SNAPSHOTS}/{path.name}"])
+    total = sum(sizes.values()) + sum(folder_bytes(existing[n]) for n in absent)
+    if total > max_mb * MB:
+        raise ArchiveError(f"{archive_dir}: the archive would be {total / MB:.1f} MB, over the budget of "
+                           f"{max_mb:g} MB (--max-mb); nothing written")
+    written = 0
+    for name, files in planned.items():
+        target = archive_dir / name
+        keep = set(files)
+        for stale in (p for p in target.rglob("*") if p.is_file()) if target.is_dir() else ():
+            if str(stale.relative_to(target)) not in keep:
+                stale.unlink()
+        written += sum(write_if_changed(target / rel, data) for rel, data in files.items())
+    for name in dropped:
+        shutil.rmtree(existing[name])
+    return dict(runs=len(used), with_fields=len({name for name, _ in carriers}), repacked=sorted(planned),
+                files_written=written, dropped=dropped, absent=absent, total_bytes=total,
+                run_bytes=sizes, snapshot_bytes=snapshot_sizes, skipped=len(runs) - len(used))
+
+
+def describe_pack(archive_dir, result, max_mb):
+    n_runs = result["runs"]
+    lines = [f"{paths.display(archive_dir)}: {n_runs} runs packed ({result['skipped']} not usable, not packed), "
+             f"{len(result['repacked'])} (re)written ({result['files_written']} files), "
+             f"{n_runs - len(result['repacked'])} unchanged"]
+    for with_fields, label in ((True, "with positions and disk_stress"), (False, "without fields")):
+        found = result["snapshot_bytes"][with_fields]
+        if found:
+            lines.append(f"  snapshots {label}: {len(found)}, {np.mean(found) / 1e3:.1f} kB each on average")
+    lines.append(f"  per run: {np.mean(list(result['run_bytes'].values())) / 1e3:.1f} kB on average "
+                 f"({result['with_fields']} runs carry fields)")
+    if result["dropped"]:
+        lines.append(f"  removed {len(result['dropped'])} archived run(s) no longer usable: {', '.join(result['dropped'])}")
+    if result["absent"]:
+        lines.append(f"  kept {len(result['absent'])} archived run(s) absent from the study folder: "
+                     f"{', '.join(result['absent'])}")
+    lines.append(f"archive total: {result['total_bytes'] / MB:.2f} MB (budget {max_mb:g} MB)")
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------- unpack
+
+def unpack(archive_dir, study_dir):
+    """Copy the archived runs absent from study_dir there; stamp the finished ones done.
+
+    Returns (copied, present, stamped): run names copied, names left alone, stamps written.
+    """
+    archive_dir, study_dir = Path(archive_dir), Path(study_dir)
+    runs = archived_runs(archive_dir)
+    if not runs:
+        raise ArchiveError(f"{archive_dir}: no archived run")
+    study_dir.mkdir(parents=True, exist_ok=True)
+    copied, present, stamped = [], [], []
+    for name, source in runs.items():
+        target = study_dir / name
+        if target.exists():
+            present.append(name)
+            continue
+        tmp = study_dir / f".{name}.unpacking"  # renamed at the end: never a half-copied run folder
+        shutil.rmtree(tmp, ignore_errors=True)
+        shutil.copytree(source, tmp)
+        archived = RunFolder(tmp)
+        archived.timeseries.write_bytes(gzip.decompress(archived.timeseries_archived.read_bytes()))
+        archived.timeseries_archived.unlink()
+        tmp.rename(target)
+        copied.append(name)
+    for name in copied:
+        run = read_run(study_dir / name)
+        if isinstance(run, SkippedFolder):
+            raise ArchiveError(f"{run.path}: {run.reason}")
+        if run.finished:
+            stamp = run.folder.done_stamp(run.gamma_max)
+            stamp.touch()
+            stamped.append(stamp)
+    return copied, present, stamped
+
+
+# ---------------------------------------------------------------- command line
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    commands = p.add_subparsers(dest="command", required=True)
+    pk = commands.add_parser("pack", help="runs/<study> -> results/<study>")
+    pk.add_argument("study", help="the study folder, runs/<study>")
+    pk.add_argument("archive", help="the archive folder, results/<study>")
+    pk.add_argument("--max-mb", type=float, default=DEFAULT_MAX_MB,
+                    help="refuse (exit 2, nothing written) above this size in 10^6 bytes (default %(default)s)")
+    up = commands.add_parser("unpack", help="results/<study> -> runs/<study> (only runs absent there)")
+    up.add_argument("archive", help="the archive folder, results/<study>")
+    up.add_argument("study", help="the study folder, runs/<study>")
+    args = p.parse_args(argv)
+    try:
+        if args.command == "pack":
+            result = pack(args.study, args.archive, args.max_mb)
+            print(describe_pack(args.archive, result, args.max_mb))
+        else:
+            copied, present, stamped = unpack(args.archive, args.study)
+            partial = len(copied) - len(stamped)
+            print(f"{paths.display(args.study)}: {len(copied)} run(s) unpacked, {len(stamped)} stamped done, "
+                  f"{len(present)} already present (left alone)"
+                  + (f"; {partial} partial run(s) unpacked without a checkpoint: a sweep starts them again"
+                     if partial else ""))
+    except ArchiveError as error:
+        print(f"archive: {error}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
