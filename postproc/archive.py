@@ -53,11 +53,14 @@ from postproc.runs import SkippedFolder, read_run, scan_study, usable_runs
 
 DEFAULT_MAX_MB = 50.0
 MB = 1e6
+KB = 1e3
 FLOAT_KEYS = ("radii",) + FIELD_KEYS        # stored as float32: drawn and summed, not integrated further
 # the zip members' date and mode: fixed, so that the bytes depend on the arrays only
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 ZIP_MODE = 0o644 << 16
 COMPRESS_LEVEL = 9
+# written as each npz's zip comment: an archive packed by another version of this module is repacked
+FORMAT_TAG = b"postproc.archive snapshot format 1"
 
 
 class ArchiveError(ValueError):
@@ -91,7 +94,7 @@ def reduced_snapshot(arrays, with_fields):
             value = value.astype(smallest_integer_type(value, unsigned=False))
         elif key not in ARCHIVED_SCALARS:
             raise ArchiveError(f"no archived type for snapshot key {key}")
-        out[key] = np.ascontiguousarray(value)
+        out[key] = np.array(value, order="C")  # not ascontiguousarray: it makes scalars 1-d
     return out
 
 
@@ -106,6 +109,7 @@ def npz_bytes(arrays):
             info.compress_type = zipfile.ZIP_DEFLATED
             info.external_attr = ZIP_MODE
             archive.writestr(info, member.getvalue(), compresslevel=COMPRESS_LEVEL)
+        archive.comment = FORMAT_TAG
     return buffer.getvalue()
 
 
@@ -149,7 +153,8 @@ def archived_files(run, carriers):
 
 def up_to_date(run, target, carriers):
     """Whether target already holds this run as pack would write it, judged without reading
-    the run's snapshots: same run.json and time series, same snapshots with the same fields."""
+    the run's snapshots: same run.json and time series, same snapshots with the same fields,
+    written in this module's format (FORMAT_TAG)."""
     archived = RunFolder(target)
     if not archived.run_json.is_file() or archived.run_json.read_bytes() != run.folder.run_json.read_bytes():
         return False
@@ -160,8 +165,9 @@ def up_to_date(run, target, carriers):
     if present != sorted(p.name for p in run.snapshot_files().values()):
         return False
     for strain, path in run.snapshot_files().items():
-        with np.load(archived.snapshots / path.name) as npz:
-            if all(k in npz.files for k in FIELD_KEYS) != ((run.name, strain) in carriers):
+        with zipfile.ZipFile(archived.snapshots / path.name) as npz:
+            names = [Path(n).stem for n in npz.namelist()]
+            if npz.comment != FORMAT_TAG or all(k in names for k in FIELD_KEYS) != ((run.name, strain) in carriers):
                 return False
     return True
 
@@ -250,11 +256,12 @@ def describe_pack(archive_dir, result, max_mb):
     for with_fields, label in ((True, "with positions and disk_stress"), (False, "without fields")):
         found = result["snapshot_bytes"][with_fields]
         if found:
-            lines.append(f"  snapshots {label}: {len(found)}, {np.mean(found) / 1e3:.1f} kB each on average")
-    lines.append(f"  per run: {np.mean(list(result['run_bytes'].values())) / 1e3:.1f} kB on average "
+            lines.append(f"  snapshots {label}: {len(found)}, {np.mean(found) / KB:.1f} kB each on average")
+    lines.append(f"  per run: {np.mean(list(result['run_bytes'].values())) / KB:.1f} kB on average "
                  f"({result['with_fields']} runs carry fields)")
     if result["dropped"]:
-        lines.append(f"  removed {len(result['dropped'])} archived run(s) no longer usable: {', '.join(result['dropped'])}")
+        lines.append(f"  removed {len(result['dropped'])} archived run(s) no longer usable: "
+                     f"{', '.join(result['dropped'])}")
     if result["absent"]:
         lines.append(f"  kept {len(result['absent'])} archived run(s) absent from the study folder: "
                      f"{', '.join(result['absent'])}")

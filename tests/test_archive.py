@@ -1,0 +1,263 @@
+"""A study's archive (postproc/archive.py) on a tiny synthetic study: deterministic bytes,
+what it keeps, the figures and report from it, the budget, and unpacking into a sweep.
+
+The study comes from tests/synthetic_study.py: two rates x seeds 0, 1 finished, plus a
+running (partial, usable) run and a failed one, which must not be packed.
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import uuid
+import zipfile
+
+os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from synthetic_study import write_synthetic_study  # noqa: E402
+
+from postproc import archive, cli, paths, report  # noqa: E402
+from postproc.figures import all as all_figures, fig2_snapshots, fig5_stress_field  # noqa: E402
+from postproc.runfolder import FIELD_KEYS, TIMESERIES_ARCHIVED, RunFolder  # noqa: E402
+from postproc.runs import open_study  # noqa: E402
+from postproc.stress_field import smoothed_field  # noqa: E402
+from yade_scripts.lib import sweeps  # noqa: E402
+
+RATES = (-3.0, -2.5)
+SMALL = dict(log_rates=RATES, seeds=(0, 1), n_disks=200, n_clusters=4, n_rows=501, gamma_max=5.0,
+             snapshot_strains=(0.0, 0.5, 1.0, 5.0), stress_noise=0.0)
+N_BOOT = 50
+# float32 keeps 24 significant bits: each stored value is within 2^-24 of itself
+# relatively, so a sum of n float32 values is within 2^-24 sum|x_i| of the float64 sum;
+# twice that bounds the float64 summation's own rounding, which differs between the two
+FLOAT32_BOUND = 2.0 ** -23
+
+
+def files_of(folder):
+    """{relative path: bytes} of every file under folder."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def study_dir(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("runs") / "tiny_archive"
+    write_synthetic_study(folder, **SMALL)
+    write_synthetic_study(folder, **{**SMALL, "log_rates": (-3.0,), "seeds": (2,), "status": "running"})
+    write_synthetic_study(folder, **{**SMALL, "log_rates": (-2.5,), "seeds": (3,), "status": "failed: overlap"})
+    run = folder / "synthetic_rate-3_seed00"
+    # what a real run folder holds beside the outputs: never packed
+    RunFolder(run).checkpoint(100).write_bytes(b"checkpoint")
+    RunFolder(run).checkpoint_json.write_text("{}")
+    RunFolder(run).vtk.mkdir()
+    RunFolder(run).vtk_file(0.0).write_text("vtk")
+    (folder / paths.STUDY_LOGS).mkdir()
+    return folder
+
+
+@pytest.fixture(scope="module")
+def archive_dir(study_dir, tmp_path_factory):
+    target = tmp_path_factory.mktemp("results") / study_dir.name
+    archive.pack(study_dir, target)
+    return target
+
+
+def test_pack_twice_gives_the_same_bytes_and_rewrites_nothing(study_dir, archive_dir, tmp_path):
+    again = tmp_path / study_dir.name
+    archive.pack(study_dir, again)
+    first, second = files_of(archive_dir), files_of(again)
+    assert list(first) == list(second)
+    assert [name for name in first if first[name] != second[name]] == []
+    stamps = {p: p.stat().st_mtime_ns for p in again.rglob("*") if p.is_file()}
+    result = archive.pack(study_dir, again)
+    assert result["repacked"] == [] and result["files_written"] == 0
+    assert {p: p.stat().st_mtime_ns for p in again.rglob("*") if p.is_file()} == stamps
+
+
+def test_the_archive_keeps_what_the_readers_need_and_no_more(study_dir, archive_dir):
+    names = sorted(p.name for p in archive_dir.iterdir())
+    assert names == ["synthetic_rate-2.5_seed00", "synthetic_rate-2.5_seed01", "synthetic_rate-3_seed00",
+                     "synthetic_rate-3_seed01", "synthetic_rate-3_seed02"]      # the failed seed 3 is not packed
+    run = archive_dir / "synthetic_rate-3_seed00"
+    assert sorted(str(p.relative_to(run)) for p in run.rglob("*") if p.is_file()) == [
+        "run.json", "snapshots/gamma_0.5.npz", "snapshots/gamma_0.npz", "snapshots/gamma_1.npz",
+        "snapshots/gamma_5.npz", TIMESERIES_ARCHIVED]
+    assert (run / "run.json").read_bytes() == (study_dir / run.name / "run.json").read_bytes()
+    gz = (run / TIMESERIES_ARCHIVED).read_bytes()
+    assert gz[4:8] == b"\0\0\0\0"                                           # gzip mtime 0
+    with zipfile.ZipFile(run / "snapshots/gamma_1.npz") as npz:
+        assert {i.date_time for i in npz.infolist()} == {archive.ZIP_DATE}
+    for name in names:
+        seed = int(name[-2:])
+        with np.load(archive_dir / name / "snapshots/gamma_1.npz") as snap:
+            assert snap["radii"].dtype == np.float32 and snap["bonds"].dtype == np.uint8   # 200 disks
+            assert snap["cluster_id"].dtype == np.int8 and snap["gamma"].shape == ()
+            # fields only in the lowest seed of each rate (one variant here)
+            assert all(k in snap.files for k in FIELD_KEYS) == (seed == 0), name
+            if seed == 0:
+                assert snap["positions"].dtype == np.float32 and snap["disk_stress"].dtype == np.float32
+        with np.load(study_dir / name / "snapshots/gamma_1.npz") as original, \
+                np.load(archive_dir / name / "snapshots/gamma_1.npz") as packed:
+            assert np.array_equal(original["bonds"], packed["bonds"])
+            assert np.array_equal(original["cluster_id"], packed["cluster_id"])
+
+
+FAILED_RUN = "synthetic_rate-2.5_seed03"
+
+
+def masked(text, figures):
+    """A report's lines without what names its inputs (the header line, the figure folder),
+    the failed run (read in the runs, absent from the archive) and the blank lines."""
+    text = text.replace(str(figures.name), "FIGURES").replace(", scenes/synthetic_seed03.npz", "")
+    return [line for line in text.splitlines()
+            if line.strip() and not line.startswith("Generated ") and FAILED_RUN not in line
+            and "runs read" not in line and "stress rows skip" not in line]
+
+
+def consistency(text):
+    """{quantity: largest relative difference} of the report's consistency table."""
+    found = {}
+    for line in text.splitlines():
+        match = re.match(r"^\| (sum\(disk_stress[^|]*|<k> from snapshot bonds[^|]*) \| ([^|]+) \|", line)
+        if match:
+            found[match[1].strip()] = float(match[2])
+    return found
+
+
+def float32_relative_bound(study_dir, archive_dir):
+    """The largest float32 bound on sum(disk_stress)/L^2 relative to the sum, over the
+    snapshots the archive keeps disk_stress for and the three components."""
+    worst = 0.0
+    for run in open_study(archive_dir).used:
+        for strain in run.snapshot_strains():
+            if run.has_fields(strain, ("disk_stress",)):
+                with np.load(RunFolder(study_dir / run.name).snapshot(strain)) as snap:
+                    shares = snap["disk_stress"]
+                worst = max(worst, np.max(FLOAT32_BOUND * np.abs(shares).sum(axis=0) / np.abs(shares.sum(axis=0))))
+    return worst
+
+
+def test_report_and_figures_from_the_archive_equal_those_from_the_runs(study_dir, archive_dir, tmp_path):
+    out = {}
+    for kind, source in (("runs", study_dir), ("archive", archive_dir)):
+        figures = tmp_path / f"figures_{kind}"
+        written = all_figures.main([str(source), "--figures", str(figures)])
+        assert len(written) == 10, written                                  # five figures, png and pdf
+        output = tmp_path / f"{kind}.md"
+        _, claims = report.main([str(source), "--figures", str(figures), "--output", str(output),
+                                 "--n-boot", str(N_BOOT)])
+        out[kind] = (claims, output.read_text(), figures)
+    (claims, text, figures), (claims_a, text_a, figures_a) = out["runs"], out["archive"]
+    # the claims read time series (gzipped losslessly) and bonds (integers, exact): equal exactly
+    assert [c.__dict__ for c in claims] == [c.__dict__ for c in claims_a]
+    assert "stress rows skip 12 snapshot(s) without disk_stress" in text_a and "stress rows skip" not in text
+    assert "6 runs read, 5 used" in text and "5 runs read, 5 used" in text_a   # the failed run is not packed
+    lines, lines_a = masked(text, figures), masked(text_a, figures_a)
+    assert len(lines) == len(lines_a)
+    # the stress consistency rows read float32 shares: their numbers differ, all else is equal
+    different = [(a, b) for a, b in zip(lines, lines_a) if a != b]
+    assert different and all(a.startswith("| sum(disk_stress") for a, _ in different), different
+    original, packed = consistency(text), consistency(text_a)
+    assert original.keys() == packed.keys() and len(original) == 4
+    assert packed["<k> from snapshot bonds vs mean_fragment_size"] == original[
+        "<k> from snapshot bonds vs mean_fragment_size"]
+    bound = float32_relative_bound(study_dir, archive_dir)
+    for quantity in original:
+        # the report rounds to 2 digits: 5 % of slack for that
+        assert packed[quantity] <= 1.05 * (original[quantity] + bound), (quantity, packed, original, bound)
+
+
+def test_the_field_figures_pick_the_same_runs_and_agree_to_float32(study_dir, archive_dir):
+    runs, packed = open_study(study_dir), open_study(archive_dir)
+    chosen = [(letter, run.name) for letter, _, run, _ in fig2_snapshots.panels(runs.by_rate)]
+    assert chosen == [(letter, run.name) for letter, _, run, _ in fig2_snapshots.panels(packed.by_rate)]
+    for study in (runs, packed):
+        assert fig5_stress_field.main([str(study.path), "--figures", str(study.path.parent / "fig5")])
+    keys = ("positions", "disk_stress", "L", "gamma")
+    original = runs.by_rate[-3.0][0].snapshot(1.0, keys=keys)
+    reduced = packed.by_rate[-3.0][0].snapshot(1.0, keys=keys)
+    field, n_cells, total = fig5_stress_field.shear_field(original, 3.0, 1.0)
+    field_a, n_cells_a, total_a = fig5_stress_field.shear_field(reduced, 3.0, 1.0)
+    assert n_cells == n_cells_a
+    # per grid cell, the float32 bound of its disks' shares (smoothing has positive weights);
+    # a disk that float32 moved across a cell edge would show here, none does
+    bound, _ = smoothed_field(original["positions"], np.abs(original["disk_stress"]), original["L"], n_cells, 1.0)
+    assert np.all(np.abs(field - field_a) <= FLOAT32_BOUND * bound[:, :, 2]), np.max(np.abs(field - field_a))
+    total_bound = FLOAT32_BOUND * np.abs(original["disk_stress"][:, 2]).sum() / original["L"] ** 2
+    assert abs(total - total_a) <= total_bound, (total, total_a, total_bound)
+
+
+def test_outputs_of_an_archive_go_where_those_of_its_runs_go(tmp_path):
+    assert cli.figures_dir(tmp_path / "results" / "paper") == paths.FIGURES / "paper" == cli.figures_dir(
+        tmp_path / "runs" / "paper")
+    assert report.study_name(tmp_path / "results" / "paper") == "paper"
+
+
+def test_over_the_budget_pack_exits_2_with_one_line_and_writes_nothing(study_dir, tmp_path):
+    target = tmp_path / "results" / study_dir.name
+    result = subprocess.run([sys.executable, "-m", "postproc.archive", "pack", str(study_dir), str(target),
+                             "--max-mb", "0.01"], capture_output=True, text=True, cwd=paths.ROOT, timeout=120)
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert result.stdout == "" and len(result.stderr.splitlines()) == 1, result.stderr
+    assert "over the budget of 0.01 MB" in result.stderr
+    assert not target.exists() and not target.parent.exists()
+
+
+def test_a_run_that_becomes_unusable_leaves_the_archive(study_dir, tmp_path):
+    source = tmp_path / "runs" / "study"
+    shutil.copytree(study_dir, source)
+    target = tmp_path / "results" / "study"
+    archive.pack(source, target)
+    run_json = RunFolder(source / "synthetic_rate-3_seed02").run_json
+    run_json.write_text(json.dumps({**json.loads(run_json.read_text()), "status": "failed: overlap"}))
+    result = archive.pack(source, target)
+    assert result["dropped"] == ["synthetic_rate-3_seed02"] and not (target / "synthetic_rate-3_seed02").exists()
+
+
+@pytest.fixture
+def sweep_table(tmp_path):
+    """A table of two tiny lines whose study folder (runs/<stem>) is removed afterwards."""
+    table = tmp_path / f"test_archive_{uuid.uuid4().hex[:8]}.table"
+    table.write_text("preset  log_rate  seed  gamma_max\ntiny  -2.0  0  0.02\ntiny  -2.5  0  0.02\n")
+    yield table
+    shutil.rmtree(sweeps.study_dir(table), ignore_errors=True)
+
+
+def finished_run_of(line, folder, template):
+    """A run folder that the sweep's run_status takes for line's finished run."""
+    shutil.copytree(template, folder)
+    config = dict(sweeps.run_defaults(), **line.run_config())
+    info = json.loads(RunFolder(folder).run_json.read_text())
+    info.update(config=config, identity=line.identity, physics=line.physics, status="finished",
+                gamma_reached=line.gamma_max)
+    RunFolder(folder).run_json.write_text(json.dumps(info, indent=1))
+
+
+def test_unpacked_runs_are_stamped_done_and_left_out_of_the_sweep(study_dir, sweep_table, tmp_path):
+    done_line, missing_line = sweeps.parse_table(sweep_table)
+    source = tmp_path / "runs" / sweep_table.stem
+    finished_run_of(done_line, source / done_line.name, study_dir / "synthetic_rate-3_seed01")
+    shutil.copytree(study_dir / "synthetic_rate-3_seed02", source / "partial_run")
+    target = tmp_path / "results" / sweep_table.stem
+    archive.pack(source, target)
+    study = sweeps.study_dir(sweep_table)
+    copied, present, stamped = archive.unpack(target, study)
+    assert sorted(copied) == sorted([done_line.name, "partial_run"]) and present == []
+    assert stamped == [done_line.done_stamp] and done_line.done_stamp.exists()
+    unpacked = RunFolder(done_line.run_dir)
+    assert unpacked.timeseries.read_bytes() == RunFolder(source / done_line.name).timeseries.read_bytes()
+    assert not unpacked.timeseries_archived.exists()
+    assert sweeps.run_status(done_line) == "done" and sweeps.run_status(missing_line) == "missing"
+    makefile = sweeps.write_makefile(sweep_table).read_text()
+    (all_line,) = [line for line in makefile.splitlines() if line.startswith("all:")]
+    assert all_line.split()[1:] == [sweeps.relative(missing_line.done_stamp)], all_line
+    assert f"{sweeps.relative(done_line.done_stamp)}:" in makefile       # its rule stays, made by name only
+    # a second unpack leaves the present folders alone
+    unpacked.timeseries.write_text("edited\n")
+    copied, present, _ = archive.unpack(target, study)
+    assert copied == [] and sorted(present) == sorted([done_line.name, "partial_run"])
+    assert unpacked.timeseries.read_text() == "edited\n"
