@@ -8,5 +8,5 @@ Layers, each importing only those below it:
 - cli (the shared command line), plotting (drawing helpers);
 - studies/: what each study measures and decides, its json and its report section;
 - figures/: one script per figure, drawing only;
-- report (reports/<study>.md), bench_fragments.
+- report (reports/<study>.md), archive (a study's committed form, results/<study>/), bench_fragments.
 """

@@ -20,12 +20,14 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from synthetic_study import write_synthetic_study  # noqa: E402
+from test_readings import ARMS, K_FACTOR, relabel  # noqa: E402
 
 from postproc import archive, cli, paths, report  # noqa: E402
 from postproc.figures import all as all_figures, fig2_snapshots, fig5_stress_field  # noqa: E402
 from postproc.runfolder import FIELD_KEYS, TIMESERIES_ARCHIVED, RunFolder  # noqa: E402
 from postproc.runs import open_study  # noqa: E402
 from postproc.stress_field import smoothed_field  # noqa: E402
+from postproc.studies import readings  # noqa: E402
 from yade_scripts.lib import sweeps  # noqa: E402
 
 RATES = (-3.0, -2.5)
@@ -189,6 +191,25 @@ def test_the_field_figures_pick_the_same_runs_and_agree_to_float32(study_dir, ar
     assert np.all(np.abs(field - field_a) <= FLOAT32_BOUND * bound[:, :, 2]), np.max(np.abs(field - field_a))
     total_bound = FLOAT32_BOUND * np.abs(original["disk_stress"][:, 2]).sum() / original["L"] ** 2
     assert abs(total - total_a) <= total_bound, (total, total_a, total_bound)
+
+
+def test_a_research_studys_json_from_the_archive_is_the_runs_one(tmp_path):
+    """The readings study (arms relabelled as in tests/test_readings.py) reads time series and
+    bonds only: its json is the same from the archive, to the byte."""
+    folders = write_synthetic_study(tmp_path / "runs" / "readings", seeds=range(2), n_disks=200, n_clusters=4,
+                                    n_rows=201, gamma_max=1.0, snapshot_strains=(0.0, 1.0))
+    for folder in folders:
+        relabel(folder, "variant", readings.BASELINE_VARIANT, 1.0)
+        relabel(folder, "start", readings.BASELINE_START, 1.0)
+        for arm, (key, value) in ARMS.items():
+            copy = folder.with_name(folder.name + "_" + arm.replace(" ", "_"))
+            shutil.copytree(folder, copy)
+            relabel(copy, key, value, K_FACTOR)
+    archive.pack(tmp_path / "runs" / "readings", tmp_path / "results" / "readings")
+    for kind in ("runs", "results"):
+        readings.main([str(tmp_path / kind / "readings"), "--figures", str(tmp_path / f"figures_{kind}")])
+    written = [readings.result_file(tmp_path / f"figures_{kind}") for kind in ("runs", "results")]
+    assert written[0].read_bytes() == written[1].read_bytes()
 
 
 def test_outputs_of_an_archive_go_where_those_of_its_runs_go(tmp_path):
