@@ -18,7 +18,9 @@ rows; a failed run is not packed), a folder of the same name with
   absent. The fields (positions, disk_stress: float32) are kept only in
   field_carriers: per rate, variant and snapshot strain, the lowest seed that
   has that snapshot, which is the run fig2_snapshots and fig5_stress_field
-  pick (they take the lowest seed whose snapshot holds the fields).
+  pick (they take the lowest seed whose snapshot holds the fields); kept
+  where the snapshot has them, so that packing an unpacked study gives its
+  archive back.
 Checkpoints, logs, run files, vtk and the other snapshot arrays are not
 packed. Every file is byte-deterministic (gzip mtime 0; npz members with a
 fixed date and mode, in a fixed order), so packing twice gives the same
@@ -137,16 +139,30 @@ def field_carriers(runs):
     return carriers
 
 
+def timeseries_bytes(run):
+    """The run's timeseries.csv as bytes (decompressed if the folder holds only the .gz)."""
+    path = run.folder.readable_timeseries
+    data = path.read_bytes()
+    return gzip.decompress(data) if path.name == TIMESERIES_ARCHIVED else data
+
+
+def keeps_fields(run, strain, carriers):
+    """Whether the archive keeps the fields of this snapshot: a carrier's, when it has them
+    (a study unpacked from an archive has them only where the archive kept them)."""
+    return (run.name, strain) in carriers and run.has_fields(strain)
+
+
 def archived_files(run, carriers):
     """{relative path: bytes} of a run's archived folder."""
     files = {RUN_JSON: run.folder.run_json.read_bytes(),
-             TIMESERIES_ARCHIVED: gzip_bytes(run.folder.timeseries.read_bytes())}
+             TIMESERIES_ARCHIVED: gzip_bytes(timeseries_bytes(run))}
     for strain, path in run.snapshot_files().items():
+        with_fields = keeps_fields(run, strain, carriers)
         with np.load(path) as npz:
-            missing = [k for k in ARCHIVED_KEYS if k not in npz.files]
+            missing = [k for k in ARCHIVED_KEYS if k not in npz.files and (with_fields or k not in FIELD_KEYS)]
             if missing:
                 raise ArchiveError(f"{path}: lacks {missing}")
-            arrays = reduced_snapshot(npz, (run.name, strain) in carriers)
+            arrays = reduced_snapshot(npz, with_fields)
         files[f"{SNAPSHOTS}/{path.name}"] = npz_bytes(arrays)
     return files
 
@@ -159,16 +175,20 @@ def up_to_date(run, target, carriers):
     if not archived.run_json.is_file() or archived.run_json.read_bytes() != run.folder.run_json.read_bytes():
         return False
     if not archived.timeseries_archived.is_file() or \
-            archived.timeseries_archived.read_bytes() != gzip_bytes(run.folder.timeseries.read_bytes()):
+            archived.timeseries_archived.read_bytes() != gzip_bytes(timeseries_bytes(run)):
         return False
     present = sorted(p.name for p in archived.snapshots.glob("*.npz")) if archived.snapshots.is_dir() else []
     if present != sorted(p.name for p in run.snapshot_files().values()):
         return False
     for strain, path in run.snapshot_files().items():
-        with zipfile.ZipFile(archived.snapshots / path.name) as npz:
-            names = [Path(n).stem for n in npz.namelist()]
-            if npz.comment != FORMAT_TAG or all(k in names for k in FIELD_KEYS) != ((run.name, strain) in carriers):
-                return False
+        try:
+            with zipfile.ZipFile(archived.snapshots / path.name) as npz:
+                names = [Path(n).stem for n in npz.namelist()]
+                comment = npz.comment
+        except zipfile.BadZipFile:
+            return False                     # a damaged archived file is written again
+        if comment != FORMAT_TAG or all(k in names for k in FIELD_KEYS) != keeps_fields(run, strain, carriers):
+            return False
     return True
 
 
@@ -218,7 +238,7 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB):
     used_names = {r.name for r in used}
     dropped = sorted(n for n in existing if n in source_names and n not in used_names)
     absent = sorted(n for n in existing if n not in source_names)
-    planned, sizes, snapshot_sizes = {}, {}, {True: [], False: []}
+    planned, sizes, snapshot_sizes, with_fields = {}, {}, {True: [], False: []}, set()
     for run in used:
         target = archive_dir / run.name
         if up_to_date(run, target, carriers):
@@ -228,7 +248,10 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB):
             files = {name: len(data) for name, data in planned[run.name].items()}
         sizes[run.name] = sum(files.values())
         for strain, path in run.snapshot_files().items():
-            snapshot_sizes[(run.name, strain) in carriers].append(files[f"{SNAPSHOTS}/{path.name}"])
+            kept = keeps_fields(run, strain, carriers)
+            snapshot_sizes[kept].append(files[f"{SNAPSHOTS}/{path.name}"])
+            if kept:
+                with_fields.add(run.name)
     total = sum(sizes.values()) + sum(folder_bytes(existing[n]) for n in absent)
     if total > max_mb * MB:
         raise ArchiveError(f"{archive_dir}: the archive would be {total / MB:.1f} MB, over the budget of "
@@ -243,7 +266,7 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB):
         written += sum(write_if_changed(target / rel, data) for rel, data in files.items())
     for name in dropped:
         shutil.rmtree(existing[name])
-    return dict(runs=len(used), with_fields=len({name for name, _ in carriers}), repacked=sorted(planned),
+    return dict(runs=len(used), with_fields=len(with_fields), repacked=sorted(planned),
                 files_written=written, dropped=dropped, absent=absent, total_bytes=total,
                 run_bytes=sizes, snapshot_bytes=snapshot_sizes, skipped=len(runs) - len(used))
 

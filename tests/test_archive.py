@@ -111,6 +111,13 @@ def test_the_archive_keeps_what_the_readers_need_and_no_more(study_dir, archive_
 FAILED_RUN = "synthetic_rate-2.5_seed03"
 
 
+def test_packing_an_unpacked_study_gives_the_archive_back(archive_dir, tmp_path):
+    archive.unpack(archive_dir, tmp_path / "runs" / archive_dir.name)
+    again = tmp_path / "results" / archive_dir.name
+    archive.pack(tmp_path / "runs" / archive_dir.name, again)
+    assert files_of(again) == files_of(archive_dir)
+
+
 def masked(text, figures):
     """A report's lines without what names its inputs (the header line, the figure folder),
     the failed run (read in the runs, absent from the archive) and the blank lines."""
