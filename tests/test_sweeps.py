@@ -38,6 +38,7 @@ def study_table(tmp_path):
     ("preset log_rate gamma_max\ndemo -2.5 5\n", ":1: missing column 'seed'"),
     (HEADER + "= -2.5 0 5\n", ":2: '=' in column 'preset' but there is no line above"),
     (HEADER + "demo -2.5 -1 5\n", ":2: seed must be >= 0"),
+    ("preset log_rate seed gamma_max local\ndemo -2.5 0 5 maybe\n", ":2: local 'maybe' must be yes or no"),
 ])
 def test_bad_table_lines_are_named(tmp_path, text, message):
     table = tmp_path / "bad.table"
@@ -54,6 +55,19 @@ def test_table_lines_are_numbered_as_in_the_file(tmp_path):
     assert (second.preset, second.seed, second.gamma_max) == ("demo", 0, 5.0)
     assert second.name.startswith("demo_rate-3.0_seed00_frictvisco_dt0.05_rigid_clusters_")
     assert abs(second.shear_rate - 1e-3) < 1e-15
+
+
+def test_lines_for_a_cluster_are_left_out_of_the_local_makefile_only(study_table):
+    """local = no (the paper study's slow rates): make sweep's `all` skips the line, which keeps its
+    rule; the SLURM array has every line."""
+    table = study_table("preset log_rate seed gamma_max local\ndemo -2.5 0 5 yes\ndemo -5.0 0 5 no\n")
+    fast, slow = sweeps.parse_table(table)
+    assert fast.local and not slow.local
+    makefile = sweeps.write_makefile(table).read_text()
+    (all_line,) = [line for line in makefile.splitlines() if line.startswith("all:")]
+    assert fast.name in all_line and slow.name not in all_line
+    assert f"{slow.name}/.done-gamma5:" in makefile
+    assert "--array=0-1" in sweeps.write_sbatch(table).read_text()
 
 
 def test_a_folder_name_carries_every_physics_key_and_the_identity_hash(tmp_path):

@@ -30,7 +30,9 @@ from postproc.runfolder import RunFolder
 from yade_scripts.lib import run_config, scene_builder
 
 REQUIRED = ("preset", "log_rate", "seed", "gamma_max")
-OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem")
+OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem", "local")
+# local = no: a line meant for a cluster (sweep.sbatch runs it; make sweep leaves it out of `all`)
+LOCAL_VALUES = ("yes", "no")
 SLURM_DEFAULTS = {"cpus": "1", "time": "1-00:00:00", "mem": "2G"}
 SLURM_TIME = re.compile(r"^(\d+-)?\d{1,2}:\d{2}:\d{2}$|^\d+$")
 SLURM_MEM = re.compile(r"^\d+[KMGT]?$")
@@ -54,6 +56,7 @@ class SweepLine:
     cpus: int
     time: str
     mem: str
+    local: bool = True
 
     @property
     def study(self):
@@ -180,7 +183,10 @@ def parse_table(table):
             variant=values.get("variant", defaults["variant"]), start=values.get("start", defaults["start"]),
             cpus=_number(values.get("cpus", SLURM_DEFAULTS["cpus"]), int, where, "cpus"),
             time=values.get("time", SLURM_DEFAULTS["time"]), mem=values.get("mem", SLURM_DEFAULTS["mem"]),
+            local=values.get("local", "yes") == "yes",
         )
+        if values.get("local", "yes") not in LOCAL_VALUES:
+            raise TableError(f"{where}: local {values['local']!r} must be yes or no")
         if line.preset not in known_presets:
             raise TableError(f"{where}: unknown preset '{line.preset}' (known: {', '.join(known_presets)})")
         if line.variant not in variants:
@@ -222,10 +228,11 @@ def write_makefile(table):
     `all` leaves out the lines whose run is already done (run_status): a run
     unpacked from an archive (postproc/archive.py) or finished by another
     executor is never started again, and its scene (30 000 disks for the paper
-    preset) is not built for it. Their rules stay, to be made by name.
+    preset) is not built for it. It leaves out the lines marked local = no too
+    (meant for a cluster: sweep.sbatch has them). Their rules stay, to be made by name.
     """
     lines = sorted(parse_table(table), key=lambda l: -l.steps * disks_of(l.preset))
-    pending = [l for l in lines if run_status(l) != "done"]
+    pending = [l for l in lines if l.local and run_status(l) != "done"]
     target = study_dir(table) / "sweep.mk"
     target.parent.mkdir(parents=True, exist_ok=True)
     (study_dir(table) / paths.STUDY_LOGS).mkdir(exist_ok=True)
