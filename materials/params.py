@@ -62,9 +62,6 @@ BREAKAGE_CRITERIA = ("spring", "total")
 # Who adds the dashpots: the Python engine (yade_scripts/lib/dashpots.py) or the optional compiled
 # laws of yade_scripts/plugin/ (make plugin YADE_SRC=...; the run needs YADE_PREFIX, make sets it).
 DASHPOT_ENGINES = ("python", "compiled")
-# What makes the collider sort again: the stock trigger (any disk moved its sweep length, the shear
-# flow included) or the plugin's ShearedBoundTracker (motion relative to the flow, and a bound check).
-COLLIDER_TRIGGERS = ("stock", "unsheared")
 
 VARIANT_SCHEMA = {
     "unbonded_law": (lambda x: x in UNBONDED_LAWS, "one of " + ", ".join(UNBONDED_LAWS)),
@@ -78,7 +75,6 @@ VARIANT_SCHEMA = {
     "contact_dashpot": (lambda x: True, "true or false"),
     "breakage_criterion": (lambda x: x in BREAKAGE_CRITERIA, "one of " + ", ".join(BREAKAGE_CRITERIA)),
     "dashpot_engine": (lambda x: x in DASHPOT_ENGINES, "one of " + ", ".join(DASHPOT_ENGINES)),
-    "collider_trigger": (lambda x: x in COLLIDER_TRIGGERS, "one of " + ", ".join(COLLIDER_TRIGGERS)),
 }
 # Keys a variant may leave out, and what it then gets: the behaviour of the runs
 # made before the keys existed (their run.json records only the variant's name).
@@ -90,7 +86,6 @@ VARIANT_DEFAULTS = {
     "contact_dashpot": False,       # true: the paper's tangential dashpot on unbonded contacts too
     "breakage_criterion": "spring", # Eq. 3 on the spring force (stock) or on spring + dashpot ("total")
     "dashpot_engine": "python",     # "compiled": the plugin's laws add the dashpots (needs make plugin)
-    "collider_trigger": "stock",    # "unsheared": the plugin's trigger that ignores the shear flow (needs make plugin)
 }
 # Keys whose value must have a type before its range can be checked: key -> (type test, what it must be)
 VARIANT_TYPES = {
@@ -102,7 +97,6 @@ VARIANT_TYPES = {
     "contact_dashpot": (lambda x: isinstance(x, bool), "a boolean"),
     "breakage_criterion": (lambda x: isinstance(x, str), "a string"),
     "dashpot_engine": (lambda x: isinstance(x, str), "a string"),
-    "collider_trigger": (lambda x: isinstance(x, str), "a string"),
 }
 
 
@@ -164,7 +158,6 @@ class Variant:
     contact_dashpot: bool
     breakage_criterion: str
     dashpot_engine: str = "python"
-    collider_trigger: str = "stock"
 
     @property
     def has_dashpots(self):
@@ -180,11 +173,6 @@ class Variant:
     def uses_compiled_laws(self):
         """The compiled dashpot laws (yade_scripts/plugin/) replace the stock ones in this variant."""
         return self.has_dashpots and self.dashpot_engine == "compiled"
-
-    @property
-    def uses_compiled_trigger(self):
-        """The plugin's ShearedBoundTracker decides when the collider sorts in this variant."""
-        return self.collider_trigger == "unsheared"
 
     def as_dict(self):
         return {f.name: getattr(self, f.name) for f in fields(self)}

@@ -126,14 +126,12 @@ def test_bad_type_of_an_existing_variant_key_is_refused(tmp_path, old, new, key)
 def test_ablations_that_change_the_pair_law_are_left_out_of_the_pair_checks():
     """variants.toml marks frictvisco_norot and frictvisco_newton pair_checks = false (their
     pair-level en/et differ by design), and the dashpot variants (their pairs are checked with the
-    dashpot engine, tests/test_dashpots.py), and the plugin's collider trigger (its pair law is the
-    variant it copies); every other variant, the default first, is checked."""
+    dashpot engine, tests/test_dashpots.py); every other variant, the default first, is checked."""
     checked = params.variant_names(pair_checked=True)
     every = params.variant_names()
     assert set(every) - set(checked) == {"frictvisco_norot", "frictvisco_newton", "bond_dashpots",
                                          "bond_dashpots_total", "paper_dashpots", "bond_dashpots_compiled",
-                                         "bond_dashpots_total_compiled", "paper_dashpots_compiled",
-                                         "frictvisco_unsheared_trigger", "bond_dashpots_compiled_unsheared_trigger"}
+                                         "bond_dashpots_total_compiled", "paper_dashpots_compiled"}
     assert params.load_variant().name in checked
     assert not params.load_variant("frictvisco_norot").rotations
 

@@ -185,58 +185,6 @@ def test_python_engine_matches_the_compiled_law(lattice, tmp_path, python_varian
     assert compiled["power"] == pytest.approx(python["power"], rel=1e-9)
 
 
-TRIGGER_NEEDED = None if hasattr(contact_law.yade.wrapper, contact_law.COMPILED_TRIGGER) else (
-    WHY or "the plugin was built before it had the collider trigger: make plugin YADE_SRC=... again")
-needs_trigger = pytest.mark.skipif(TRIGGER_NEEDED is not None, reason=TRIGGER_NEEDED or "")
-TRIGGER_RATE = 0.01  # 1/t0: the flow moves the top disks 0.011 d a step (L = 22 d, dt 0.05)
-
-
-def _missed_contacts():
-    """Pairs of overlapping disks (minimum image in the sheared cell) that the collider has not put in the
-    interaction container. After a step the positions are the integrator's, a step ahead of the
-    geometry: a pair that has just come into overlap is a potential interaction, real at the next step."""
-    pos = np.array([[b.state.pos[0], b.state.pos[1]] for b in O.bodies])
-    radius = np.array([b.shape.radius for b in O.bodies])
-    cell = np.array(O.cell.hSize)[:2, :2]
-    fractional = np.linalg.solve(cell, pos.T).T
-    delta = fractional[None, :, :] - fractional[:, None, :]
-    delta -= np.round(delta)
-    distance = np.linalg.norm(delta @ cell.T, axis=2)
-    i, j = np.nonzero(np.triu(distance < radius[:, None] + radius[None, :], k=1))
-    return [(a, b) for a, b in zip(i, j) if not O.interactions.has(int(a), int(b))]
-
-
-def _trigger_run(scene, tmp, variant_name, steps=STEPS):
-    tmp.mkdir()
-    run = ShearRun(benchmarks.bench_config(scene, tmp, 10.0, rate=TRIGGER_RATE, variant=variant_name))
-    run.build()
-    collider = next(e for e in O.engines if isinstance(e, contact_law.InsertionSortCollider))
-    sorts_before, positions, missed = collider.numAction, [], []
-    for k in range(steps):
-        O.step()
-        positions.append(np.array([[b.state.pos[0], b.state.pos[1]] for b in O.bodies]))
-        missed += [(k, pair) for pair in _missed_contacts()]
-    return np.array(positions), collider.numAction - sorts_before, missed
-
-
-@needs_trigger
-def test_the_unsheared_trigger_sorts_less_and_misses_no_contact(lattice, tmp_path):
-    """The plugin's collider trigger against the stock one, same scene and start, 300 steps at a
-    rate where the flow alone makes the stock collider sort every ~9 steps: every overlapping pair
-    has its interaction at every step (brute force over all pairs), the collider sorts at most a
-    quarter as often, and the trajectories agree to round-off (the contacts enter the container at
-    other steps, so forces add in another order). Tolerance 1e-9 d: chaotic growth of 1e-16 over
-    300 steps of a few hundred contacts stays far below it (measured in the message)."""
-    stock, stock_sorts, stock_missed = _trigger_run(lattice, tmp_path / "stock", "frictvisco")
-    tracked, tracked_sorts, tracked_missed = _trigger_run(lattice, tmp_path / "tracked",
-                                                          "frictvisco_unsheared_trigger")
-    dx = np.abs(stock - tracked).max()
-    print(f"collider sorts: stock {stock_sorts}, unsheared trigger {tracked_sorts}; max |dx| {dx:.2e} d")
-    assert not stock_missed and not tracked_missed, (stock_missed[:3], tracked_missed[:3])
-    assert stock_sorts >= 25 and tracked_sorts <= stock_sorts / 3, (stock_sorts, tracked_sorts)
-    assert dx <= 1e-9, dx
-
-
 def _environment(with_prefix):
     env = dict(os.environ, PYTHONPATH=f"{ROOT}:/usr/lib/x86_64-linux-gnu/yade-double/py", OMP_NUM_THREADS="1")
     env.pop("YADE_PREFIX", None)

@@ -46,7 +46,6 @@ O = Omega()
 # YADE booted with YADE_PREFIX pointing at the plugin's prefix.
 COMPILED_BOND_LAW = "Law2_ScGeom6D_CohFrictPhys_DashpotCohesion"
 COMPILED_CONTACT_LAW = "Law2_ScGeom_FrictViscoPhys_CundallStrackViscoDashpot"
-COMPILED_TRIGGER = "ShearedBoundTracker"
 PLUGIN_PREFIX = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
                              "build", "plugin", "prefix")
 
@@ -72,17 +71,12 @@ def why_compiled_laws_missing():
 
 
 def check_dashpot_engine(variant):
-    """Refuse, with one line, a variant that needs the plugin (compiled laws or trigger) when this YADE has none."""
+    """Refuse, with one line, a variant that needs the compiled law when this YADE has none."""
     if variant.uses_compiled_laws:
         why = why_compiled_laws_missing()
         if why:
             raise params.ParameterError(f"variant {variant.name!r} (dashpot_engine = 'compiled') needs the compiled "
                                         f"dashpot law: {why}")
-    if variant.uses_compiled_trigger and not hasattr(yade.wrapper, COMPILED_TRIGGER):
-        why = why_compiled_laws_missing() or ("the plugin was built before it had the trigger: "
-                                              "make plugin YADE_SRC=/path/to/yade-2023.02a again")
-        raise params.ParameterError(f"variant {variant.name!r} (collider_trigger = 'unsheared') needs the plugin's "
-                                    f"{COMPILED_TRIGGER}: {why}")
 
 
 def is_bond_law(functor):
@@ -261,16 +255,11 @@ class ContactModel:
             ip2.append(Ip2_ViscElMat_ViscElMat_ViscElPhys())
             law2.append(Law2_ScGeom_ViscElPhys_Basic())
         self.newton = NewtonIntegrator(damping=self.variant.newton_damping, gravity=Vector3(0, 0, 0))
-        integrate = [self.newton]
-        if v.uses_compiled_trigger:  # refPos moves with the flow before the step; the bounds are checked after it
-            tracker = getattr(yade.wrapper, COMPILED_TRIGGER)
-            integrate = [tracker(advect=True, label="flowRefPos"), self.newton,
-                         tracker(advect=False, label="boundCheck")]
         return [
             ForceResetter(),
             InsertionSortCollider([self.bo1], verletDist=self.variant.collider_verlet_dist * m.diameter_small),
             InteractionLoop([self.ig2], ip2, law2),
-            *integrate,
+            self.newton,
             *extra,
         ]
 

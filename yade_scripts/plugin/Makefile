@@ -41,8 +41,8 @@ LIBS      = -L$(SYS_LIBDIR) -Wl,-rpath,$(SYS_LIBDIR) -lyade -lpkg_dem -lpkg_comm
             -lboost_python$(PYVER) -lboost_serialization -lboost_iostreams -lboost_system -lboost_filesystem \
             -lboost_date_time -lboost_regex -lboost_log -lboost_program_options -lboost_thread -lgmp -lmpfr
 
-SRCS = $(HERE)/src/DashpotLaws.cpp $(HERE)/src/ShearedBoundTracker.cpp
-HDRS = $(HERE)/src/DashpotLaws.hpp $(HERE)/src/ShearedBoundTracker.hpp
+SRCS = $(HERE)/src/DashpotLaws.cpp
+HDRS = $(HERE)/src/DashpotLaws.hpp
 SO   = $(BUILD)/lib/libdashpotlaw.so
 
 .PHONY: all check missing-dev-packages dev-packages prefix clean

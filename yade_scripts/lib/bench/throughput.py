@@ -15,10 +15,7 @@ fastest rate of the studies, where rows are densest:
 - bond_dashpots: the same loop with the bond_dashpots variant (the Python dashpot engine,
   yade_scripts/lib/dashpots.py), on fewer steps (it is 15-20x dearer per step);
 - lammps: the exported scene in LAMMPS (lammps_peer.py) for the bare block's steps, in
-  its own process in a throw-away venv; the time is LAMMPS's own loop time;
-- run_loop_unsheared: the run loop with the plugin's collider trigger (variant
-  frictvisco_unsheared_trigger: the collider sorts when a disk moves relative to the shear
-  flow), only when the optional plugin is loaded (make plugin).
+  its own process in a throw-away venv; the time is LAMMPS's own loop time.
 Setup (building the scene in YADE, reading the data file in LAMMPS) is outside every
 block. Each block records its wall seconds, the CPU seconds of its process and the load
 average when it starts. Rates are disk-steps per second: "per core" from CPU seconds
@@ -37,7 +34,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import yade.wrapper
 from yade import Omega
 
 from materials import params
@@ -53,8 +49,7 @@ DASHPOT_STEPS = {"demo": 189, "lite": 63}  # paper: not timed unless asked (--da
 DASHPOT_VARIANT = "bond_dashpots"
 ROUNDS = 3
 DEFAULT_VENV = paths.RESULTS / "lammps_venv"
-TRIGGER_VARIANT = "frictvisco_unsheared_trigger"
-LOOPS = ("bare", "run_loop", "bond_dashpots", "lammps", "run_loop_unsheared")
+LOOPS = ("bare", "run_loop", "bond_dashpots", "lammps")
 JSON_NAME = "throughput.json"
 
 
@@ -90,16 +85,9 @@ def run_loop_block(config):
     with open(run.timeseries, "a") as handle:  # row 0: once per run, not per step
         run.record(handle)
     run.inside["seconds_in_rows"] = 0.0
-    sorts = collider_sorts()
     wall, cpu = _timed(run.loop)
     return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "rows": run.state["rows"] - 1,
-            "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds),
-            "collider_sorts": collider_sorts() - sorts}
-
-
-def collider_sorts():
-    """How many times the scene's collider has run (InsertionSortCollider.numAction)."""
-    return next(e.numAction for e in O.engines if isinstance(e, yade.wrapper.InsertionSortCollider))
+            "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds)}
 
 
 def yade_block(function, scene, steps, **keys):
@@ -153,8 +141,7 @@ def summarise(blocks, disks):
         per_core = [rate_of(b, disks, "cpu_s") for b in mine if b.get("cpu_s")]
         out[f"{loop}_disk_steps_per_s_range"] = [min(per_core), max(per_core)] if per_core else None
     ratios = {}
-    for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("bond_dashpots", "run_loop"),
-                     ("run_loop_unsheared", "run_loop"), ("run_loop_unsheared", "lammps")):
+    for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("bond_dashpots", "run_loop")):
         for kind, key in (("", "cpu_s"), ("_wall", "wall_s")):
             paired = []
             for round_ in sorted({b["round"] for b in blocks}):
@@ -182,8 +169,6 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
                                                          variant=DASHPOT_VARIANT)))
     if lammps.peer is not None:
         plan.append(("lammps", lambda: lammps.block(steps)))
-    if hasattr(yade.wrapper, "ShearedBoundTracker"):
-        plan.append(("run_loop_unsheared", lambda: yade_block(run_loop_block, scene, steps, variant=TRIGGER_VARIANT)))
     blocks, load_start = [], os.getloadavg()
     print(f"{preset}: {disks} disks, {bonds} bonds; {rounds} rounds of {', '.join(k for k, _ in plan)} "
           f"({steps} steps{f', dashpots {dashpot_steps}' if dashpot_steps else ''}); load {_load(load_start)}",
@@ -213,8 +198,6 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
               "bonds": bonds, "rounds": rounds, "block_steps": steps, "dashpot_block_steps": dashpot_steps or None,
               "dashpot_variant": DASHPOT_VARIANT, "lammps_skin": lammps_skin, **summarise(blocks, disks),
               "load": [list(load_start), list(os.getloadavg())], "blocks": blocks}
-    if not hasattr(yade.wrapper, "ShearedBoundTracker"):
-        result["run_loop_unsheared_skipped"] = "the optional plugin is not loaded (make plugin YADE_SRC=...)"
     if not dashpot_steps:
         result["bond_dashpots_skipped"] = "not timed on this preset (15-20x dearer per step; --dashpots-everywhere)"
     if skipped or lammps.peer is None:
@@ -304,8 +287,7 @@ def report_line(preset, p):
     return (f"{preset}: per core bare {fmt(p['bare_disk_steps_per_s'])}, run loop {fmt(p['run_loop_disk_steps_per_s'])}, "
             f"bond_dashpots {fmt(p['bond_dashpots_disk_steps_per_s'])}, LAMMPS {fmt(p['lammps_disk_steps_per_s'])} "
             f"disk-steps/s; run loop / LAMMPS {fmt(r['run_loop_over_lammps'])}, run loop / bare "
-            f"{fmt(r['run_loop_over_bare'])}, unsheared trigger / run loop {fmt(r['run_loop_unsheared_over_run_loop'])}, "
-            f"/ LAMMPS {fmt(r['run_loop_unsheared_over_lammps'])}; load {_load(p['load'][0])} -> {_load(p['load'][1])}"
+            f"{fmt(r['run_loop_over_bare'])}; load {_load(p['load'][0])} -> {_load(p['load'][1])}"
             + (f"; LAMMPS skipped: {p['lammps_skipped']}" if p.get("lammps_skipped") else ""))
 
 
