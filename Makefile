@@ -128,7 +128,7 @@ plugin-clean: ## remove build/plugin/
 	$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin clean
 
 ##@ Studies (long; resumable: run them again to continue)
-.PHONY: ensemble lite paper study-onset study-accuracy study-readings stability verify-contact
+.PHONY: ensemble lite paper study-onset study-accuracy study-readings study-paper redraw-paper stability verify-contact
 ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~15 min on 2 cores) -> reports/ensemble.md
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/ensemble.table
 	$(MAKE) --no-print-directory figures report STUDY=ensemble
@@ -172,6 +172,20 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 	  --default-variant $(call TOML_VALUE,materials/variants.toml,default)
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_variants runs/accuracy_variants
 	cd $(ROOT) && $(PYTHON) -m postproc.report runs/accuracy_variants
+
+# The paper-scene study: today's model, and the bond dashpots where the optional plugin is built.
+PAPER_STUDIES = paper_study $(if $(wildcard $(PLUGIN_PREFIX)/lib/x86_64-linux-gnu/yade-double/libdashpotlaw.so),paper_study_dashpots)
+study-paper: have-yade ## the paper scene (30 000 disks), 3 rates x 5 seeds, both models; resumes from results/ -> reports/paper_study*.md
+	@$(if $(filter paper_study_dashpots,$(PAPER_STUDIES)),,echo "study-paper: the bond-dashpot model needs the optional plugin (make plugin YADE_SRC=...): only today's model runs")
+	for study in $(PAPER_STUDIES); do \
+	  if [ -d results/$$study ]; then $(MAKE) --no-print-directory unpack STUDY=$$study || exit 1; fi; \
+	  $(MAKE) --no-print-directory plan TABLE=materials/sweeps/$$study.table; \
+	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; \
+	  $(MAKE) --no-print-directory archive STUDY=$$study && $(MAKE) --no-print-directory redraw STUDY=$$study || exit 1; done
+
+redraw-paper: ## the paper-scene study's figures and reports from its committed results/ only (no YADE, no run)
+	for study in paper_study paper_study_dashpots; do \
+	  if [ -d results/$$study ]; then $(MAKE) --no-print-directory redraw STUDY=$$study || exit 1; fi; done
 
 STABILITY_OUT = $(if $(VARIANT),results/stability_$(VARIANT),results)
 stability: have-yade ## pair-level dt scan and critical time steps against theory -> results/stability.json (VARIANT=v: results/stability_v/)

@@ -389,7 +389,7 @@ def plan(table, throughput):
         used[preset] = throughput_for(preset, measured)
         rate, source, note = used[preset]
         print(f"throughput for {preset}: {rate:.3g} disk-steps/s ({note})")
-    total_hours = total_bytes = 0.0
+    total_hours = total_bytes = local_hours = 0.0
     print(f"{'run':40s} {'disks':>6s} {'steps':>10s} {'disk-steps/s':>12s} {'core-h':>8s} {'disk MB':>8s}")
     for line in lines:
         disks = disks_of(line.preset)
@@ -400,10 +400,16 @@ def plan(table, throughput):
         size = disks * (snapshots * SNAPSHOT_BYTES_PER_DISK + CHECKPOINT_BYTES_PER_DISK) + rows * ROW_BYTES
         total_hours += hours
         total_bytes += size
-        print(f"{line.name:40s} {disks:6d} {line.steps:10d} {rate:12.3g} {hours:8.2f} {size / 1e6:8.1f}")
+        local_hours += hours if line.local else 0.0
+        print(f"{line.name:40s} {disks:6d} {line.steps:10d} {rate:12.3g} {hours:8.2f} {size / 1e6:8.1f}"
+              + ("" if line.local else "  (cluster)"))
     rates = ", ".join(f"{p} {r:.3g}" + (f" (from {s})" if s not in (p, None) else "") for p, (r, s, _) in used.items())
     print(f"{Path(table).name}: {len(lines)} runs, {total_hours:.1f} core-hours at {rates} disk-steps/s, "
           f"{total_bytes / 1e9:.2f} GB")
+    local = [line for line in lines if line.local]
+    if len(local) < len(lines):
+        print(f"{Path(table).name}: of which {len(local)} runs, {local_hours:.1f} core-hours for make sweep here; "
+              f"the {len(lines) - len(local)} lines marked local = no are for a cluster (make slurm)")
     return total_hours, total_bytes
 
 
