@@ -7,9 +7,9 @@ needed). With it (make test sets YADE_PREFIX when build/plugin/ exists):
     lattice clusters that touch and break for 300 steps; a stock run is byte-identical with and
     without YADE_PREFIX (the plugin's prefix loaded);
 (b) the Python engine (dashpots.py) against the compiled laws, same scene and start, both breakage
-    criteria: positions within round-off over 300 steps. Measured here: max |dx| 7.1e-15 d (cell
-    L = 22 d: a few ulps), dissipation 4e-15 / 3.5e-14 relative, the same bonds broken; tolerance
-    1e-12 d and 1e-12.
+    criteria: positions within round-off over 300 steps at dt 0.04 (the lattice's limit with the
+    dashpots). Measured here: max |dx| 7.1e-15 / 1.1e-14 d (cell L = 22 d: a few ulps), dissipation
+    3.3e-15 / 5.4e-14 relative, the same bonds broken; tolerance 1e-12 d and 1e-12.
 The refusal of a compiled variant without the plugin (exit 2, one line) runs in every case.
 """
 import os
@@ -38,6 +38,8 @@ STEPS = 300
 # and bonds break in shear and tension from the first steps; a row of clusters across y = 0
 LATTICE = dict(clusters_per_side=2, cluster_radius=6.0, spacing=11.0, y_shift=5.5)
 POSITION_TOLERANCE = 1e-12   # in d; measured 7.1e-15
+# the bond dashpots bring the lattice network's critical step to 0.082 t0: runs accept dt <= 0.041
+LATTICE_DT = 0.04
 DISSIPATION_TOLERANCE = 1e-12  # relative; measured 4e-15 (spring), 3.5e-14 (total)
 
 
@@ -115,11 +117,16 @@ def test_zero_dashpots_are_the_stock_law_on_a_pair_through_breakage(zero_dashpot
     assert not differing, f"broken in {how}: first differing step {differing[0]} of {len(stock)}"
 
 
-def _scene_history(scene, tmp, variant_name, steps=STEPS):
+def _built_run(scene, tmp, variant_name):
+    """A shear run of the lattice scene with the variant, built (gamma 0) and not stepped."""
     tmp.mkdir()
-    config = benchmarks.bench_config(scene, tmp, 10.0, variant=variant_name)
-    run = ShearRun(config)
+    run = ShearRun(benchmarks.bench_config(scene, tmp, 10.0, variant=variant_name, dt=LATTICE_DT))
     run.build()
+    return run
+
+
+def _scene_history(scene, tmp, variant_name, steps=STEPS):
+    run = _built_run(scene, tmp, variant_name)
     history, contacts = [], 0
     for k in range(steps):
         shear_run.steps(1)
@@ -145,10 +152,8 @@ def test_zero_dashpots_are_the_stock_laws_on_a_sheared_lattice_scene(zero_dashpo
 
 
 def _python_engine_run(scene, tmp, variant_name, steps=STEPS):
-    tmp.mkdir()
-    config = benchmarks.bench_config(scene, tmp, 10.0, variant=variant_name)
-    run = ShearRun(config)
-    run.build()
+    run = _built_run(scene, tmp, variant_name)
+    config = run.config
     positions = []
     for k in range(steps):
         O.step()
@@ -210,7 +215,7 @@ def test_a_stock_run_is_byte_identical_with_the_plugin_prefix(lattice, tmp_path)
 def test_a_compiled_variant_without_the_plugin_is_refused_before_it_runs(lattice, tmp_path):
     run_file = tmp_path / "run.toml"
     run_file.write_text(f'scene = "{lattice}"\nshear_rate = 0.01\ngamma_max = 0.1\noutput = "{tmp_path / "out"}"\n'
-                        'variant = "paper_dashpots_compiled"\n')
+                        f'variant = "paper_dashpots_compiled"\ndt = {LATTICE_DT}\n')
     done = subprocess.run(["yade", "-n", "-x", str(ROOT / "yade_scripts" / "shear.py"), str(run_file)],
                           env=_environment(False), capture_output=True, text=True, timeout=300)
     assert done.returncode == 2, done.stderr
