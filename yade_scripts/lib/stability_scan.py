@@ -86,6 +86,9 @@ def main(argv):
     try:
         material = params.load_material()
         variant = params.load_variant(names[0] if names else None)
+        if variant.has_dashpot_engine:  # the pair cases step bare laws, without the Python engine
+            raise params.ParameterError(f"variant {variant.name!r} adds its dashpots by the Python engine, which "
+                                        "the pair cases do not run: scan its compiled twin (make plugin)")
         cfg = stability.load_config()
     except params.ParameterError as error:
         print(f"stability_scan: {error}", file=sys.stderr)
