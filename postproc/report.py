@@ -19,7 +19,6 @@ figures' default parameters; the only typed-in numbers are the paper's
 (postproc/paper.py).
 """
 import argparse
-from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
@@ -156,14 +155,20 @@ def related_section(study, output):
     return "\n".join(lines + [""])
 
 
+def newest_finish(study):
+    """When the study's last run finished, from the runs' records: the report's date, the same
+    whenever and wherever it is redrawn (an archived study's report equals the committed one)."""
+    stamps = [r.info.get("finished") for r in study.runs if isinstance(r.info.get("finished"), str)]
+    return max(stamps) if stamps else "never"
+
+
 def header(study, title):
     partial = sum(r.partial for r in study.used)
     return [
         f"# Study `{study.name}`: {title}",
         "",
-        f"Generated {datetime.now(timezone.utc).strftime('%Y-%m-%d %H:%M UTC')} by "
-        f"`python3 -m postproc.report {study.path}` from the run folders in `{study.path}`; "
-        "every number below is computed from them.",
+        f"Made by `python3 -m postproc.report {study.path}` from the run folders in `{study.path}` "
+        f"(the newest finished {newest_finish(study)}); every number below is computed from them.",
         "",
         f"{len(study.runs)} runs read, {len(study.used)} used ({partial} partial: still running), "
         f"{len(study.runs) - len(study.used)} not used, {len(study.skipped)} folders skipped as not runs.",

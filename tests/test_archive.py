@@ -123,7 +123,7 @@ def masked(text, figures):
     the failed run (read in the runs, absent from the archive) and the blank lines."""
     text = text.replace(str(figures.name), "FIGURES").replace(", scenes/synthetic_seed03.npz", "")
     return [line for line in text.splitlines()
-            if line.strip() and not line.startswith("Generated ") and FAILED_RUN not in line
+            if line.strip() and not line.startswith("Made by ") and FAILED_RUN not in line
             and "runs read" not in line and "stress rows skip" not in line]
 
 
@@ -161,6 +161,10 @@ def test_report_and_figures_from_the_archive_equal_those_from_the_runs(study_dir
                                  "--n-boot", str(N_BOOT)])
         out[kind] = (claims, output.read_text(), figures)
     (claims, text, figures), (claims_a, text_a, figures_a) = out["runs"], out["archive"]
+    # redrawn later, the archive's report is the same bytes: it is dated by its runs, not the clock
+    again = tmp_path / "again.md"
+    report.main([str(archive_dir), "--figures", str(figures_a), "--output", str(again), "--n-boot", str(N_BOOT)])
+    assert again.read_text() == text_a
     # the claims read time series (gzipped losslessly) and bonds (integers, exact): equal exactly
     assert [c.__dict__ for c in claims] == [c.__dict__ for c in claims_a]
     assert "stress rows skip 12 snapshot(s) without disk_stress" in text_a and "stress rows skip" not in text
