@@ -143,14 +143,19 @@ def figure_section(study, figures, output):
 
 
 def related_section(study, output):
-    """Links to the reports of the research studies beside output (only those that exist)."""
+    """Links to the reports of the research studies beside output (only those that exist). An
+    archived study (results/<study>) links none: its report must be the same on every machine."""
     lines = ["## Other studies", ""]
+    archived = Path(study.path).resolve().is_relative_to(paths.RESULTS)
     found = [(name, kind) for name, kind in RELATED
-             if name != study.name and (Path(output).parent / f"{name}.md").exists()]
+             if name != study.name and (Path(output).parent / f"{name}.md").exists()
+             and not archived]
     for name, kind in found:
         lines.append(f"- {RESEARCH[kind][1].capitalize()} (`runs/{name}`): see "
                      f"[reports/{name}.md]({name}.md)")
-    if not found:
+    if archived:
+        lines.append("Not linked from an archived study, whose report reads its archive only (`reports/` has the others).")
+    elif not found:
         lines.append("None reported yet (`make study-onset`, `make study-accuracy`).")
     return "\n".join(lines + [""])
 
