@@ -19,7 +19,8 @@ STUDY ?= demo
 # started from here boots with its prefix (the installed libs plus the plugin; stock runs are
 # byte-identical with it, tests/test_plugin.py), so that variants with dashpot_engine = "compiled" run.
 PLUGIN_PREFIX := $(ROOT)/build/plugin/prefix
-ifneq ($(wildcard $(PLUGIN_PREFIX)/lib/x86_64-linux-gnu/yade-double/libdashpotlaw.so),)
+PLUGIN_BUILT := $(wildcard $(PLUGIN_PREFIX)/lib/x86_64-linux-gnu/yade-double/libdashpotlaw.so)
+ifneq ($(PLUGIN_BUILT),)
 export YADE_PREFIX ?= $(PLUGIN_PREFIX)
 endif
 STUDY_OF = $(basename $(notdir $(1)))
@@ -155,7 +156,7 @@ study-readings: have-yade ## what explains each disagreement: 6 arms (dashpots, 
 	cd $(ROOT) && $(PYTHON) -m postproc.studies.readings runs/readings
 	cd $(ROOT) && $(PYTHON) -m postproc.report runs/readings
 
-ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow $(if $(wildcard $(PLUGIN_PREFIX)/lib/x86_64-linux-gnu/yade-double/libdashpotlaw.so),accuracy_dt_dashpots)
+ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow $(if $(PLUGIN_BUILT),accuracy_dt_dashpots)
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md
 	$(MAKE) --no-print-directory stability
 	@# a failed run is a result here (viscel overlaps at 10^-2.5): the charts count it, so go on
@@ -174,7 +175,7 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 	cd $(ROOT) && $(PYTHON) -m postproc.report runs/accuracy_variants
 
 # The paper-scene study: today's model, and the bond dashpots where the optional plugin is built.
-PAPER_STUDIES = paper_study $(if $(wildcard $(PLUGIN_PREFIX)/lib/x86_64-linux-gnu/yade-double/libdashpotlaw.so),paper_study_dashpots)
+PAPER_STUDIES = paper_study $(if $(PLUGIN_BUILT),paper_study_dashpots)
 study-paper: have-yade ## the paper scene (30 000 disks), 3 rates x 5 seeds, both models; resumes from results/ -> reports/paper_study*.md
 	@$(if $(filter paper_study_dashpots,$(PAPER_STUDIES)),,echo "study-paper: the bond-dashpot model needs the optional plugin (make plugin YADE_SRC=...): only today's model runs")
 	for study in $(PAPER_STUDIES); do \
