@@ -147,9 +147,8 @@ def related_section(study, output):
     archived study (results/<study>) links none: its report must be the same on every machine."""
     lines = ["## Other studies", ""]
     archived = Path(study.path).resolve().is_relative_to(paths.RESULTS)
-    found = [(name, kind) for name, kind in RELATED
-             if name != study.name and (Path(output).parent / f"{name}.md").exists()
-             and not archived]
+    found = [] if archived else [(name, kind) for name, kind in RELATED
+                                 if name != study.name and (Path(output).parent / f"{name}.md").exists()]
     for name, kind in found:
         lines.append(f"- {RESEARCH[kind][1].capitalize()} (`runs/{name}`): see "
                      f"[reports/{name}.md]({name}.md)")

@@ -80,12 +80,13 @@ def print_case_table(cases):
 
 def main(argv):
     names = argv
+    name = names[0] if names else None  # None: the default variant, written to results/ itself
     if len(names) > 1:
         print("usage: yade -n -x yade_scripts/stability_scan.py [VARIANT]", file=sys.stderr)
         sys.exit(2)
     try:
         material = params.load_material()
-        variant = params.load_variant(names[0] if names else None)
+        variant = params.load_variant(name)
         if variant.has_dashpot_engine:  # the pair cases step bare laws, without the Python engine
             raise params.ParameterError(f"variant {variant.name!r} adds its dashpots by the Python engine, which "
                                         "the pair cases do not run: scan its compiled twin (make plugin)")
@@ -94,7 +95,7 @@ def main(argv):
         print(f"stability_scan: {error}", file=sys.stderr)
         sys.exit(2)
     sc = cfg["sheared_cluster"]
-    stability_results, pair_results = paths.stability_results(names[0] if names else None)
+    stability_results, pair_results = paths.stability_results(name)
     defaults = params.read_toml(run_config.DEFAULTS_FILE)
     header = {"variant": variant.as_dict(), "material": material.as_dict(), "config": cfg,
               "yade_version": yade.config.version, "project_commit": project_commit()}

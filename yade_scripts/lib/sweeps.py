@@ -174,6 +174,8 @@ def parse_table(table):
                     raise TableError(f"{where}: '=' in column '{key}' but there is no line above")
                 values[key] = previous[key]
         previous = values
+        if values.get("local", "yes") not in LOCAL_VALUES:
+            raise TableError(f"{where}: local {values['local']!r} must be yes or no")
         line = SweepLine(
             table=table, lineno=lineno, preset=values["preset"],
             log_rate=_number(values["log_rate"], float, where, "log_rate"),
@@ -185,8 +187,6 @@ def parse_table(table):
             time=values.get("time", SLURM_DEFAULTS["time"]), mem=values.get("mem", SLURM_DEFAULTS["mem"]),
             local=values.get("local", "yes") == "yes",
         )
-        if values.get("local", "yes") not in LOCAL_VALUES:
-            raise TableError(f"{where}: local {values['local']!r} must be yes or no")
         if line.preset not in known_presets:
             raise TableError(f"{where}: unknown preset '{line.preset}' (known: {', '.join(known_presets)})")
         if line.variant not in variants:
