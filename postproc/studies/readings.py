@@ -152,22 +152,10 @@ def effect_cell(effect):
     return f"{fmt(diff)} [{fmt(low)}, {fmt(high)}]{mark}"
 
 
-def report_section(output, source=None):
-    """The section "What explains each disagreement", from the json (default result_file())."""
-    source = result_file() if source is None else source
-    lines = ["## What explains each disagreement", ""]
-    if not source.exists():
-        return "\n".join(lines + ["Not measured yet (`make study-readings`).", ""])
-    data = json.loads(source.read_text())
+def effect_tables(data):
+    """One Markdown table per quantity: the baseline's value and each arm's effect, per scene and rate."""
     arms = sorted({arm for rates in data["effects"].values() for cell in rates.values() for arm in cell})
-    lines += [f"Each arm changes one reading of the paper against {data['baseline']} ({paths.display(source)}). "
-              f"A cell is the arm's mean over seeds minus the baseline's at the same scene and rate, with its "
-              f"{fmt(100 * data['level'])} % Welch interval; * marks an interval that excludes 0 (the reading "
-              "matters there). An onset of a run that never reaches its threshold counts at the run's last strain, "
-              "so its mean is then a lower bound.", ""]
-    if data["failed_runs"]:
-        lines += ["Runs stopped by a numerical failure (counted, not used): "
-                  + "; ".join(f"{cell}: {n}" for cell, n in sorted(data["failed_runs"].items())) + ".", ""]
+    lines = []
     for name, description in data["quantities"].items():
         rows = []
         for scene, rates in data["effects"].items():
@@ -176,6 +164,25 @@ def report_section(output, source=None):
                 rows.append([scene, f"10^{float(log_rate):g}", f"{fmt(base[0])} (n {base[2]})"]
                             + [effect_cell(cell[arm][name]) if arm in cell else "-" for arm in arms])
         lines += [f"### {description}", "", table(["scene", "gamma_dot*", "baseline"] + arms, rows), ""]
+    return lines
+
+
+def report_section(output, source=None):
+    """The section "What explains each disagreement", from the json (default result_file())."""
+    source = result_file() if source is None else source
+    lines = ["## What explains each disagreement", ""]
+    if not source.exists():
+        return "\n".join(lines + ["Not measured yet (`make study-readings`).", ""])
+    data = json.loads(source.read_text())
+    lines += [f"Each arm changes one reading of the paper against {data['baseline']} ({paths.display(source)}). "
+              f"A cell is the arm's mean over seeds minus the baseline's at the same scene and rate, with its "
+              f"{fmt(100 * data['level'])} % Welch interval; * marks an interval that excludes 0 (the reading "
+              "matters there). An onset of a run that never reaches its threshold counts at the run's last strain, "
+              "so its mean is then a lower bound.", ""]
+    if data["failed_runs"]:
+        lines += ["Runs stopped by a numerical failure (counted, not used): "
+                  + "; ".join(f"{cell}: {n}" for cell, n in sorted(data["failed_runs"].items())) + ".", ""]
+    lines += effect_tables(data)
     rows = []
     for scene, by_arm in data["pxy_rate_slopes"].items():
         base = by_arm.get(data["baseline"], [float("nan")] * 2)

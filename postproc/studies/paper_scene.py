@@ -1,0 +1,233 @@
+"""The paper-scene study, both models and three scales: python3 -m postproc.studies.paper_scene [STUDY ...]
+
+make study-paper runs the paper's scene (30 000 disks) with today's model
+(paper_study) and with the paper's bond dashpots (paper_study_dashpots,
+compiled law), and the same lines on the demo and lite scenes (paper_rungs,
+paper_rungs_dashpots). This module reads those studies as one (by default
+their committed archives in results/, those present) and writes
+figures/paper_scene/paper_scene.json and reports/paper_scene.md:
+- the paper's claims for each model and scene (postproc.studies.claims),
+- the two models side by side: the dashpot model's mean minus today's model's
+  at the same scene and rate, with a 95 % Welch interval, on the quantities of
+  the readings study (postproc.studies.readings),
+- the scale rungs: each smaller scene's errors against the paper scene, with
+  its cost per unit strain (postproc.studies.accuracy_scene).
+The figures 2-6 at the paper's scale are in each model's own report
+(reports/paper_study.md, reports/paper_study_dashpots.md).
+"""
+import argparse
+import dataclasses
+import math
+from pathlib import Path
+
+from postproc import cli, estimates, paths
+from postproc.report import newest_finish
+from postproc.runs import Study, group_by, group_by_rate, open_study, usable_runs
+from postproc.studies import accuracy_scene, claims, readings
+from postproc.text import fmt, fmt_interval, link, rate_text, seeds_text, table
+
+NAME = "paper_scene"
+STUDIES = ("paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_dashpots")
+REFERENCE_PRESET = "paper"
+MODEL_OF_VARIANT = {readings.BASELINE_VARIANT: readings.BASELINE}
+
+
+def result_file(figures_dir=None):
+    """figures/paper_scene/paper_scene.json (or in the given figures folder)."""
+    return cli.result_file(NAME, figures_dir, NAME)
+
+
+def default_sources():
+    """The archives of the paper-scene studies that exist in results/."""
+    return [paths.RESULTS / s for s in STUDIES if (paths.RESULTS / s).is_dir()]
+
+
+def model_of(run):
+    """today's model for the stock variant, else the variant's name."""
+    variant = run.config.get("variant", readings.BASELINE_VARIANT)
+    return MODEL_OF_VARIANT.get(variant, variant)
+
+
+def merged(sources, finished_only=False):
+    """The runs of several study folders read as one study named paper_scene."""
+    runs, skipped = [], []
+    for source in sources:
+        study = open_study(source, finished_only)
+        runs += study.runs
+        skipped += study.skipped
+    used = usable_runs(runs, finished_only)
+    return Study(paths.RESULTS / NAME, runs, skipped, used, group_by_rate(used), finished_only)
+
+
+def subset(study, runs):
+    return Study(study.path, runs, [], runs, group_by_rate(runs), study.finished_only)
+
+
+def cells(study):
+    """{model: {preset: [runs]}}, presets by increasing disk count."""
+    out = {}
+    for model, runs in group_by(study.used, model_of).items():
+        by_preset = group_by(runs, lambda r: r.preset)
+        out[model] = dict(sorted(by_preset.items(), key=lambda kv: max(r.n_disks for r in kv[1])))
+    return out
+
+
+# ---------------------------------------------------------------- measurements
+
+def run_rows(study):
+    """Per model, scene and rate: runs, seeds, strains reached and wall time (one core per run)."""
+    rows = []
+    for model, by_preset in cells(study).items():
+        for preset, runs in by_preset.items():
+            for log_rate, rs in group_by_rate(runs).items():
+                wall = [r.wall_time_s for r in rs]
+                rows.append({"model": model, "preset": preset, "log_rate": log_rate, "runs": len(rs),
+                             "partial": sum(r.partial for r in rs), "seeds": [r.seed for r in rs],
+                             "disks": max(r.n_disks for r in rs),
+                             "gamma_reached": [min(r.gamma_reached for r in rs), max(r.gamma_reached for r in rs)],
+                             "core_hours": sum(wall) / 3600, "minutes_per_run": sum(wall) / len(wall) / 60})
+    return rows
+
+
+def claim_rows(study, n_boot):
+    """{model: {preset: [the claims table's rows as dicts]}}."""
+    return {model: {preset: [dataclasses.asdict(c) for c in claims.compute_claims(subset(study, runs), n_boot)[0]]
+                    for preset, runs in by_preset.items()}
+            for model, by_preset in cells(study).items()}
+
+
+def scale_rungs(study):
+    """{model: {log_rate: accuracy_scene.compare(...)}} where the paper scene and a smaller one both ran."""
+    out = {}
+    for model, runs in group_by(study.used, model_of).items():
+        for log_rate, rs in group_by_rate(runs).items():
+            by_preset = accuracy_scene.by_preset(rs)
+            if REFERENCE_PRESET in by_preset and len(by_preset) > 1:
+                measured = {p: accuracy_scene.scene_measurements(prs) for p, prs in by_preset.items()}
+                out.setdefault(model, {})[str(log_rate)] = accuracy_scene.compare(measured)
+    return out
+
+
+def measure(study, sources, n_boot=estimates.N_BOOTSTRAP):
+    return {"sources": [str(paths.display(Path(s).resolve())) for s in sources],
+            "newest_finish": newest_finish(study), "runs_read": len(study.runs), "runs_used": len(study.used),
+            "runs": run_rows(study), "claims": claim_rows(study, n_boot),
+            # readings.arm_of calls a run of another variant by its name: the dashpot model is an arm
+            "models": readings.measure(study), "scales": scale_rungs(study)}
+
+
+# ---------------------------------------------------------------- report
+
+def value_cell(claim):
+    """'0.31 [0.24, 0.38]: agrees' (the value and its interval as the claims table has them)."""
+    value = claim["value"]
+    number = f"{fmt(value)} {fmt_interval(claim['interval'])}" if value is not None and math.isfinite(value) else "n/a"
+    return f"{number}: {claim['verdict']}"
+
+
+def claims_section(data):
+    """Claims at the paper's scale for both models, then every scene's verdicts."""
+    models = list(data["claims"])
+    paper = {m: {c["claim"]: c for c in data["claims"][m].get(REFERENCE_PRESET, [])} for m in models}
+    names = list(dict.fromkeys(name for m in models for name in paper[m]))
+    lines = ["## The claims at the paper's scale, both models", "",
+             "Each cell: our value, its 95 % interval and the verdict (the rule and the allowed ranges are those "
+             "of the per-model reports).", ""]
+    if names:
+        rows = [[name, next(paper[m][name]["paper"] for m in models if name in paper[m])]
+                + [value_cell(paper[m][name]) if name in paper[m] else "not run" for m in models] for name in names]
+        lines += [table(["claim", "paper (allowed range)", *models], rows), ""]
+    else:
+        lines += ["No paper-scene run yet.", ""]
+    header, columns = ["claim"], []
+    for m in models:
+        for preset in data["claims"][m]:
+            header.append(f"{m}: {preset}")
+            columns.append({c["claim"]: c["verdict"] for c in data["claims"][m][preset]})
+    every = list(dict.fromkeys(name for col in columns for name in col))
+    lines += ["## What each scene gets right", "",
+              "The verdict on each claim for each model and scene (the demo and lite scenes run the paper "
+              "scene's lines: same rates, time steps and strains).", "",
+              table(header, [[name] + [col.get(name, "-") for col in columns] for name in every]), ""]
+    return lines
+
+
+def models_section(data):
+    """The dashpot model minus today's model, per scene and rate (the readings study's effect tables)."""
+    models = data["models"]
+    lines = ["## The two models side by side", ""]
+    if not any(cell for rates in models["effects"].values() for cell in rates.values()):
+        return lines + ["Only one model has run so far.", ""]
+    lines += [f"The bond-dashpot model's mean over seeds minus {models['baseline']}'s at the same scene and rate, "
+              f"with its {fmt(100 * models['level'])} % Welch interval; * marks an interval that excludes 0. "
+              "An onset of a run that never reaches its threshold counts at the run's last strain.", ""]
+    return lines + readings.effect_tables(models)
+
+
+def scales_section(data, figures, output):
+    lines = ["## The scale rungs: speed against accuracy", ""]
+    if not data["scales"]:
+        return lines + ["Needs the paper scene and a smaller one at the same rate and model.", ""]
+    lines += [f"Each scene's transient means (gamma >= {fmt(accuracy_scene.GAMMA_FROM)}) and alpha at its last "
+              "snapshot against the paper scene's, with twice the combined seed-to-seed standard error "
+              "(postproc.studies.accuracy_scene): a scene is adequate when ln<k>, -Pxy and alpha all stay within "
+              "it. Cost: wall time per unit strain of one run on one core, the runs two at a time on this "
+              "2-core machine. The clusters of the demo scene are half the size (250/500 disks), which "
+              "ln(<k>/<k>_0) removes from ln<k>.", ""]
+    for model, result in data["scales"].items():
+        lines += [f"### {model}", "",
+                  table(["gamma_dot*", "scene", "disks", "runs", "wall s per strain", "ln<k>", "-Pxy", "alpha",
+                         "ln<k> error", "ln(<k>/<k>_0) error", "-Pxy error", "alpha error", "adequate",
+                         "onset", "<k>/<k>(0) at the paper's onset"], accuracy_scene.report_rows(result)), ""]
+    lines += [f"![Scale rungs: error against the paper scene over cost]({link(Path(figures) / f'{NAME}.png', output)})", ""]
+    return lines
+
+
+def runs_section(data):
+    rows = [[r["model"], r["preset"], rate_text(r["log_rate"]), r["disks"], r["runs"], r["partial"],
+             seeds_text(r["seeds"]), f"{fmt(r['gamma_reached'][0])}..{fmt(r['gamma_reached'][1])}",
+             fmt(r["core_hours"]), fmt(r["minutes_per_run"])] for r in data["runs"]]
+    return ["## Runs", "",
+            table(["model", "scene", "gamma_dot*", "disks", "runs", "partial", "seeds", "gamma reached",
+                   "core-hours", "wall min per run"], rows), ""]
+
+
+def report_text(data, figures, output):
+    sources = " ".join(data["sources"])
+    return "\n".join([
+        "# The paper's scene: both models, three scales", "",
+        f"Made by `python3 -m postproc.studies.paper_scene {sources}` (the newest run finished "
+        f"{data['newest_finish']}); every number below is computed from those run folders. "
+        f"{data['runs_read']} runs read, {data['runs_used']} used. The figures 2-6 of the paper scene are in "
+        "the per-model reports: [today's model](paper_study.md), [bond dashpots](paper_study_dashpots.md).", "",
+        *runs_section(data), *claims_section(data), *models_section(data), *scales_section(data, figures, output)])
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("studies", nargs="*", help="study folders (default: the archives in results/ of " +
+                   ", ".join(STUDIES) + ")")
+    p.add_argument("--figures", default=None, help=f"where the json goes (default figures/{NAME})")
+    p.add_argument("--output", default=None, help=f"the report (default reports/{NAME}.md)")
+    p.add_argument("--finished-only", action="store_true")
+    p.add_argument("--n-boot", type=int, default=estimates.N_BOOTSTRAP)
+    args = p.parse_args(argv)
+    sources = [Path(s) for s in args.studies] or default_sources()
+    missing = [str(s) for s in sources if not s.is_dir()]
+    if missing or not sources:
+        raise SystemExit(f"paper_scene: no study folder {', '.join(missing) or 'in results/ (' + ', '.join(STUDIES) + ')'}")
+    study = merged(sources, args.finished_only)
+    if not study.used:
+        raise SystemExit(f"paper_scene: no usable run in {', '.join(map(str, sources))}")
+    data = measure(study, sources, args.n_boot)
+    figures = cli.figures_dir(NAME, args.figures)
+    cli.write_result(result_file(figures), data)
+    output = Path(args.output) if args.output else paths.report_file(NAME)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    output.write_text(report_text(data, figures, output))
+    print(f"wrote {output}")
+    return output
+
+
+if __name__ == "__main__":
+    main()
