@@ -156,7 +156,7 @@ study-readings: have-yade ## what explains each disagreement: 6 arms (dashpots, 
 	cd $(ROOT) && $(PYTHON) -m postproc.studies.readings runs/readings
 	cd $(ROOT) && $(PYTHON) -m postproc.report runs/readings
 
-ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow $(if $(PLUGIN_BUILT),accuracy_dt_dashpots)
+ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow $(if $(PLUGIN_BUILT),accuracy_dt_dashpots)
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md
 	$(MAKE) --no-print-directory stability
 	@# a failed run is a result here (viscel overlaps at 10^-2.5): the charts count it, so go on
