@@ -174,10 +174,9 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_variants runs/accuracy_variants
 	cd $(ROOT) && $(PYTHON) -m postproc.report runs/accuracy_variants
 
-# The paper-scene study: today's model, and the bond dashpots where the optional plugin is built.
-# the paper scene and its scale rungs (demo and lite scenes, same lines), each model
+# The paper-scene study and its scale rungs (the demo and lite scenes on the same lines): today's
+# model, and the bond dashpots where the optional plugin is built.
 PAPER_STUDIES = paper_study paper_rungs $(if $(PLUGIN_BUILT),paper_study_dashpots paper_rungs_dashpots)
-PAPER_SCENE = $(PYTHON) -m postproc.studies.paper_scene && $(PYTHON) -m postproc.figures.paper_scene
 study-paper: have-yade ## the paper scene (30 000 disks) and its scale rungs, 3 rates x 5 seeds, both models; resumes from results/ -> reports/paper_*.md
 	@$(if $(filter paper_study_dashpots,$(PAPER_STUDIES)),,echo "study-paper: the bond-dashpot model needs the optional plugin (make plugin YADE_SRC=...): only today's model runs")
 	for study in $(PAPER_STUDIES); do \
@@ -190,7 +189,7 @@ study-paper: have-yade ## the paper scene (30 000 disks) and its scale rungs, 3 
 redraw-paper: ## the paper-scene study's figures and reports from its committed results/ only (no YADE, no run)
 	for study in paper_study paper_study_dashpots; do \
 	  if [ -d results/$$study ]; then $(MAKE) --no-print-directory redraw STUDY=$$study || exit 1; fi; done
-	cd $(ROOT) && $(PAPER_SCENE)
+	cd $(ROOT) && $(PYTHON) -m postproc.studies.paper_scene && $(PYTHON) -m postproc.figures.paper_scene
 
 STABILITY_OUT = $(if $(VARIANT),results/stability_$(VARIANT),results)
 stability: have-yade ## pair-level dt scan and critical time steps against theory -> results/stability.json (VARIANT=v: results/stability_v/)
