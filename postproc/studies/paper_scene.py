@@ -29,7 +29,6 @@ from postproc.text import fmt, fmt_interval, link, rate_text, seeds_text, table
 NAME = "paper_scene"
 STUDIES = ("paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_dashpots")
 REFERENCE_PRESET = "paper"
-MODEL_OF_VARIANT = {readings.BASELINE_VARIANT: readings.BASELINE}
 
 
 def result_file(figures_dir=None):
@@ -40,12 +39,6 @@ def result_file(figures_dir=None):
 def default_sources():
     """The archives of the paper-scene studies that exist in results/."""
     return [paths.RESULTS / s for s in STUDIES if (paths.RESULTS / s).is_dir()]
-
-
-def model_of(run):
-    """today's model for the stock variant, else the variant's name."""
-    variant = run.config.get("variant", readings.BASELINE_VARIANT)
-    return MODEL_OF_VARIANT.get(variant, variant)
 
 
 def merged(sources, finished_only=False):
@@ -66,7 +59,7 @@ def subset(study, runs):
 def cells(study):
     """{model: {preset: [runs]}}, presets by increasing disk count."""
     out = {}
-    for model, runs in group_by(study.used, model_of).items():
+    for model, runs in group_by(study.used, readings.arm_of).items():
         by_preset = group_by(runs, lambda r: r.preset)
         out[model] = dict(sorted(by_preset.items(), key=lambda kv: max(r.n_disks for r in kv[1])))
     return out
@@ -99,7 +92,7 @@ def claim_rows(study, n_boot):
 def scale_rungs(study):
     """{model: {log_rate: accuracy_scene.compare(...)}} where the paper scene and a smaller one both ran."""
     out = {}
-    for model, runs in group_by(study.used, model_of).items():
+    for model, runs in group_by(study.used, readings.arm_of).items():
         for log_rate, rs in group_by_rate(runs).items():
             by_preset = accuracy_scene.by_preset(rs)
             if REFERENCE_PRESET in by_preset and len(by_preset) > 1:
@@ -112,7 +105,7 @@ def measure(study, sources, n_boot=estimates.N_BOOTSTRAP):
     return {"sources": [str(paths.display(Path(s).resolve())) for s in sources],
             "newest_finish": newest_finish(study), "runs_read": len(study.runs), "runs_used": len(study.used),
             "runs": run_rows(study), "claims": claim_rows(study, n_boot),
-            # readings.arm_of calls a run of another variant by its name: the dashpot model is an arm
+            # every section groups by readings.arm_of: today's model, or a run's variant by its name
             "models": readings.measure(study), "scales": scale_rungs(study)}
 
 
