@@ -87,3 +87,22 @@ def test_claims_per_model_and_scene_and_the_report(outputs):
 def test_a_missing_study_folder_is_named(tmp_path):
     with pytest.raises(SystemExit, match="no study folder .*absent"):
         paper_scene.main([str(tmp_path / "absent")])
+
+
+def test_a_rate_one_model_did_not_run_gets_its_cost_at_that_models_speed(tmp_path):
+    # today's model at 10^-2.5 and 10^-3, the dashpot model at 10^-2.5 only; synthetic wall times
+    # are 60 (1 + seed) s, so the dashpot runs take 120 s on average for 2 / 10^-2.5 t0: a run to
+    # gamma 2 at 10^-3 takes 120 * 10^0.5 s at that speed
+    shared = dict(seeds=(0, 1, 2), n_rows=41, gamma_max=2.0, snapshot_strains=(0.0, 2.0), stress_noise=0.0,
+                  preset="paper", n_disks=800, n_clusters=16)
+    for name, variant, rates in (("paper_study", None, (-3.0, -2.5)), ("paper_study_dashpots", DASHPOTS, (-2.5,))):
+        for folder in write_synthetic_study(tmp_path / name, log_rates=rates, **shared):
+            relabel(folder, "variant", variant or readings.BASELINE_VARIANT, 1.0)
+            relabel(folder, "scene", "scenes/paper_seed{seed:02d}.npz", 1.0)
+    study = paper_scene.merged([tmp_path / "paper_study", tmp_path / "paper_study_dashpots"])
+    costs = paper_scene.missing_costs(study)
+    assert set(costs) == {DASHPOTS} and set(costs[DASHPOTS]) == {"-3.0"}
+    cost = costs[DASHPOTS]["-3.0"]
+    assert cost["gamma"] == 2.0 and cost["from_rates"] == [-2.5]
+    assert cost["core_hours_per_run"] == pytest.approx(120.0 * 10 ** 0.5 / 3600, rel=EXACT)
+    assert paper_scene.not_run_cell(cost).startswith(f"not run: ~{cost['core_hours_per_run']:.3g} core-hours")

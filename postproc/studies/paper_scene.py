@@ -101,10 +101,36 @@ def scale_rungs(study):
     return out
 
 
+def missing_costs(study):
+    """{model: {log_rate: cost}} for the paper-scene rates another model ran and this one did not.
+
+    The cost of one run to the strain the other model's runs reached, at this model's own measured
+    speed on the paper scene (wall seconds per unit of simulated time t0, pooled over its runs, whose
+    dt the missing lines share): what a reader needs to see why a cell is empty.
+    """
+    paper_runs = [r for r in study.used if r.preset == REFERENCE_PRESET]
+    every_rate = group_by_rate(paper_runs)
+    out = {}
+    for model, runs in group_by(paper_runs, readings.arm_of).items():
+        timed = [r for r in runs if math.isfinite(r.wall_time_s) and r.gamma_reached > 0]
+        if not timed:
+            continue
+        seconds_per_t0 = sum(r.wall_time_s for r in timed) / sum(r.gamma_reached / r.rate for r in timed)
+        have = group_by_rate(runs)
+        for log_rate, rs in every_rate.items():
+            if log_rate in have:
+                continue
+            gamma = max(r.gamma_reached for r in rs)
+            out.setdefault(model, {})[str(log_rate)] = {
+                "gamma": gamma, "core_hours_per_run": seconds_per_t0 * gamma / 10 ** log_rate / 3600,
+                "from_rates": sorted(have)}
+    return out
+
+
 def measure(study, sources, n_boot=estimates.N_BOOTSTRAP):
     return {"sources": [str(paths.display(Path(s).resolve())) for s in sources],
             "newest_finish": newest_finish(study), "runs_read": len(study.runs), "runs_used": len(study.used),
-            "runs": run_rows(study), "claims": claim_rows(study, n_boot),
+            "runs": run_rows(study), "claims": claim_rows(study, n_boot), "not_run": missing_costs(study),
             # every section groups by readings.arm_of: today's model, or a run's variant by its name
             "models": readings.measure(study), "scales": scale_rungs(study)}
 
@@ -118,6 +144,15 @@ def value_cell(claim):
     return f"{number}: {claim['verdict']}"
 
 
+def not_run_cell(cost):
+    """'not run: ~1.5 core-hours per run to gamma 5 (its 10^-2.5 runs' speed)' or 'not run'."""
+    if cost is None:
+        return "not run"
+    rates = ", ".join(rate_text(r) for r in cost["from_rates"])
+    return (f"not run: ~{fmt(cost['core_hours_per_run'])} core-hours per run to gamma {fmt(cost['gamma'])} "
+            f"(at the speed of its {rates} runs)")
+
+
 def claims_section(data):
     """Claims at the paper's scale for both models, then every scene's verdicts."""
     models = list(data["claims"])
@@ -127,8 +162,13 @@ def claims_section(data):
              "Each cell: our value, its 95 % interval and the verdict (the rule and the allowed ranges are those "
              "of the per-model reports).", ""]
     if names:
+        def cell(m, name):
+            if name in paper[m]:
+                return value_cell(paper[m][name])
+            log_rate = next(paper[x][name]["log_rate"] for x in models if name in paper[x])
+            return not_run_cell(data["not_run"].get(m, {}).get(str(log_rate)))
         rows = [[name, next(paper[m][name]["paper"] for m in models if name in paper[m])]
-                + [value_cell(paper[m][name]) if name in paper[m] else "not run" for m in models] for name in names]
+                + [cell(m, name) for m in models] for name in names]
         lines += [table(["claim", "paper (allowed range)", *models], rows), ""]
     else:
         lines += ["No paper-scene run yet.", ""]
