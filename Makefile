@@ -160,7 +160,9 @@ ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md
 	$(MAKE) --no-print-directory stability
 	@# a failed run is a result here (viscel overlaps at 10^-2.5): the charts count it, so go on
+	@# a study archived in results/ (make archive) resumes from it instead of running again
 	for study in $(ACCURACY_DT_STUDIES) accuracy_scene accuracy_variants; do \
+	  if [ -d results/$$study ]; then $(MAKE) --no-print-directory unpack STUDY=$$study || exit 1; fi; \
 	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; done
 	cd $(ROOT) && for study in $(ACCURACY_DT_STUDIES); do \
 	  $(PYTHON) -m postproc.studies.accuracy_dt runs/$$study && \
