@@ -150,11 +150,16 @@ study-onset: have-yade ## onset of fragmentation against the start of shear (88 
 	cd $(ROOT) && $(PYTHON) -m postproc.figures.onset_by_start runs/onset_start
 	cd $(ROOT) && $(PYTHON) -m postproc.report runs/onset_start
 
+# with the plugin built, the dashpot arms run the compiled twins (readings_compiled.table)
+READINGS := $(if $(PLUGIN_BUILT),readings_compiled,readings)
 study-readings: have-yade ## what explains each disagreement: 6 arms (dashpots, isolated disks, affine start), demo and lite, 3 rates x 5 seeds to gamma 1 -> reports/readings.md
-	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/readings.table
-	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/readings.table
-	cd $(ROOT) && $(PYTHON) -m postproc.studies.readings runs/readings
-	cd $(ROOT) && $(PYTHON) -m postproc.report runs/readings
+	$(if $(PLUGIN_BUILT),,@echo "study-readings: the dashpot arms run the Python engine (10-22x a stock step); make plugin YADE_SRC=... makes them 1.15x")
+	if [ -d results/$(READINGS) ]; then $(MAKE) --no-print-directory unpack STUDY=$(READINGS) || exit 1; fi
+	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/$(READINGS).table
+	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$(READINGS).table
+	$(MAKE) --no-print-directory archive STUDY=$(READINGS)
+	cd $(ROOT) && $(PYTHON) -m postproc.studies.readings runs/$(READINGS)
+	cd $(ROOT) && $(PYTHON) -m postproc.report runs/$(READINGS)
 
 ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow $(if $(PLUGIN_BUILT),accuracy_dt_dashpots)
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md
