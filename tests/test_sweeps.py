@@ -216,3 +216,22 @@ def test_a_raised_gamma_max_extends_the_finished_run(study_table):
     rows = RunFolder(longer.run_dir).timeseries.read_text().splitlines()
     # the header plus one row per 0.01 of strain from 0: the extension continued the rows
     assert len(rows) == 1 + 5 and rows_before == 1 + 3, rows
+
+
+@pytest.mark.parametrize("table", sorted((paths.MATERIALS / "sweeps").glob("*.table")), ids=lambda p: p.stem)
+def test_every_committed_table_parses(table):
+    # a typo in a table line (an unknown preset or variant, a duplicate run) would
+    # otherwise surface only when its study is started, hours into a sweep
+    assert sweeps.parse_table(table)
+
+
+def test_the_compiled_readings_table_mirrors_the_python_one():
+    # make study-readings swaps one for the other when the plugin is built: the same
+    # runs, each dashpot arm by its compiled twin and nothing else changed
+    def key(line):
+        return line.preset, line.log_rate, line.seed, line.gamma_max, line.dt, line.start
+    python = sweeps.parse_table(paths.MATERIALS / "sweeps" / "readings.table")
+    compiled = sweeps.parse_table(paths.MATERIALS / "sweeps" / "readings_compiled.table")
+    assert [key(a) for a in python] == [key(b) for b in compiled]
+    twins = {(a.variant, b.variant) for a, b in zip(python, compiled) if a.variant != b.variant}
+    assert twins == {(v, f"{v}_compiled") for v in ("bond_dashpots", "bond_dashpots_total", "paper_dashpots")}
