@@ -145,7 +145,7 @@ def value_cell(claim):
 
 
 def not_run_cell(cost):
-    """'not run: ~1.5 core-hours per run to gamma 5 (its 10^-2.5 runs' speed)' or 'not run'."""
+    """'not run: ~1.5 core-hours per run to gamma 5 (at the speed of its 10^-2.5 runs)', or 'not run'."""
     if cost is None:
         return "not run"
     rates = ", ".join(rate_text(r) for r in cost["from_rates"])
