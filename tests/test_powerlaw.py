@@ -28,6 +28,10 @@ from postproc.powerlaw import (bootstrap_exponent, exponent_standard_error, fit_
                                sample_discrete_powerlaw)
 
 ALPHA = 11 / 6
+# Two fits of the same sizes summed in another order (a permutation, per-run sums) differ by
+# round-off in mean ln k, and scipy's bounded minimiser stops anywhere within
+# 2 (sqrt(eps) |alpha| + xatol / 3) of the optimum: about 6e-8 at alpha ~ 2.
+SAME_FIT = 1e-7
 K_MIN, K_MAX = 1, 100
 
 
@@ -76,7 +80,9 @@ def test_large_fragments_beyond_k_max_do_not_change_the_fit():
     # surviving intact clusters of 500 and 1000 disks, as at small strain
     survivors = np.array([500] * 20 + [1000] * 20 + [250, 333, 101])
     with_survivors = np.random.default_rng(5).permutation(np.concatenate([sizes, survivors]))
-    assert fit_exponent(with_survivors, K_MIN, K_MAX) == fit_exponent(sizes, K_MIN, K_MAX)
+    fit, reference = fit_exponent(with_survivors, K_MIN, K_MAX), fit_exponent(sizes, K_MIN, K_MAX)
+    assert fit.n_samples == reference.n_samples
+    assert fit.alpha == pytest.approx(reference.alpha, rel=0, abs=SAME_FIT)  # the same sizes in another order
 
 
 def test_bootstrap_over_runs_covers_the_true_exponent():
@@ -85,7 +91,8 @@ def test_bootstrap_over_runs_covers_the_true_exponent():
     result = bootstrap_exponent(runs, K_MIN, K_MAX, n_boot=1000, seed=0, level=0.95)
     assert result.n_runs == 11
     assert result.n_samples == sum(np.count_nonzero(r <= K_MAX) for r in runs)
-    assert result.alpha == fit_exponent(pooled_sizes(runs), K_MIN, K_MAX).alpha
+    # per-run sums of ln k against one pooled sum
+    assert result.alpha == pytest.approx(fit_exponent(pooled_sizes(runs), K_MIN, K_MAX).alpha, rel=0, abs=SAME_FIT)
     assert result.low < ALPHA < result.high
     # the runs are independent here, so the interval should be about the Fisher
     # one, 2 * 1.96 se; a factor 2 either way allows for the bootstrap's own
