@@ -24,6 +24,8 @@ ifneq ($(PLUGIN_BUILT),)
 export YADE_PREFIX ?= $(PLUGIN_PREFIX)
 endif
 STUDY_OF = $(basename $(notdir $(1)))
+# shell text: resume study $(1) from its archive in results/ when it has one (make unpack)
+UNPACK_IF_ARCHIVED = if [ -d $(ROOT)/results/$(1) ]; then $(MAKE) --no-print-directory unpack STUDY=$(1) || exit 1; fi
 TOML_VALUE = $(shell $(PYTHON) -c 'import tomllib; print(tomllib.load(open("$(ROOT)/$(1)", "rb"))["$(2)"])')
 
 .PHONY: help deps have-yade demo test scene run sweep summary figures report plan slurm reference
@@ -154,7 +156,7 @@ study-onset: have-yade ## onset of fragmentation against the start of shear (88 
 READINGS := $(if $(PLUGIN_BUILT),readings_compiled,readings)
 study-readings: have-yade ## what explains each disagreement: 6 arms (dashpots, isolated disks, affine start), demo and lite, 3 rates x 5 seeds to gamma 1 -> reports/readings.md
 	$(if $(PLUGIN_BUILT),,@echo "study-readings: the dashpot arms run the Python engine (10-22x a stock step); make plugin YADE_SRC=... makes them 1.15x")
-	if [ -d results/$(READINGS) ]; then $(MAKE) --no-print-directory unpack STUDY=$(READINGS) || exit 1; fi
+	$(call UNPACK_IF_ARCHIVED,$(READINGS))
 	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/$(READINGS).table
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$(READINGS).table
 	$(MAKE) --no-print-directory archive STUDY=$(READINGS)
@@ -167,7 +169,7 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 	@# a failed run is a result here (viscel overlaps at 10^-2.5): the charts count it, so go on
 	@# a study archived in results/ (make archive) resumes from it instead of running again
 	for study in $(ACCURACY_DT_STUDIES) accuracy_scene accuracy_variants; do \
-	  if [ -d results/$$study ]; then $(MAKE) --no-print-directory unpack STUDY=$$study || exit 1; fi; \
+	  $(call UNPACK_IF_ARCHIVED,$$study); \
 	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; done
 	cd $(ROOT) && for study in $(ACCURACY_DT_STUDIES); do \
 	  $(PYTHON) -m postproc.studies.accuracy_dt runs/$$study && \
@@ -187,7 +189,7 @@ PAPER_STUDIES = paper_study paper_rungs $(if $(PLUGIN_BUILT),paper_study_dashpot
 study-paper: have-yade ## the paper scene (30 000 disks) and its scale rungs, 3 rates x 5 seeds, both models; resumes from results/ -> reports/paper_*.md
 	@$(if $(filter paper_study_dashpots,$(PAPER_STUDIES)),,echo "study-paper: the bond-dashpot model needs the optional plugin (make plugin YADE_SRC=...): only today's model runs")
 	for study in $(PAPER_STUDIES); do \
-	  if [ -d results/$$study ]; then $(MAKE) --no-print-directory unpack STUDY=$$study || exit 1; fi; \
+	  $(call UNPACK_IF_ARCHIVED,$$study); \
 	  $(MAKE) --no-print-directory plan TABLE=materials/sweeps/$$study.table; \
 	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; \
 	  $(MAKE) --no-print-directory archive STUDY=$$study || exit 1; done
