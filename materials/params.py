@@ -75,6 +75,7 @@ VARIANT_SCHEMA = {
     "contact_dashpot": (lambda x: True, "true or false"),
     "breakage_criterion": (lambda x: x in BREAKAGE_CRITERIA, "one of " + ", ".join(BREAKAGE_CRITERIA)),
     "dashpot_engine": (lambda x: x in DASHPOT_ENGINES, "one of " + ", ".join(DASHPOT_ENGINES)),
+    "dt": (lambda x: x is None or (math.isfinite(x) and x > 0), "> 0, in t0"),
 }
 # Keys a variant may leave out, and what it then gets: the behaviour of the runs
 # made before the keys existed (their run.json records only the variant's name).
@@ -86,6 +87,7 @@ VARIANT_DEFAULTS = {
     "contact_dashpot": False,       # true: the paper's tangential dashpot on unbonded contacts too
     "breakage_criterion": "spring", # Eq. 3 on the spring force (stock) or on spring + dashpot ("total")
     "dashpot_engine": "python",     # "compiled": the plugin's laws add the dashpots (needs make plugin)
+    "dt": None,                     # the time step of its runs that set none; None: run_defaults.toml's
 }
 # Keys whose value must have a type before its range can be checked: key -> (type test, what it must be)
 VARIANT_TYPES = {
@@ -97,6 +99,7 @@ VARIANT_TYPES = {
     "contact_dashpot": (lambda x: isinstance(x, bool), "a boolean"),
     "breakage_criterion": (lambda x: isinstance(x, str), "a string"),
     "dashpot_engine": (lambda x: isinstance(x, str), "a string"),
+    "dt": (lambda x: x is None or _is_number(x), "a number"),
 }
 
 
@@ -158,6 +161,11 @@ class Variant:
     contact_dashpot: bool
     breakage_criterion: str
     dashpot_engine: str = "python"
+    dt: float | None = None
+
+    def run_dt(self, default_dt):
+        """The time step of a run of this variant whose run file or table line sets none."""
+        return default_dt if self.dt is None else float(self.dt)
 
     @property
     def has_dashpots(self):

@@ -85,6 +85,19 @@ def test_optional_keys_are_read(tmp_path):
     assert variant.rotations is False and variant.collider_verlet_dist == 0.3
 
 
+def test_a_variants_dt_is_its_runs_default_time_step(tmp_path):
+    """Without dt a variant's runs take run_defaults.toml's; with it, its own. The shipped dashpot
+    variants keep 0.05: their bond network's critical step is ~0.11 t0."""
+    plain = params.load_variant(path=write(tmp_path, VARIANT_HEAD, "plain.toml"))
+    own = params.load_variant(path=write(tmp_path, VARIANT_HEAD + "dt = 0.1\n", "own.toml"))
+    assert plain.dt is None and plain.run_dt(0.2) == 0.2
+    assert own.run_dt(0.2) == 0.1 and isinstance(own.run_dt(0.2), float)
+    for name in params.variant_names():
+        variant = params.load_variant(name)
+        if variant.bond_dashpots:
+            assert variant.run_dt(0.2) == 0.05, name
+
+
 @pytest.mark.parametrize("line, key, allowed", [
     ("rotations = 1", "a.rotations", "true or false"),
     ('rotations = "no"', "a.rotations", "true or false"),
@@ -102,6 +115,10 @@ def test_optional_keys_are_read(tmp_path):
     ('dashpot_engine = "cuda"', "a.dashpot_engine", "one of python, compiled"),
     ("dashpot_engine = true", "a.dashpot_engine", "one of python, compiled"),
     ('dashpot_engine = "compiled"', "a.dashpot_engine", "needs bond_dashpots or contact_dashpot = true"),
+    ("dt = 0", "a.dt", "> 0, in t0"),
+    ("dt = -0.05", "a.dt", "> 0, in t0"),
+    ('dt = "0.05"', "a.dt", "a number"),
+    ("dt = nan", "a.dt", "> 0, in t0"),
 ])
 def test_bad_optional_variant_key_is_refused(tmp_path, line, key, allowed):
     path = write(tmp_path, VARIANT_HEAD + line + "\n", "v.toml")

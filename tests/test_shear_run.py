@@ -228,6 +228,19 @@ def test_bad_input_is_refused_before_anything_runs(tmp_path, scenes, key, value,
     assert not (tmp_path / "bad").exists()
 
 
+def test_a_run_file_without_dt_takes_its_variants(tmp_path, scenes, monkeypatch):
+    """run_defaults' dt (here 0.2) for the default variant, the variant's own (0.05) for the
+    bond dashpots, the run file's over both."""
+    defaults = tmp_path / "run_defaults.toml"
+    defaults.write_text(run_config.DEFAULTS_FILE.read_text().replace("\ndt = 0.05", "\ndt = 0.2"))
+    monkeypatch.setattr(run_config, "DEFAULTS_FILE", defaults)
+    keys = dict(shear_rate=0.01, gamma_max=1.0)
+    gas = scenes["gas"][0]
+    assert run_config.load_run_config(write_run(tmp_path, "plain", gas, **keys)).dt == 0.2
+    assert run_config.load_run_config(write_run(tmp_path, "damped", gas, variant="bond_dashpots", **keys)).dt == 0.05
+    assert run_config.load_run_config(write_run(tmp_path, "own", gas, dt=0.1, **keys)).dt == 0.1
+
+
 def test_bond_dashpots_lower_the_stability_limit(tmp_path, scenes):
     """The lattice clusters' network (2/omega_max = 0.412 t0, omega 4.85) with the paper's bond dashpots
     (eta = k: zeta = 2.43) has the half-step limit 0.0816, so 0.5 x that refuses dt = 0.05, which the

@@ -93,6 +93,26 @@ def test_a_folder_name_carries_every_physics_key_and_the_identity_hash(tmp_path)
     assert sweeps.run_config.identity_hash(changed) != lines[0].identity
 
 
+def test_a_line_without_dt_takes_its_variants_then_the_run_default(tmp_path, monkeypatch):
+    """With run_defaults' dt at 0.2, a default-variant line gets 0.2, a bond-dashpot line its
+    variant's 0.05, and a dt column wins over both; the variant's dt is not in the identity, so a
+    line that states the same dt is the same run."""
+    defaults = dict(sweeps.run_defaults(), dt=0.2)
+    monkeypatch.setattr(sweeps, "run_defaults", lambda: defaults)
+    table = tmp_path / "dt.table"
+    table.write_text("preset log_rate seed gamma_max variant\n"
+                     "demo -2.5 0 5 frictvisco\ndemo -2.5 0 5 bond_dashpots\n")
+    plain, damped = sweeps.parse_table(table)
+    assert (plain.dt, damped.dt) == (0.2, 0.05)
+    assert "_dt0.2_" in plain.name and "_dt0.05_" in damped.name
+    assert "dt" not in damped.physics["variant"]
+    table.write_text("preset log_rate seed gamma_max variant dt\n"
+                     "demo -2.5 0 5 frictvisco 0.1\ndemo -2.5 0 5 bond_dashpots 0.05\n")
+    stated, damped_stated = sweeps.parse_table(table)
+    assert stated.dt == 0.1
+    assert damped_stated.name == damped.name
+
+
 def make_sweep(table, *extra):
     return subprocess.run(["make", "--no-print-directory", "sweep", f"TABLE={table}", *extra], cwd=paths.ROOT,
                           capture_output=True, text=True, timeout=600)

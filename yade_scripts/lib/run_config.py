@@ -47,9 +47,14 @@ SCENE_READ_ERRORS = (OSError, EOFError, ValueError, KeyError, zipfile.BadZipFile
 IDENTITY_ONLY_IF_NOT_DEFAULT = ("dashpot_engine",)
 
 
+# Variant keys that never enter the identity: the variant's dt is only the run's default time
+# step, and the run's own dt is in IDENTITY_KEYS.
+NOT_IDENTITY = ("name", "dt")
+
+
 def _variant_values(variant_dict):
     return {k: v for k, v in variant_dict.items()
-            if k != "name" and not (k in IDENTITY_ONLY_IF_NOT_DEFAULT and v == params.VARIANT_DEFAULTS[k])}
+            if k not in NOT_IDENTITY and not (k in IDENTITY_ONLY_IF_NOT_DEFAULT and v == params.VARIANT_DEFAULTS[k])}
 
 
 def _material_values(material_dict):
@@ -212,6 +217,12 @@ def load_run_config(path):
         if key not in data:
             raise params.ParameterError(f"{path}: missing key '{key}'")
     merged = dict(defaults, **data)
+    known = params.variant_names()
+    if merged["variant"] not in known:
+        _fail(path, "variant", merged["variant"], f"is not a variant of materials/variants.toml ({', '.join(known)})")
+    variant = params.load_variant(merged["variant"])
+    if "dt" not in data:
+        merged["dt"] = variant.run_dt(defaults["dt"])
     for key in ("shear_rate", "gamma_max", "dt", "record_interval", "checkpoint_interval_s",
                 "progress_interval_s", "max_overlap", "max_kinetic_energy_per_disk", "max_energy_gain",
                 "stability_fraction"):
@@ -234,10 +245,6 @@ def load_run_config(path):
     if not scene.is_file():
         _fail(path, "scene", merged["scene"], "is not a readable scene file (build it: make scene)")
     material = params.load_material(resolve(merged["material"]))
-    known = params.variant_names()
-    if merged["variant"] not in known:
-        _fail(path, "variant", merged["variant"], f"is not a variant of materials/variants.toml ({', '.join(known)})")
-    variant = params.load_variant(merged["variant"])
     limit, one_contact, network = stability_limit(material, scene, merged["stability_fraction"], variant)
     if merged["dt"] > limit:
         _fail(path, "dt", merged["dt"], f"is above the stability limit {limit:.3g} t0 ({merged['stability_fraction']} "

@@ -176,21 +176,23 @@ def parse_table(table):
         previous = values
         if values.get("local", "yes") not in LOCAL_VALUES:
             raise TableError(f"{where}: local {values['local']!r} must be yes or no")
+        variant = values.get("variant", defaults["variant"])
+        if variant not in variants:
+            raise TableError(f"{where}: unknown variant '{variant}' (known: {', '.join(variants)})")
+        default_dt = params.load_variant(variant).run_dt(defaults["dt"])
         line = SweepLine(
             table=table, lineno=lineno, preset=values["preset"],
             log_rate=_number(values["log_rate"], float, where, "log_rate"),
             seed=_number(values["seed"], int, where, "seed"),
             gamma_max=_number(values["gamma_max"], float, where, "gamma_max"),
-            dt=_number(values.get("dt", str(defaults["dt"])), float, where, "dt"),
-            variant=values.get("variant", defaults["variant"]), start=values.get("start", defaults["start"]),
+            dt=_number(values.get("dt", str(default_dt)), float, where, "dt"),
+            variant=variant, start=values.get("start", defaults["start"]),
             cpus=_number(values.get("cpus", SLURM_DEFAULTS["cpus"]), int, where, "cpus"),
             time=values.get("time", SLURM_DEFAULTS["time"]), mem=values.get("mem", SLURM_DEFAULTS["mem"]),
             local=values.get("local", "yes") == "yes",
         )
         if line.preset not in known_presets:
             raise TableError(f"{where}: unknown preset '{line.preset}' (known: {', '.join(known_presets)})")
-        if line.variant not in variants:
-            raise TableError(f"{where}: unknown variant '{line.variant}' (known: {', '.join(variants)})")
         if line.seed < 0 or line.gamma_max <= 0 or line.dt <= 0 or line.cpus < 1 or not math.isfinite(line.log_rate):
             raise TableError(f"{where}: seed must be >= 0, gamma_max and dt > 0, cpus >= 1")
         if not SLURM_TIME.match(line.time) or not SLURM_MEM.match(line.mem):
