@@ -131,7 +131,7 @@ plugin-clean: ## remove build/plugin/
 	$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin clean
 
 ##@ Studies (long; resumable: run them again to continue)
-.PHONY: ensemble lite paper study-onset study-accuracy study-readings study-paper redraw-paper stability verify-contact
+.PHONY: ensemble lite paper study-onset study-accuracy study-readings redraw-readings study-paper redraw-paper stability verify-contact
 ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~15 min on 2 cores) -> reports/ensemble.md
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/ensemble.table
 	$(MAKE) --no-print-directory figures report STUDY=ensemble
@@ -160,8 +160,13 @@ study-readings: have-yade ## what explains each disagreement: 6 arms (dashpots, 
 	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/$(READINGS).table
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$(READINGS).table
 	$(MAKE) --no-print-directory archive STUDY=$(READINGS)
-	cd $(ROOT) && $(PYTHON) -m postproc.studies.readings runs/$(READINGS)
-	cd $(ROOT) && $(PYTHON) -m postproc.report runs/$(READINGS)
+	$(MAKE) --no-print-directory redraw-readings
+
+redraw-readings: ## the readings studies' reports from their committed results/ only (no YADE, no run) -> reports/readings*.md
+	cd $(ROOT) && for study in readings readings_compiled; do \
+	  if [ -d results/$$study ]; then \
+	    $(PYTHON) -m postproc.studies.readings results/$$study --figures figures/$$study && \
+	    $(PYTHON) -m postproc.report results/$$study --figures figures/$$study || exit 1; fi; done
 
 ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow $(if $(PLUGIN_BUILT),accuracy_dt_dashpots)
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md
