@@ -161,7 +161,8 @@ def parse_table(table):
         raise TableError(f"{table}:{header_line}: missing column '{missing[0]}'")
     defaults = run_defaults()
     known_presets = presets()
-    variants = params.variant_names()
+    # each variant's time step for the lines that set none, read once per table
+    variant_dts = {name: params.load_variant(name).run_dt(defaults["dt"]) for name in params.variant_names()}
     lines, previous, names = [], None, {}
     for lineno, fields in cleaned[1:]:
         where = f"{table}:{lineno}"
@@ -177,15 +178,14 @@ def parse_table(table):
         if values.get("local", "yes") not in LOCAL_VALUES:
             raise TableError(f"{where}: local {values['local']!r} must be yes or no")
         variant = values.get("variant", defaults["variant"])
-        if variant not in variants:
-            raise TableError(f"{where}: unknown variant '{variant}' (known: {', '.join(variants)})")
-        default_dt = params.load_variant(variant).run_dt(defaults["dt"])
+        if variant not in variant_dts:
+            raise TableError(f"{where}: unknown variant '{variant}' (known: {', '.join(variant_dts)})")
         line = SweepLine(
             table=table, lineno=lineno, preset=values["preset"],
             log_rate=_number(values["log_rate"], float, where, "log_rate"),
             seed=_number(values["seed"], int, where, "seed"),
             gamma_max=_number(values["gamma_max"], float, where, "gamma_max"),
-            dt=_number(values.get("dt", str(default_dt)), float, where, "dt"),
+            dt=_number(values.get("dt", str(variant_dts[variant])), float, where, "dt"),
             variant=variant, start=values.get("start", defaults["start"]),
             cpus=_number(values.get("cpus", SLURM_DEFAULTS["cpus"]), int, where, "cpus"),
             time=values.get("time", SLURM_DEFAULTS["time"]), mem=values.get("mem", SLURM_DEFAULTS["mem"]),
