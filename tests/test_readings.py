@@ -78,6 +78,41 @@ def test_effects_are_the_known_ones(study):
     assert base_slope == pytest.approx(0.5, abs=0.05)  # -Pxy ~ rate^0.5 by construction
 
 
+def test_paired_intervals_are_the_known_ones(study):
+    """Every arm but the isolated disks starts from the baseline's scenes, so it pairs by seed. The doubled
+    <k>(0) differs from the baseline's by k0 per seed: its paired half-width is exactly t(n-1) SD(k0)/sqrt(n),
+    narrower than Welch's, which also counts the spread of the doubled values; the unchanged quantities
+    differ by 0 in every pair."""
+    from scipy import stats
+    data = readings.measure(study)
+    for log_rate, cell in data["paired_effects"]["synthetic"].items():
+        base = [readings.quantities()["k0"][1](r) for r in study.used
+                if readings.arm_of(r) == readings.BASELINE and r.log_rate == float(log_rate)]
+        n = len(base)
+        half = stats.t.ppf(0.975, n - 1) * (K_FACTOR - 1) * np.std(base, ddof=1) / np.sqrt(n)
+        for arm in ("bond_dashpots", "affine start"):
+            diff, low, high, pairs = cell[arm]["k0"]
+            assert pairs == n == 4
+            assert diff == pytest.approx((K_FACTOR - 1) * np.mean(base), rel=1e-12)
+            assert (high - low) / 2 == pytest.approx(half, rel=1e-9)
+            welch = data["effects"]["synthetic"][log_rate][arm]["k0"]
+            assert high - low < welch[2] - welch[1]
+            assert cell[arm]["k_ratio_0.5"][:3] == pytest.approx([0.0, 0.0, 0.0], abs=1e-12)
+        assert not np.isfinite(cell["isolated disks kept"]["k0"][0]), "other scenes: no pairs"
+
+
+def test_a_paired_interval_needs_every_run_paired():
+    assert np.isnan(readings.paired({"a": 1.0, "b": 2.0}, {"a": 0.0})[0]), "b has no reference run"
+    assert readings.paired({"a": 1.0, "b": 3.0}, {"a": 0.0, "b": 1.0, "c": 9.0})[:2] == [1.5, pytest.approx(
+        1.5 - 12.706204736 * 0.5, rel=1e-9)], "two pairs: t(1) = 12.706"
+
+
+def test_the_verdict_uses_the_paired_interval_when_there_is_one():
+    assert readings.effect_cell([1.0, -0.5, 2.5]) == "1 [-0.5, 2.5]"
+    assert readings.effect_cell([1.0, -0.5, 2.5], [1.0, 0.5, 1.5, 5]).endswith("p[0.5, 1.5] *")
+    assert not readings.effect_cell([1.0, 0.5, 1.5], [1.0, -0.5, 2.5, 5]).endswith("*")
+
+
 def test_the_report_of_the_study_has_the_section(study, tmp_path):
     figures = tmp_path / "figures"
     readings.main([str(study.path), "--figures", str(figures)])

@@ -8,7 +8,7 @@ their committed archives in results/, those present) and writes
 figures/paper_scene/paper_scene.json and reports/paper_scene.md:
 - the paper's claims for each model and scene (postproc.studies.claims),
 - the two models side by side: the dashpot model's mean minus today's model's
-  at the same scene and rate, with a 95 % Welch interval, on the quantities of
+  at the same scene and rate, with a 95 % Welch and a paired interval, on the quantities of
   the readings study (postproc.studies.readings),
 - the scale rungs: each smaller scene's errors against the paper scene, with
   its cost per unit strain (postproc.studies.accuracy_scene).
@@ -191,9 +191,8 @@ def models_section(data):
     lines = ["## The two models side by side", ""]
     if not any(cell for rates in models["effects"].values() for cell in rates.values()):
         return lines + ["Only one model has run so far.", ""]
-    lines += [f"The bond-dashpot model's mean over seeds minus {models['baseline']}'s at the same scene and rate, "
-              f"with its {fmt(100 * models['level'])} % Welch interval; * marks an interval that excludes 0. "
-              "An onset of a run that never reaches its threshold counts at the run's last strain.", ""]
+    lines += [f"The bond-dashpot model (the arm) against {models['baseline']} (the baseline). " + readings.EFFECT_RULE
+              + " An onset of a run that never reaches its threshold counts at the run's last strain.", ""]
     return lines + readings.effect_tables(models)
 
 

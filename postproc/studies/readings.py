@@ -13,7 +13,11 @@ then the mean is a lower bound); <k>/<k>(0) and the fraction of bonds broken at
 fixed strains; -Pxy over a window at gamma 0.5 and 1; and, per arm, the log-log
 slope of -Pxy at 0.5 against the rate. The effect of an arm on a quantity is its
 mean over seeds minus the baseline's at the same scene and rate, with a 95 %
-Welch interval; it matters when the interval excludes 0.
+Welch interval and, when every run of the arm starts from a scene a baseline run
+starts from (same file, same packing parameters: all arms but the isolated disks),
+the paired interval over those pairs, which removes the scene-to-scene spread the
+two arms share. The effect matters when its interval excludes 0: the paired one
+where the arm pairs, Welch's otherwise.
 
 Writes figures/<study>/readings.json; report_section(output) gives the Markdown.
 """
@@ -88,6 +92,32 @@ def welch(values, reference, level=estimates.LEVEL):
     return [diff, diff - half, diff + half]
 
 
+def pair_key(run):
+    """Two runs pair when they start from the same scene: its file and the parameters that made it."""
+    return run.scene, json.dumps(run.info.get("physics", {}).get("scene"), sort_keys=True)
+
+
+def paired(values, reference, level=estimates.LEVEL):
+    """(mean difference, low, high, pairs) of values minus reference, both {pair key: value}, over the keys
+    both have (Student's t on the differences); nan unless every key of values has its reference and two
+    pairs are finite."""
+    if not values or set(values) - set(reference):
+        return [float("nan")] * 3 + [0]
+    d = np.array([values[k] - reference[k] for k in values], dtype=float)
+    d = d[np.isfinite(d)]
+    if d.size < 2:
+        return [float("nan")] * 3 + [int(d.size)]
+    diff, se = float(d.mean()), float(d.std(ddof=1) / math.sqrt(d.size))
+    half = float(stats.t.ppf(0.5 + level / 2, d.size - 1)) * se
+    return [diff, diff - half, diff + half, int(d.size)]
+
+
+def keyed_values(runs, fn):
+    """{pair key: fn(run)}, or None when two runs share a key (no unique pairing)."""
+    keys = [pair_key(r) for r in runs]
+    return dict(zip(keys, (fn(r) for r in runs))) if len(set(keys)) == len(keys) else None
+
+
 def summary(values):
     """[mean, SE, n] over the runs (nan entries left out)."""
     e = estimates.estimate_over_runs(values)
@@ -112,7 +142,7 @@ def rate_slope(by_rate, strain):
 def measure(study):
     """The json's content: per scene, rate and arm the per-run values; the effects against the baseline."""
     per_run = {name: fn for name, (_, fn) in quantities().items()}
-    cells, effects, slopes = {}, {}, {}
+    cells, effects, pairs, slopes = {}, {}, {}, {}
     for scene, scene_runs in sorted(group_by(study.used, scene_of).items()):
         arms = group_by(scene_runs, arm_of)
         slopes[scene] = {arm: rate_slope(group_by(runs, lambda r: r.log_rate), PXY_STRAINS[0])
@@ -127,10 +157,26 @@ def measure(study):
                 effects.setdefault(scene, {})[str(log_rate)] = {
                     arm: {name: welch(v, values[BASELINE][name]) for name, v in q.items()}
                     for arm, q in values.items() if arm != BASELINE}
+                pairs.setdefault(scene, {})[str(log_rate)] = paired_effects(by_arm, per_run)
     failed = {cell: len(runs) for cell, runs in group_by(
         [r for r in study.runs if r.failed], lambda r: f"{scene_of(r)} 10^{r.log_rate:g} {arm_of(r)}").items()}
     return {"baseline": BASELINE, "level": estimates.LEVEL, "quantities": {k: d for k, (d, _) in quantities().items()},
-            "cells": cells, "effects": effects, "pxy_rate_slopes": slopes, "failed_runs": failed}
+            "cells": cells, "effects": effects, "paired_effects": pairs, "pxy_rate_slopes": slopes,
+            "failed_runs": failed}
+
+
+def paired_effects(by_arm, per_run):
+    """{arm: {name: paired(...)}} for the arms whose runs all pair with the baseline's (see paired)."""
+    out = {}
+    for arm, runs in by_arm.items():
+        if arm == BASELINE:
+            continue
+        cell = {}
+        for name, fn in per_run.items():
+            v, ref = keyed_values(runs, fn), keyed_values(by_arm[BASELINE], fn)
+            cell[name] = paired(v, ref) if v is not None and ref is not None else [float("nan")] * 3 + [0]
+        out[arm] = cell
+    return out
 
 
 def result_file(figures_dir=None):
@@ -144,12 +190,20 @@ def main(argv=None):
     return 0
 
 
-def effect_cell(effect):
+def excludes_zero(low, high):
+    return bool(low > 0 or high < 0)
+
+
+def effect_cell(effect, pair=None):
+    """'diff [Welch low, high] p[paired low, high] *', * when the verdict's interval (paired if any) excludes 0."""
     diff, low, high = effect
     if not np.isfinite(diff):
         return "-"
-    mark = " *" if (low > 0 or high < 0) else ""
-    return f"{fmt(diff)} [{fmt(low)}, {fmt(high)}]{mark}"
+    text = f"{fmt(diff)} [{fmt(low)}, {fmt(high)}]"
+    if pair is not None and np.isfinite(pair[0]):
+        text += f" p[{fmt(pair[1])}, {fmt(pair[2])}]"
+        low, high = pair[1], pair[2]
+    return text + (" *" if excludes_zero(low, high) else "")
 
 
 def effect_tables(data):
@@ -161,10 +215,18 @@ def effect_tables(data):
         for scene, rates in data["effects"].items():
             for log_rate, cell in rates.items():
                 base = data["cells"][scene][log_rate][data["baseline"]][name]
+                pairs = data.get("paired_effects", {}).get(scene, {}).get(log_rate, {})
                 rows.append([scene, f"10^{float(log_rate):g}", f"{fmt(base[0])} (n {base[2]})"]
-                            + [effect_cell(cell[arm][name]) if arm in cell else "-" for arm in arms])
+                            + [effect_cell(cell[arm][name], pairs.get(arm, {}).get(name)) if arm in cell else "-"
+                               for arm in arms])
         lines += [f"### {description}", "", table(["scene", "gamma_dot*", "baseline"] + arms, rows), ""]
     return lines
+
+
+EFFECT_RULE = ("A cell is the arm's mean over seeds minus the baseline's at the same scene and rate, with its "
+               f"{fmt(100 * estimates.LEVEL)} % Welch interval and, after p, the paired interval over the seeds "
+               "when every run of the arm starts from the scene of a baseline run; * marks an effect whose interval excludes 0 (the reading matters there): "
+               "the paired one where there is one, as the like-for-like comparison, Welch's otherwise.")
 
 
 def report_section(output, source=None):
@@ -175,10 +237,8 @@ def report_section(output, source=None):
         return "\n".join(lines + ["Not measured yet (`make study-readings`).", ""])
     data = json.loads(source.read_text())
     lines += [f"Each arm changes one reading of the paper against {data['baseline']} ({paths.display(source)}). "
-              f"A cell is the arm's mean over seeds minus the baseline's at the same scene and rate, with its "
-              f"{fmt(100 * data['level'])} % Welch interval; * marks an interval that excludes 0 (the reading "
-              "matters there). An onset of a run that never reaches its threshold counts at the run's last strain, "
-              "so its mean is then a lower bound.", ""]
+              + EFFECT_RULE + " The isolated disks' arm has scenes of its own, so only Welch's. An onset of a run that never reaches its threshold counts at the run's last "
+              "strain, so its mean is then a lower bound.", ""]
     if data["failed_runs"]:
         lines += ["Runs stopped by a numerical failure (counted, not used): "
                   + "; ".join(f"{cell}: {n}" for cell, n in sorted(data["failed_runs"].items())) + ".", ""]
