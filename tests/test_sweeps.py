@@ -255,3 +255,41 @@ def test_the_compiled_readings_table_mirrors_the_python_one():
     assert [key(a) for a in python] == [key(b) for b in compiled]
     twins = {(a.variant, b.variant) for a, b in zip(python, compiled) if a.variant != b.variant}
     assert twins == {(v, f"{v}_compiled") for v in ("bond_dashpots", "bond_dashpots_total", "paper_dashpots")}
+
+
+def test_plan_reads_measured_runs_and_costs_what_is_left_at_their_cells_rate(tmp_path, monkeypatch, capsys):
+    """A run of the table (here in the study's archive) gives its recorded core-hours and its cell's
+    rate (steps x disks / core seconds), which then costs the cell's unrun line; another cell keeps
+    the plan's throughput."""
+    monkeypatch.setattr(sweeps.paths, "RUNS", tmp_path / "runs")
+    monkeypatch.setattr(sweeps.paths, "RESULTS", tmp_path / "results")
+    table = tmp_path / "t.table"
+    table.write_text(HEADER + "demo -2.5 0 1\ndemo -2.5 1 1\ndemo -3.0 0 1\n")
+    ran, same_cell, other_cell = sweeps.parse_table(table)
+    archived = tmp_path / "results" / "t" / ran.name
+    archived.mkdir(parents=True)
+    disks, throughput = sweeps.disks_of("demo"), 2.0e6
+    core_s = ran.steps * disks / (throughput / 4)  # this cell runs at a quarter of the plan's rate
+    (archived / "run.json").write_text(json.dumps({"identity": ran.identity, "steps_done": ran.steps,
+                                                   "wall_time_s": core_s / 2, "threads": 2}))
+    sweeps.plan(table, throughput)
+    out = capsys.readouterr().out
+    rows = {line.split()[0]: line.split() for line in out.splitlines() if line.startswith("demo_")}
+    assert float(rows[ran.name][6]) == pytest.approx(core_s / 3600, abs=0.005)
+    assert float(rows[ran.name][7]) == 0.0
+    assert rows[same_cell.name][6] == "-"
+    assert float(rows[same_cell.name][7]) == pytest.approx(same_cell.steps * disks / (throughput / 4) / 3600, abs=0.005)
+    assert float(rows[other_cell.name][7]) == pytest.approx(other_cell.steps * disks / throughput / 3600, abs=0.005)
+    assert "1 runs measured" in out and "(4.00x)" in out
+
+
+def test_plan_ignores_a_folder_of_another_identity(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(sweeps.paths, "RUNS", tmp_path / "runs")
+    monkeypatch.setattr(sweeps.paths, "RESULTS", tmp_path / "results")
+    table = tmp_path / "t.table"
+    table.write_text(HEADER + "demo -2.5 0 1\n")
+    (line,) = sweeps.parse_table(table)
+    line.run_dir.mkdir(parents=True)
+    (line.run_dir / "run.json").write_text(json.dumps({"identity": "other", "steps_done": 5, "wall_time_s": 9.0}))
+    sweeps.plan(table, 2.0e6)
+    assert "runs measured" not in capsys.readouterr().out

@@ -24,6 +24,8 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
+import numpy as np
+
 from materials import params
 from postproc import paths
 from postproc.runfolder import RunFolder
@@ -379,10 +381,36 @@ def throughput_for(preset, measured):
             f"make bench-throughput PRESETS={preset} measures it")
 
 
+def measured_run(line):
+    """(steps done, core seconds) of this line's run, from its folder in runs/ or in its study's archive
+    in results/ (the recorded wall time times the threads), or None when neither holds a timed run of it."""
+    for folder in (line.run_dir, paths.RESULTS / line.study / line.name):
+        path = RunFolder(folder).run_json
+        if not path.exists():
+            continue
+        try:
+            info = json.loads(path.read_text())
+        except ValueError:
+            continue
+        if info.get("identity") == line.identity and info.get("wall_time_s") and info.get("steps_done"):
+            return int(info["steps_done"]), float(info["wall_time_s"]) * int(info.get("threads") or 1)
+    return None
+
+
+def cell_of(line):
+    """The lines whose runs cost alike per step: same scene preset, rate, variant, time step and start."""
+    return line.preset, line.log_rate, line.variant, line.dt, line.start
+
+
 def plan(table, throughput):
     """Print runs, steps, core-hours and disk of a table; throughput: the results/throughput.json
     path, or its read_throughput dict, or one number in disk-steps/s for every preset. Each line
-    uses its own preset's run-loop number (or the nearest measured preset's, said so)."""
+    uses its own preset's run-loop number (or the nearest measured preset's, said so).
+
+    Lines whose runs exist (runs/ or the study's archive in results/) show their measured
+    core-hours; what is left is costed at the measured rate of its cell (same preset, rate,
+    variant, dt and start) where a run of the cell has one, since a step's cost depends on how
+    many bonds survive, which the preset's single throughput does not see."""
     measured = throughput if isinstance(throughput, dict) else read_throughput(throughput)
     lines = parse_table(table)
     defaults = run_defaults()
@@ -391,8 +419,15 @@ def plan(table, throughput):
         used[preset] = throughput_for(preset, measured)
         rate, source, note = used[preset]
         print(f"throughput for {preset}: {rate:.3g} disk-steps/s ({note})")
-    total_hours = total_bytes = local_hours = 0.0
-    print(f"{'run':40s} {'disks':>6s} {'steps':>10s} {'disk-steps/s':>12s} {'core-h':>8s} {'disk MB':>8s}")
+    timed = {line: measured_run(line) for line in lines}
+    cell_rates = {}
+    for line, run in timed.items():
+        if run is not None:
+            cell_rates.setdefault(cell_of(line), []).append(run[0] * disks_of(line.preset) / run[1])
+    cell_rates = {cell: float(np.median(rates)) for cell, rates in cell_rates.items()}
+    total_hours = total_bytes = local_hours = spent = planned_spent = left = 0.0
+    print(f"{'run':40s} {'disks':>6s} {'steps':>10s} {'disk-steps/s':>12s} {'core-h':>8s} {'disk MB':>8s}"
+          f" {'measured':>9s} {'left':>8s}")
     for line in lines:
         disks = disks_of(line.preset)
         rate = used[line.preset][0]
@@ -403,7 +438,16 @@ def plan(table, throughput):
         total_hours += hours
         total_bytes += size
         local_hours += hours if line.local else 0.0
+        run = timed[line]
+        steps_done, core_s = run if run is not None else (0, 0.0)
+        steps_left = max(line.steps - steps_done, 0)
+        line_left = steps_left * disks / cell_rates.get(cell_of(line), rate) / 3600
+        if run is not None:
+            spent += core_s / 3600
+            planned_spent += min(steps_done, line.steps) * disks / rate / 3600
+        left += line_left if line.local else 0.0
         print(f"{line.name:40s} {disks:6d} {line.steps:10d} {rate:12.3g} {hours:8.2f} {size / 1e6:8.1f}"
+              f" {(f'{core_s / 3600:.2f}' if run else '-'):>9s} {line_left:8.2f}"
               + ("" if line.local else "  (cluster)"))
     rates = ", ".join(f"{p} {r:.3g}" + (f" (from {s})" if s not in (p, None) else "") for p, (r, s, _) in used.items())
     print(f"{Path(table).name}: {len(lines)} runs, {total_hours:.1f} core-hours at {rates} disk-steps/s, "
@@ -412,6 +456,11 @@ def plan(table, throughput):
     if len(local) < len(lines):
         print(f"{Path(table).name}: of which {len(local)} runs, {local_hours:.1f} core-hours for make sweep here; "
               f"the {len(lines) - len(local)} lines marked local = no are for a cluster (make slurm)")
+    ran = sum(1 for run in timed.values() if run is not None)
+    if ran:
+        print(f"{Path(table).name}: {ran} runs measured, {spent:.2f} core-hours against {planned_spent:.2f} planned "
+              f"for their steps ({spent / planned_spent:.2f}x); left for make sweep here: {left:.2f} core-hours, "
+              f"at each cell's measured rate where it has a run ({len(cell_rates)} cells), else the plan's")
     return total_hours, total_bytes
 
 
