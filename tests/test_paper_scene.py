@@ -106,3 +106,20 @@ def test_a_rate_one_model_did_not_run_gets_its_cost_at_that_models_speed(tmp_pat
     assert cost["gamma"] == 2.0 and cost["from_rates"] == [-2.5]
     assert cost["core_hours_per_run"] == pytest.approx(120.0 * 10 ** 0.5 / 3600, rel=EXACT)
     assert paper_scene.not_run_cell(cost).startswith(f"not run: ~{cost['core_hours_per_run']:.3g} core-hours")
+
+
+def test_a_missing_rate_is_costed_at_the_speed_of_the_nearest_rate_run(tmp_path):
+    # the dashpot model at 10^-2.5 and 10^-3, today's at 10^-3.5 too: the same 120 s per run on average
+    # at both rates is 120 / (2 / 10^-3) s per t0 at 10^-3, the nearest to 10^-3.5 (pooling both rates
+    # would give a dearer t0), so a run to gamma 2 at 10^-3.5 costs 120 * 10^0.5 s
+    shared = dict(seeds=(0, 1, 2), n_rows=41, gamma_max=2.0, snapshot_strains=(0.0, 2.0), stress_noise=0.0,
+                  preset="paper", n_disks=800, n_clusters=16)
+    for name, variant, rates in (("paper_study", None, (-3.5, -3.0, -2.5)),
+                                 ("paper_study_dashpots", DASHPOTS, (-3.0, -2.5))):
+        for folder in write_synthetic_study(tmp_path / name, log_rates=rates, **shared):
+            relabel(folder, "variant", variant or readings.BASELINE_VARIANT, 1.0)
+            relabel(folder, "scene", "scenes/paper_seed{seed:02d}.npz", 1.0)
+    study = paper_scene.merged([tmp_path / "paper_study", tmp_path / "paper_study_dashpots"])
+    cost = paper_scene.missing_costs(study)[DASHPOTS]["-3.5"]
+    assert cost["from_rates"] == [-3.0]
+    assert cost["core_hours_per_run"] == pytest.approx(120.0 * 10 ** 0.5 / 3600, rel=EXACT)

@@ -105,25 +105,28 @@ def missing_costs(study):
     """{model: {log_rate: cost}} for the paper-scene rates another model ran and this one did not.
 
     The cost of one run to the strain the other model's runs reached, at this model's own measured
-    speed on the paper scene (wall seconds per unit of simulated time t0, pooled over its runs, whose
-    dt the missing lines share): what a reader needs to see why a cell is empty.
+    speed on the paper scene (wall seconds per unit of simulated time t0 over its runs at the rate
+    nearest the missing one, whose dt the missing lines share: a step costs more at slower rates,
+    where more bonds survive, so the nearest rate's speed is the least optimistic one measured):
+    what a reader needs to see why a cell is empty.
     """
     paper_runs = [r for r in study.used if r.preset == REFERENCE_PRESET]
     every_rate = group_by_rate(paper_runs)
     out = {}
     for model, runs in group_by(paper_runs, readings.arm_of).items():
-        timed = [r for r in runs if math.isfinite(r.wall_time_s) and r.gamma_reached > 0]
-        if not timed:
+        have = group_by_rate([r for r in runs if math.isfinite(r.wall_time_s) and r.gamma_reached > 0])
+        if not have:
             continue
-        seconds_per_t0 = sum(r.wall_time_s for r in timed) / sum(r.gamma_reached / r.rate for r in timed)
-        have = group_by_rate(runs)
         for log_rate, rs in every_rate.items():
-            if log_rate in have:
+            if log_rate in group_by_rate(runs):
                 continue
+            nearest = min(have, key=lambda lr: (abs(lr - log_rate), lr))
+            timed = have[nearest]
+            seconds_per_t0 = sum(r.wall_time_s for r in timed) / sum(r.gamma_reached / r.rate for r in timed)
             gamma = max(r.gamma_reached for r in rs)
             out.setdefault(model, {})[str(log_rate)] = {
                 "gamma": gamma, "core_hours_per_run": seconds_per_t0 * gamma / 10 ** log_rate / 3600,
-                "from_rates": sorted(have)}
+                "from_rates": [nearest]}
     return out
 
 
