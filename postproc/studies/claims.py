@@ -116,9 +116,11 @@ def claim_alpha(study, readings):
         allowed, paper_text = alpha_allowed(log_rate)
         methods = readings.alpha[log_rate]
         m = None if methods is None else methods.fixed
+        # one name whether or not the rate has the snapshot, so that studies' tables line the rows up
+        name = f"P(k) ~ k^-alpha for k <~ 100 at gamma = {fmt(paper['strain'])} ({rate_text(log_rate)})"
         if m is None:
-            rows.append(Claim("alpha", f"P(k) ~ k^-alpha, k <~ 100 ({rate_text(log_rate)})", paper_text,
-                              allowed, math.nan, (math.nan, math.nan), "no snapshot", runs_text(runs),
+            rows.append(Claim("alpha", name, paper_text, allowed, math.nan, (math.nan, math.nan),
+                              f"no snapshot at gamma = {fmt(paper['strain'])}", runs_text(runs),
                               NOT_MEASURED, log_rate))
             continue
         b = m.exponent
@@ -127,7 +129,7 @@ def claim_alpha(study, readings):
         if strain != paper["strain"]:
             v = NOT_MEASURED + f" (gamma = {fmt(paper['strain'])} not reached)"
         rows.append(Claim(
-            "alpha", f"P(k) ~ k^-alpha for k <~ 100 at gamma = {fmt(paper['strain'])} ({rate_text(log_rate)})",
+            "alpha", name,
             paper_text, allowed, b.alpha, interval,
             f"alpha = {fmt(b.alpha)}, {fmt_interval(interval)} (MLE, k in {estimates.K_MIN}..{paper['k_max']}, "
             f"{b.n_samples} fragments; run bootstrap alone {fmt_interval((b.low, b.high))}) at gamma = {fmt(strain)}",
