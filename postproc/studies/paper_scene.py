@@ -117,8 +117,9 @@ def missing_costs(study):
         have = group_by_rate([r for r in runs if math.isfinite(r.wall_time_s) and r.gamma_reached > 0])
         if not have:
             continue
+        ran = group_by_rate(runs)
         for log_rate, rs in every_rate.items():
-            if log_rate in group_by_rate(runs):
+            if log_rate in ran:
                 continue
             nearest = min(have, key=lambda lr: (abs(lr - log_rate), lr))
             timed = have[nearest]

@@ -99,7 +99,7 @@ def pair_key(run):
 
 def paired(values, reference, level=estimates.LEVEL):
     """(mean difference, low, high, pairs) of values minus reference, both {pair key: value}, over the keys
-    both have (Student's t on the differences); nan unless every key of values has its reference and two
+    of values (Student's t on the differences); nan unless every key of values has its reference and two
     pairs are finite."""
     if not values or set(values) - set(reference):
         return [float("nan")] * 3 + [0]
@@ -225,8 +225,9 @@ def effect_tables(data):
 
 EFFECT_RULE = ("A cell is the arm's mean over seeds minus the baseline's at the same scene and rate, with its "
                f"{fmt(100 * estimates.LEVEL)} % Welch interval and, after p, the paired interval over the seeds "
-               "when every run of the arm starts from the scene of a baseline run; * marks an effect whose interval excludes 0 (the reading matters there): "
-               "the paired one where there is one, as the like-for-like comparison, Welch's otherwise.")
+               "when every run of the arm starts from the scene of a baseline run; * marks an effect whose "
+               "interval excludes 0 (the reading matters there): the paired one where there is one, as the "
+               "like-for-like comparison, Welch's otherwise.")
 
 
 def report_section(output, source=None):
@@ -237,8 +238,9 @@ def report_section(output, source=None):
         return "\n".join(lines + ["Not measured yet (`make study-readings`).", ""])
     data = json.loads(source.read_text())
     lines += [f"Each arm changes one reading of the paper against {data['baseline']} ({paths.display(source)}). "
-              + EFFECT_RULE + " The isolated disks' arm has scenes of its own, so only Welch's. An onset of a run that never reaches its threshold counts at the run's last "
-              "strain, so its mean is then a lower bound.", ""]
+              + EFFECT_RULE + " The isolated disks' arm has scenes of its own, so only Welch's. An onset of a "
+              "run that never reaches its threshold counts at the run's last strain, so its mean is then a lower "
+              "bound.", ""]
     if data["failed_runs"]:
         lines += ["Runs stopped by a numerical failure (counted, not used): "
                   + "; ".join(f"{cell}: {n}" for cell, n in sorted(data["failed_runs"].items())) + ".", ""]
