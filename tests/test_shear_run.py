@@ -373,3 +373,5 @@ def test_a_run_folder_that_predates_a_key_is_the_same_run_at_the_keys_default():
     assert run_config.same_run({"dt": 0.05, "gamma_max": 5.0}, dict(current, gamma_max=10.0)) == []
     assert run_config.same_run({"dt": 0.05, "sync_steps": 5000}, dict(current, sync_steps=20000)) == []
     assert run_config.same_run({"dt": 0.05, "max_energy_gain": 0.05}, dict(current, max_energy_gain=0.5)) == []
+    # a folder copied into another study holds the same run (run_config.LOCATION_KEYS)
+    assert run_config.same_run({"dt": 0.05, "output": "runs/a/x"}, dict(current, output="runs/b/x")) == []

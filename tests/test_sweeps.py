@@ -238,6 +238,27 @@ def test_a_raised_gamma_max_extends_the_finished_run(study_table):
     assert len(rows) == 1 + 5 and rows_before == 1 + 3, rows
 
 
+def test_a_run_copied_into_another_study_is_that_studys_run_and_extends_there(study_table):
+    """Two tables with a line of the same identity share a run: its folder copied into the
+    other study counts there (not 'differs'), and a larger gamma_max there extends the copy,
+    which then records its own folder; the original is left as it was."""
+    first_table = study_table(HEADER + "tiny  -2.0  0  0.02\n")
+    make_sweep(first_table)
+    (first,) = sweeps.parse_table(first_table)
+    other_table = study_table(HEADER + "tiny  -2.0  0  0.04\n")
+    (other,) = sweeps.parse_table(other_table)
+    assert other.run_dir != first.run_dir and other.identity == first.identity
+    shutil.copytree(first.run_dir, other.run_dir)
+    assert sweeps.run_status(other) == "short"
+    extended = make_sweep(other_table)
+    assert "1 done, 0 short" in extended.stdout, extended.stdout + extended.stderr
+    recorded = json.loads(RunFolder(other.run_dir).run_json.read_text())
+    assert recorded["config"]["output"] == sweeps.relative(other.run_dir)
+    assert len(RunFolder(other.run_dir).timeseries.read_text().splitlines()) == 1 + 5
+    assert len(RunFolder(first.run_dir).timeseries.read_text().splitlines()) == 1 + 3
+    assert sweeps.run_status(first) == "done"
+
+
 @pytest.mark.parametrize("table", sorted((paths.MATERIALS / "sweeps").glob("*.table")), ids=lambda p: p.stem)
 def test_every_committed_table_parses(table):
     # a typo in a table line (an unknown preset or variant, a duplicate run) would

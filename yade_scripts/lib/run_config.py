@@ -36,6 +36,9 @@ BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "sync_steps"
                     "max_kinetic_energy_per_disk", "max_energy_gain", "energy_check_steps", "stability_fraction")
 # Keys a finished run may be asked to go beyond: it is extended (resumed), never redone.
 EXTENDABLE_KEYS = ("gamma_max", "snapshot_strains")
+# Where a folder lives is not what it holds: a run copied into another study's folder
+# (two tables with a line of the same identity) is that study's run too.
+LOCATION_KEYS = ("output",)
 HASH_LENGTH = 8
 # Errors numpy raises on a scene file that is not one (random bytes, truncated, wrong arrays).
 SCENE_READ_ERRORS = (OSError, EOFError, ValueError, KeyError, zipfile.BadZipFile)
@@ -134,7 +137,7 @@ class RunConfig:
 
 def same_run(recorded, current):
     """Keys in which a run folder's recorded configuration differs from the current one,
-    leaving out BOOKKEEPING_KEYS and EXTENDABLE_KEYS (see resume and extension in shear_run).
+    leaving out BOOKKEEPING_KEYS, EXTENDABLE_KEYS and LOCATION_KEYS (see resume and extension in shear_run).
 
     A key the recorded run did not have yet (it predates the key) counts as
     equal when the current value is the key's default: the run was made with
@@ -144,7 +147,7 @@ def same_run(recorded, current):
     missing = object()
     differ = []
     for key, value in current.items():
-        if key in BOOKKEEPING_KEYS or key in EXTENDABLE_KEYS:
+        if key in BOOKKEEPING_KEYS or key in EXTENDABLE_KEYS or key in LOCATION_KEYS:
             continue
         old = recorded.get(key, missing)
         if old is missing:

@@ -350,11 +350,11 @@ class ShearRun:
             kept = {k: v for k, v in recorded["config"].items() if k in KEPT_ON_RESUME}
             self.config = dataclasses.replace(self.config, **kept)
             self.sync_steps = self.sync_points_every(self.config.sync_steps)
-            self.write_run_json(resumes=recorded.get("resumes", []) + [{"at": now(), "step": self.steps_done()}],
-                                project_commit_on_resume=project_commit())
+            here = dict(recorded["config"], output=self.config.as_dict()["output"])
+            self.write_run_json(config=here, project_commit_on_resume=project_commit(),
+                                resumes=recorded.get("resumes", []) + [{"at": now(), "step": self.steps_done()}])
             if status == "extend":
-                config = dict(recorded["config"], gamma_max=self.config.gamma_max,
-                              snapshot_strains=list(self.config.snapshot_strains))
+                config = dict(here, gamma_max=self.config.gamma_max, snapshot_strains=list(self.config.snapshot_strains))
                 self.write_run_json(config=config, status="running", steps_total=self.steps_total,
                                     snapshot_strains_kept=list(self.config.kept_snapshot_strains),
                                     extensions=recorded.get("extensions", []) + [
