@@ -5,6 +5,7 @@ Runs are real YADE runs (in-process, or `yade -n -x` where a process must be kil
 """
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -229,14 +230,15 @@ def test_bad_input_is_refused_before_anything_runs(tmp_path, scenes, key, value,
 
 
 def test_a_run_file_without_dt_takes_its_variants(tmp_path, scenes, monkeypatch):
-    """run_defaults' dt (here 0.2) for the default variant, the variant's own (0.05) for the
+    """run_defaults' dt (here 0.15) for the default variant, the variant's own (0.05) for the
     bond dashpots, the run file's over both."""
     defaults = tmp_path / "run_defaults.toml"
-    defaults.write_text(run_config.DEFAULTS_FILE.read_text().replace("\ndt = 0.05", "\ndt = 0.2"))
+    text = run_config.DEFAULTS_FILE.read_text()
+    defaults.write_text(re.sub(r"(?m)^dt = .*$", "dt = 0.15", text))
     monkeypatch.setattr(run_config, "DEFAULTS_FILE", defaults)
     keys = dict(shear_rate=0.01, gamma_max=1.0)
     gas = scenes["gas"][0]
-    assert run_config.load_run_config(write_run(tmp_path, "plain", gas, **keys)).dt == 0.2
+    assert run_config.load_run_config(write_run(tmp_path, "plain", gas, **keys)).dt == 0.15
     assert run_config.load_run_config(write_run(tmp_path, "damped", gas, variant="bond_dashpots", **keys)).dt == 0.05
     assert run_config.load_run_config(write_run(tmp_path, "own", gas, dt=0.1, **keys)).dt == 0.1
 

@@ -250,19 +250,23 @@ def test_past_the_bond_network_limit_the_shear_run_stops(tmp_path, material, var
 # ---------------------------------------------------------------- pair-level scan and figure
 
 def test_pair_scan_and_the_stability_figure(tmp_path, material, variant, cfg, limits, collision):
-    """At the runs' dt = 0.05 en is within the 20 % of contact_checks.toml; past the limit a
-    collision started touching (overlap 0 at its one contact step) has en = b - 1 (1e-3);
-    breaking forces stay within one load step at every dt. The figure is written."""
+    """en's dt error grows with dt (measured -16 % at 0.05, bound 20 %; -75 % at the runs' 0.2,
+    bound the en_tolerance_run_dt of contact_checks.toml); past the limit a collision started
+    touching (overlap 0 at its one contact step) has en = b - 1 (1e-3); breaking forces stay
+    within one load step at every dt. The figure is written."""
     checks = stability.load_checks_config()
-    rows = stability.pair_time_step_scan(material, variant, [0.05, 0.8], checks, wall_time_steps=100)
-    assert abs(rows[0]["en_relative_error"]) <= checks["collision"]["en_tolerance_run_dt"], rows[0]
-    assert abs(rows[1]["en"] - one_step_en(limits["binary_collision"], 0.8, 0.0)) <= 1e-3, rows[1]
+    rows = stability.pair_time_step_scan(material, variant, [0.05, 0.2, 0.8], checks, wall_time_steps=100)
+    small, runs, past = rows
+    assert abs(small["en_relative_error"]) <= 0.20, small
+    assert abs(small["en_relative_error"]) < abs(runs["en_relative_error"]), (small, runs)
+    assert abs(runs["en_relative_error"]) <= checks["collision"]["en_tolerance_run_dt"], runs
+    assert abs(past["en"] - one_step_en(limits["binary_collision"], 0.8, 0.0)) <= 1e-3, past
     for row in rows:
         assert abs(row["tension_relative_error"]) <= row["tension_load_step"] + 1e-9, row
         assert abs(row["shear_relative_error"]) <= row["shear_load_step"] + 1e-9, row
         assert row["wall_s_per_t0"] > 0
     results = {"variant": variant.as_dict(), "yade_version": "test", "cases": [copy.deepcopy(collision)],
-               "run_refusal_dt": 0.366, "run_default_dt": 0.05}
+               "run_refusal_dt": 0.366, "run_default_dt": 0.2}
     (tmp_path / "stability.json").write_text(json.dumps(results))
     (tmp_path / "pair.json").write_text(json.dumps({"rows": rows}))
     written = stability_figure.main(["--stability", str(tmp_path / "stability.json"), "--pair",

@@ -28,7 +28,7 @@ d = 1, 1.96 for d = 1.4, as in our scenes):
   an atom crossing y carries the box's velocity jump (Lees-Edwards-like), as YADE's
   periodic cell with velGrad and homoDeform 2; velocities start as our run's
   rigid_clusters start (each cluster in the flow at its centre, spinning at -gamma_dot/2);
-  dt 0.05 t0; neighbour skin 0.1 d (YADE's verletDist 0.1 d), rebuilt when needed.
+  the run default dt; neighbour skin 0.1 d (YADE's verletDist 0.1 d), rebuilt when needed.
 - contacts (unbonded): `pair_style granular`, hooke kn = 1 with a normal dashpot
   eta_n = 1 sqrt(m kn) for every pair (`damping velocity`; ours: FrictViscoPhys with
   betan per size, eta_n exact for equal sizes and within 1.4 % for mixed pairs), not
@@ -65,7 +65,7 @@ from pathlib import Path
 WHEEL = "lammps[mpi]"
 MODEL_SUMMARY = (
     "LAMMPS peer (lammps_peer.py): 2D periodic triclinic box, fix deform xy erate remap v (Lees-Edwards-like), "
-    "rigid_clusters start, dt 0.05, skin 0.1 d; pair granular hooke kn=1, eta_n=1 (damping velocity, unclamped), "
+    "rigid_clusters start, the run default dt, skin 0.1 d; pair granular hooke kn=1, eta_n=1 (damping velocity, unclamped), "
     "tangential linear_history kt=1, mu=0.3, no tangential dashpot (as frictvisco); bond bpm/rotational Kr=kn, Ks=kt, "
     "no bending/twisting springs, no bond dashpots, smooth no. Differs from ours: bonds unloaded at their initial "
     "length (ours pull from contact: gaps above Fn0/kn break at once), total (not incremental) shear spring, "

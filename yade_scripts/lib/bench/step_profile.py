@@ -1,6 +1,6 @@
 """Where a step goes, per scene: YADE's per-engine timing and the collider's re-sorts.
 
-For each preset, a run is built as ShearRun builds it (10^-2.5, dt 0.05), warmed
+For each preset, a run is built as ShearRun builds it (10^-2.5, the default dt), warmed
 up, then timed over `steps` steps of the bare engine loop with the broken-bond
 check (benchmarks.engine_loop's loop) with O.timingEnabled: each engine's share
 of the engine time, the collider's runs per 1000 steps, and disk-steps per

@@ -4,7 +4,7 @@ run loop and the LAMMPS peer on the same scene, timed side by side and interleav
 Entry: yade -n -x yade_scripts/measure_throughput.py [PRESET ...] (make bench-throughput).
 For each preset (scene seed 0, built if missing) every round times one block of each, in
 this order (A, B, C, D, A, B, C, D, ...), each block from the scene at gamma 0 with the
-run's defaults (frictvisco, dt 0.05, rigid_clusters start) at gamma_dot* = 10^-2.5, the
+run's defaults (frictvisco, run_defaults.toml's dt, rigid_clusters start) at gamma_dot* = 10^-2.5, the
 fastest rate of the studies, where rows are densest:
 - bare: YADE's engines only, one O.run of the block (no broken-bond check, no rows);
 - run_loop: ShearRun.loop, what a real run does per step: the broken-bond check every
