@@ -82,7 +82,8 @@ def test_scene_forces_and_stress_include_the_dashpots(material, tmp_path):
     """Four lattice clusters, a row of them across the periodic boundary (y_shift), 1152 bonds."""
     scene = tmp_path / "lattice.npz"
     hand_built_scenes.lattice_cluster_scene(scene, material, 2, 6.0, 14.0, y_shift=7.0)
-    config = benchmarks.bench_config(scene, tmp_path, 1.0)
+    # the dashpot variants' step: 0.2 is past this network's critical step with them (0.082 t0)
+    config = benchmarks.bench_config(scene, tmp_path, 1.0, dt=0.05)
     run = ShearRun(config)
     run.build()
     engine = dashpots.install(run.registry, run.material, contacts=True)

@@ -310,8 +310,9 @@ def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, sce
     from yade_scripts.lib import shear_run
 
     O = Omega()
+    # dt 0.05: the step counts above (every 3, every 61) were chosen for it
     config = run_config.load_run_config(write_run(tmp_path, "refresh", scenes["lattice"][0], shear_rate=0.01,
-                                                  gamma_max=0.3, start="affine", snapshot_strains=[0.0]))
+                                                  gamma_max=0.3, dt=0.05, start="affine", snapshot_strains=[0.0]))
     run = ShearRun(config)
     run.build()
     registry = run.registry

@@ -85,7 +85,7 @@ def test_a_folder_name_carries_every_physics_key_and_the_identity_hash(tmp_path)
     lines = sweeps.parse_table(table)
     assert len({line.identity for line in lines}) == len(lines)
     assert [line.name.rsplit("_", 1)[1] for line in lines] == [line.identity for line in lines]
-    table.write_text("preset log_rate seed gamma_max\ndemo -2.5 0 10\n")
+    table.write_text("preset log_rate seed gamma_max dt\ndemo -2.5 0 10 0.05\n")
     (longer,) = sweeps.parse_table(table)
     assert longer.name == lines[0].name, "gamma_max must not change the run's identity"
     changed = dict(lines[0].physics)

@@ -21,6 +21,7 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 from yade.wrapper import PyRunner
 
+from materials import params
 from postproc import paths
 from yade_scripts.lib import dashpots, scene_builder, shear_run
 from yade_scripts.lib.bench import benchmarks
@@ -77,7 +78,9 @@ def set_mode(engine, mode, runner):
 
 def measure(preset, blocks):
     scene = scene_builder.ensure_scene(preset, 0)
-    config = benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_dash_")), 10.0)
+    # the stock loop at the dashpot variant's step: the engine is installed on it by hand
+    dt = params.load_variant("bond_dashpots").run_dt(params.read_toml(paths.RUN_DEFAULTS)["dt"])
+    config = benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_dash_")), 10.0, dt=dt)
     run = ShearRun(config)
     run.build()
     engine = dashpots.install(run.registry, run.material)

@@ -54,10 +54,10 @@ JSON_NAME = "throughput.json"
 
 
 def block_config(scene, folder, steps, **keys):
-    """A run file for exactly `steps` steps at RATE, without the start-up energy check
-    (once per run; make bench-run charges it) or progress lines."""
-    gamma = steps * RATE * run_dt()
-    return benchmarks.bench_config(scene, folder, gamma, RATE, energy_check_steps=0, **keys)
+    """A run file for exactly `steps` steps at RATE and the variant's time step, without the
+    start-up energy check (once per run; make bench-run charges it) or progress lines."""
+    dt = params.load_variant(keys.get("variant")).run_dt(run_dt())
+    return benchmarks.bench_config(scene, folder, steps * RATE * dt, RATE, energy_check_steps=0, dt=dt, **keys)
 
 
 def run_dt():
