@@ -123,3 +123,26 @@ def test_the_report_of_the_study_has_the_section(study, tmp_path):
     assert "### <k>(0), the initial mean fragment size" in text and " *" in text
     assert np.isfinite(json.loads(readings.result_file(figures).read_text())["cells"]["synthetic"]["-3.5"][
         readings.BASELINE]["onset"][0])
+
+
+def test_a_run_that_went_further_is_censored_at_its_cells_common_strain(tmp_path):
+    """A baseline run shared with a longer study reaches gamma 1, its arm's twin stops at 0.5.
+    The synthetic onset (5 % broken: 1 - 0.5/gamma = 0.05) is at gamma 0.526, past 0.5: both
+    runs must read as censored at 0.5 (the strain the whole cell reached), not 0.526 against
+    0.5, which would make a run's length look like an effect of the arm."""
+    for base in write_synthetic_study(tmp_path / "cut", log_rates=(-3.0,), seeds=range(2), n_disks=2000,
+                                      n_clusters=4, n_rows=201, gamma_max=1.0, snapshot_strains=(0.0,)):
+        relabel(base, "variant", readings.BASELINE_VARIANT, 1.0)
+        relabel(base, "start", readings.BASELINE_START, 1.0)
+        arm = base.with_name(base.name + "_affine")
+        shutil.copytree(base, arm)
+        relabel(arm, "start", "affine", 1.0)
+        rows = pd.read_csv(RunFolder(arm).timeseries)
+        rows[rows["gamma"] <= 0.5 + 1e-9].to_csv(RunFolder(arm).timeseries, index=False)
+    study = open_study(tmp_path / "cut")
+    assert readings.onset(next(r for r in study.used if readings.arm_of(r) == readings.BASELINE)) > 0.52
+    data = readings.measure(study)
+    cell = data["cells"]["synthetic"]["-3.0"]
+    assert cell[readings.BASELINE]["onset"][0] == pytest.approx(0.5, abs=1e-9)
+    assert cell["affine start"]["onset"][0] == pytest.approx(0.5, abs=1e-9)
+    assert data["effects"]["synthetic"]["-3.0"]["affine start"]["onset"][0] == pytest.approx(0.0, abs=1e-12)

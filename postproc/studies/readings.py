@@ -55,17 +55,26 @@ def arm_of(run):
     return BASELINE
 
 
-def onset(run):
-    """The broken-bond onset strain, or the last strain if the run never gets there (censored)."""
+def onset(run, horizon=math.inf):
+    """The broken-bond onset strain, or the horizon (the run's last strain, if smaller) where
+    the run does not get there by then (censored)."""
+    horizon = min(horizon, run.gamma_end)
     g = estimates.broken_onset_strain(run.column("gamma"), estimates.broken_fraction(run))
-    return g if np.isfinite(g) else run.gamma_end
+    return g if np.isfinite(g) and g <= horizon else horizon
+
+
+def cell_functions(per_run, runs):
+    """per_run for one cell (scene and rate): the onset censored at the strain all its runs
+    reached, so that a run that went further (shared with a longer study) reads as the others."""
+    horizon = min(r.gamma_end for r in runs)
+    return dict(per_run, onset=lambda r: onset(r, horizon))
 
 
 def quantities():
     """{name: (description, per-run function)}, in the order the report lists them."""
     q = {"k0": ("<k>(0), the initial mean fragment size", lambda r: float(estimates.mean_fragment_size(r)[0])),
-         "onset": (f"onset: strain where {fmt(100 * estimates.ONSET_BROKEN_FRACTION)} % of the bonds are broken",
-                   onset)}
+         "onset": (f"onset: strain where {fmt(100 * estimates.ONSET_BROKEN_FRACTION)} % of the bonds are broken "
+                   "(or, censored, the strain every run of the cell reached)", onset)}
     for s in estimates.FIXED_STRAINS:
         q[f"k_ratio_{s:g}"] = (f"<k>/<k>(0) at gamma {fmt(s)}",
                                lambda r, s=s: estimates.at_strain(r, estimates.k_ratio, s))
@@ -149,7 +158,8 @@ def measure(study):
                          for arm, runs in arms.items()}
         for log_rate, runs in sorted(group_by(scene_runs, lambda r: r.log_rate).items()):
             by_arm = group_by(runs, arm_of)
-            values = {arm: {name: [fn(r) for r in rs] for name, fn in per_run.items()} for arm, rs in by_arm.items()}
+            cell_fns = cell_functions(per_run, runs)
+            values = {arm: {name: [fn(r) for r in rs] for name, fn in cell_fns.items()} for arm, rs in by_arm.items()}
             cells.setdefault(scene, {})[str(log_rate)] = {
                 arm: {name: summary(v) for name, v in q.items()}
                 for arm, q in values.items()}
@@ -157,7 +167,7 @@ def measure(study):
                 effects.setdefault(scene, {})[str(log_rate)] = {
                     arm: {name: welch(v, values[BASELINE][name]) for name, v in q.items()}
                     for arm, q in values.items() if arm != BASELINE}
-                pairs.setdefault(scene, {})[str(log_rate)] = paired_effects(by_arm, per_run)
+                pairs.setdefault(scene, {})[str(log_rate)] = paired_effects(by_arm, cell_fns)
     failed = {cell: len(runs) for cell, runs in group_by(
         [r for r in study.runs if r.failed], lambda r: f"{scene_of(r)} 10^{r.log_rate:g} {arm_of(r)}").items()}
     return {"baseline": BASELINE, "level": estimates.LEVEL, "quantities": {k: d for k, (d, _) in quantities().items()},
