@@ -1,9 +1,12 @@
 """Accuracy of a study's configurations against a reference one, told apart from seed noise.
 
 Each configuration (a time step, a scene size, a model variant) is an
-ensemble of runs. Three observables, averaged over the transient
-gamma in [GAMMA_FROM, gamma_max]: ln <k>, the shear stress -Pxy, and the
-exponent alpha of P(k) at the last snapshot. Error = |value - reference|;
+ensemble of runs. Four observables, up to the strain every run of the
+comparison reached (its horizon): ln <k> and the shear stress -Pxy averaged
+over gamma in [GAMMA_FROM, horizon], the exponent alpha of P(k) at the last
+snapshot, and the onset of bond breakage (the strain where
+estimates.ONSET_BROKEN_FRACTION of the bonds are broken; the horizon for a
+run that does not get there), which the means from GAMMA_FROM do not see. Error = |value - reference|;
 its statistical uncertainty is the SE of the two ensembles combined
 (sqrt(SE^2 + SE_ref^2); for alpha, the bootstrap half-widths). A
 configuration is adequate when every error is at most ADEQUATE_SIGMAS times
@@ -18,30 +21,50 @@ from postproc.powerlaw import bootstrap_exponent
 
 GAMMA_FROM = 0.5
 ADEQUATE_SIGMAS = 2.0
-OBSERVABLES = ("ln_k", "shear_stress", "alpha")
+OBSERVABLES = ("ln_k", "shear_stress", "alpha", "bond_onset")
+TEXT_LABELS = {"ln_k": "ln<k>", "shear_stress": "-Pxy", "alpha": "alpha", "bond_onset": "bond onset"}
 
 
-def transient_mean(run, values, gamma_from=GAMMA_FROM):
+def transient_mean(run, values, gamma_from=GAMMA_FROM, gamma_to=math.inf):
     gamma = run.column("gamma")
-    inside = gamma >= gamma_from - 1e-9
+    inside = (gamma >= gamma_from - 1e-9) & (gamma <= gamma_to + 1e-9)
     return float(np.mean(values[inside])) if inside.any() else math.nan
 
 
-def alpha_at_last_snapshot(runs):
-    strain = min(max(r.snapshot_strains()) for r in runs)
+def bond_onset(run, horizon=math.inf):
+    """The strain where the onset fraction of the bonds is broken, censored at the horizon."""
+    horizon = min(horizon, run.gamma_end)
+    g = estimates.broken_onset_strain(run.column("gamma"), estimates.broken_fraction(run))
+    return g if np.isfinite(g) and g <= horizon else horizon
+
+
+def horizon_of(runs):
+    """The strain every run reached: a run shared with a longer study reads as the others."""
+    return min(r.gamma_end for r in runs)
+
+
+def alpha_at_last_snapshot(runs, horizon=math.inf):
+    strain = min(max(g for g in r.snapshot_strains() if g <= horizon + 1e-9) for r in runs)
     sizes = [estimates.snapshot_fragment_sizes(run, strain) for run in runs]
     fit = bootstrap_exponent(sizes, estimates.K_MIN, estimates.K_MAX, n_boot=estimates.N_BOOTSTRAP)
     return fit.alpha, 0.5 * (fit.high - fit.low) / 1.96, strain
 
 
-def observables(runs):
-    """Per observable: (mean, SE) over the runs of one configuration; its wall time per strain."""
-    log_k = estimates.estimate_over_runs([transient_mean(r, np.log(estimates.mean_fragment_size(r))) for r in runs])
-    stress = estimates.estimate_over_runs([transient_mean(r, estimates.shear_stress(r)) for r in runs])
-    alpha, alpha_se, strain = alpha_at_last_snapshot(runs)
+def observables(runs, horizon=None):
+    """Per observable: (mean, SE) over the runs of one configuration up to the horizon (by default
+    the strain all of them reached; a comparison passes the one of all its configurations);
+    its wall time per strain."""
+    horizon = horizon_of(runs) if horizon is None else horizon
+    log_k = estimates.estimate_over_runs([transient_mean(r, np.log(estimates.mean_fragment_size(r)), gamma_to=horizon)
+                                          for r in runs])
+    stress = estimates.estimate_over_runs([transient_mean(r, estimates.shear_stress(r), gamma_to=horizon)
+                                           for r in runs])
+    onset = estimates.estimate_over_runs([bond_onset(r, horizon) for r in runs])
+    alpha, alpha_se, strain = alpha_at_last_snapshot(runs, horizon)
     wall = float(np.mean([r.wall_time_s / r.gamma_reached for r in runs]))
     return {"ln_k": (log_k.value, log_k.stderr), "shear_stress": (stress.value, stress.stderr),
-            "alpha": (alpha, alpha_se), "wall_s_per_strain": wall, "runs": len(runs), "alpha_strain": strain}
+            "alpha": (alpha, alpha_se), "bond_onset": (onset.value, onset.stderr), "wall_s_per_strain": wall,
+            "runs": len(runs), "alpha_strain": strain, "horizon": horizon}
 
 
 def compare_row(obs, ref, is_reference=False):

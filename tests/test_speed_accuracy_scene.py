@@ -26,7 +26,7 @@ EXACT = 1e-12
 
 def measured(disks, ln_k=1.0, stress=1e-4, alpha=2.0, wall=10.0, se=SE):
     """Observables of one preset as scene_measurements returns them."""
-    return {"ln_k": (ln_k, se), "shear_stress": (stress, se * 1e-4), "alpha": (alpha, se),
+    return {"ln_k": (ln_k, se), "shear_stress": (stress, se * 1e-4), "alpha": (alpha, se), "bond_onset": (0.1, se),
             scene.NORMALISED: (ln_k - 6.0, se), "wall_s_per_strain": wall, "runs": 3, "alpha_strain": 2.0,
             "disks": disks, "clusters": disks // 750, "initial_mean_k": (750.0, 0.0),
             "disk_steps_per_s": 1e6, "seeds": [0, 1, 2], "partial": 0, "gamma_reached": 2.0}
@@ -40,7 +40,7 @@ def test_identical_ensembles_give_zero_error_and_are_adequate():
     comparison = scene.compare({"paper": measured(30000), "demo": measured(1500, wall=0.5)})
     assert comparison["reference_preset"] == "paper"          # the most disks
     demo = rows_by_preset(comparison)["demo"]
-    for key in ("ln_k", "shear_stress", "alpha", scene.NORMALISED):
+    for key in ("ln_k", "shear_stress", "alpha", "bond_onset", scene.NORMALISED):
         assert demo[key]["error"] == 0.0
     assert demo["ln_k"]["uncertainty"] == pytest.approx(math.hypot(SE, SE), abs=EXACT)
     assert demo["adequate"] and demo[scene.NORMALISED]["within"]

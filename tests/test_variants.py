@@ -119,7 +119,7 @@ def ensemble(shift_in_se=0.0, wall=10.0, se=0.01):
     ensembles (sqrt(2) se) from (1, 2, 3)."""
     offset = shift_in_se * np.hypot(se, se)
     return {"ln_k": (1.0 + offset, se), "shear_stress": (2.0 + offset, se), "alpha": (3.0 + offset, se),
-            "wall_s_per_strain": wall, "wall_s_per_strain_se": 0.1, "runs": 5}
+            "bond_onset": (0.1 + offset, se), "wall_s_per_strain": wall, "wall_s_per_strain_se": 0.1, "runs": 5}
 
 
 def test_identical_ensembles_are_adequate_and_a_shift_beyond_two_se_is_not():
@@ -134,9 +134,10 @@ def test_identical_ensembles_are_adequate_and_a_shift_beyond_two_se_is_not():
     assert rows["outside"]["alpha"]["error"] == pytest.approx(1.1 * ADEQUATE_SIGMAS * np.hypot(0.01, 0.01), rel=1e-12)
 
 
-def test_one_observable_beyond_two_se_makes_a_variant_inadequate():
+@pytest.mark.parametrize("key", ["shear_stress", "bond_onset"])
+def test_one_observable_beyond_two_se_makes_a_variant_inadequate(key):
     shifted = ensemble()
-    shifted["shear_stress"] = (2.0 + 3 * np.hypot(0.01, 0.01), 0.01)
+    shifted[key] = (shifted[key][0] + 3 * np.hypot(0.01, 0.01), 0.01)
     rows = {r["variant"]: r for r in figure.compare({"ref": ensemble(), "s": shifted}, "ref")["rows"]}
     assert not rows["s"]["adequate"]
 

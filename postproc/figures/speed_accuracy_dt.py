@@ -13,7 +13,8 @@ from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM
 from postproc.figures import common
 from postproc.studies.accuracy_dt import STEM, result_file
 
-LABELS = {"ln_k": r"$\ln\langle k\rangle$", "shear_stress": r"$-P^*_{xy}$", "alpha": r"$\alpha$ of $P(k)$"}
+LABELS = {"ln_k": r"$\ln\langle k\rangle$", "shear_stress": r"$-P^*_{xy}$", "alpha": r"$\alpha$ of $P(k)$",
+          "bond_onset": r"bond onset $\gamma$"}
 
 
 def add_arguments(p):
@@ -30,7 +31,7 @@ def read_result(study, figures):
 def main(argv=None):
     args, study = common.start(argv, __doc__.splitlines()[0], add_arguments)
     result = read_result(study, args.figures)
-    fig, axes = plotting.plt.subplots(1, 3, figsize=(12, 4))
+    fig, axes = plotting.plt.subplots(1, len(LABELS), figsize=(4 * len(LABELS), 4))
     for ax, key in zip(axes, LABELS):
         for log_rate, comparison in result.items():
             rows = [r for r in comparison["rows"] if r["dt"] != comparison["reference_dt"]]

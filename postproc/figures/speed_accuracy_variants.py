@@ -11,7 +11,8 @@ from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES
 from postproc.figures import common
 from postproc.studies.accuracy_variants import STEM, result_file
 
-LABELS = {"ln_k": r"$\ln\langle k\rangle$", "shear_stress": r"$-P^*_{xy}$", "alpha": r"$\alpha$ of $P(k)$"}
+LABELS = {"ln_k": r"$\ln\langle k\rangle$", "shear_stress": r"$-P^*_{xy}$", "alpha": r"$\alpha$ of $P(k)$",
+          "bond_onset": r"bond onset $\gamma$"}
 
 
 def short_name(variant, reference):
@@ -23,7 +24,8 @@ def short_name(variant, reference):
 def plot(study, result, figures):
     """One row per rate, one panel per observable: each variant's error against its wall time per unit strain."""
     rates = list(result["rates"].items())
-    fig, axes = plotting.plt.subplots(len(rates), 3, figsize=(13, 3.6 * len(rates)), squeeze=False)
+    fig, axes = plotting.plt.subplots(len(rates), len(OBSERVABLES), figsize=(4.3 * len(OBSERVABLES), 3.6 * len(rates)),
+                                      squeeze=False)
     reference, default = result["reference"], result["default"]
     for panels, (log_rate, comparison) in zip(axes, rates):
         for ax, key in zip(panels, OBSERVABLES):

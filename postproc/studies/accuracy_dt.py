@@ -13,7 +13,7 @@ stability), into the Markdown of reports/<study>.md.
 import json
 
 from postproc import cli, paths
-from postproc.accuracy import compare_row, observables
+from postproc.accuracy import OBSERVABLES, TEXT_LABELS, compare_row, horizon_of, observables
 from postproc.text import fmt, link, table
 
 STEM = "speed_accuracy_dt"
@@ -36,7 +36,8 @@ def measure(study):
     """{log_rate: the comparison of that rate's dts}."""
     result = {}
     for log_rate, runs in sorted(study.by_rate.items()):
-        by_dt = {dt: observables([r for r in runs if r.config["dt"] == dt])
+        horizon = horizon_of(runs)
+        by_dt = {dt: observables([r for r in runs if r.config["dt"] == dt], horizon)
                  for dt in sorted({r.config["dt"] for r in runs})}
         result[log_rate] = compare(by_dt)
     return result
@@ -77,15 +78,15 @@ def dt_study_lines(accuracy, output):
         for r in comparison["rows"]:
             rows.append([f"10^{log_rate}", fmt(r["dt"]), r["runs"], fmt(r["wall_s_per_strain"]),
                          *(f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
-                           for k in ("ln_k", "shear_stress", "alpha")),
+                           for k in OBSERVABLES),
                          "yes" if r["adequate"] else "no"])
     chosen = ", ".join(f"10^{k}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
     png = accuracy.with_suffix(".png")
     return [f"Time step against accuracy ({paths.display(accuracy)}): errors against the smallest "
             f"dt of each rate, with twice the combined seed-to-seed standard error; largest dt whose "
             f"errors all stay within it (and all smaller dts too): {chosen}.", "",
-            table(["gamma_dot*", "dt", "runs", "wall s per unit strain", "error of ln<k>", "error of -Pxy",
-                   "error of alpha", "adequate"], rows), "",
+            table(["gamma_dot*", "dt", "runs", "wall s per unit strain",
+                   *(f"error of {TEXT_LABELS[k]}" for k in OBSERVABLES), "adequate"], rows), "",
             f"![speed against accuracy]({link(png, output)})", ""]
 
 

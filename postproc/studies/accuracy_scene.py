@@ -167,7 +167,7 @@ def report_rows(data):
             is_reference = r["preset"] == comparison["reference_preset"]
             errors = ["reference" if is_reference else
                       f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
-                      for k in ("ln_k", NORMALISED, "shear_stress", "alpha")]
+                      for k in ("ln_k", NORMALISED, "shear_stress", "alpha", "bond_onset")]
             rows.append([f"10^{float(log_rate):g}", r["preset"], r["disks"], r["runs"],
                          fmt(r["wall_s_per_strain"]), fmt(r["ln_k"]["value"]), fmt(r["shear_stress"]["value"]),
                          fmt(r["alpha"]["value"]), *errors,
@@ -193,8 +193,8 @@ def report_section(output, source=None):
     png = source.with_suffix(".png")
     text = [f"Scene size against accuracy ({paths.display(source)}): each preset's transient means "
             f"(gamma >= {GAMMA_FROM}) and alpha at the last snapshot against the largest scene ({references}), "
-            f"with twice the combined seed-to-seed standard error; a preset is adequate when ln<k>, -Pxy and "
-            f"alpha all stay within it. A scene's seed spread falls roughly as one over the root of its "
+            f"with twice the combined seed-to-seed standard error; a preset is adequate when ln<k>, -Pxy, "
+            f"alpha and the bond onset ({fmt(100 * estimates.ONSET_BROKEN_FRACTION)} % of the bonds broken) all stay within it. A scene's seed spread falls roughly as one over the root of its "
             f"clusters, so the small scenes set that uncertainty, and with three seeds the standard errors "
             f"themselves are uncertain by about half: an error within it is not resolved, not shown absent. The presets' clusters differ in size ({initial_size_text(data)}), an "
             f"offset in ln<k> that ln(<k>/<k>_0) removes; which of the two is fair depends on the rate (see "
@@ -204,7 +204,8 @@ def report_section(output, source=None):
             f"{fmt(100 * estimates.ONSET_FRACTION)} % of <k>(0)) and <k>/<k>(0) at gamma = "
             f"{fmt(onset.paper_onset())}, the paper's onset (mean +- SE over the runs).", "",
             table(["gamma_dot*", "preset", "disks", "runs", "wall s per unit strain", "ln<k>", "-Pxy", "alpha",
-                   "error of ln<k>", "error of ln(<k>/<k>_0)", "error of -Pxy", "error of alpha", "adequate",
+                   "error of ln<k>", "error of ln(<k>/<k>_0)", "error of -Pxy", "error of alpha",
+                   "error of the bond onset", "adequate",
                    "onset strain", f"<k>/<k>(0) at {fmt(onset.paper_onset())}"],
                   report_rows(data)), "",
             f"![scene size against accuracy]({link(png, output)})", ""]

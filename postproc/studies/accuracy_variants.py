@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from postproc import cli, paths
-from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, observables
+from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, TEXT_LABELS, compare_row, observables
 from postproc.runs import group_by
 from postproc.studies import onset
 from postproc.text import fmt, link, rate_text, table
@@ -26,7 +26,6 @@ STEM = "speed_accuracy_variants"
 # The most faithful variant: a bond broken in shear becomes an ordinary contact (mu, the
 # dashpot) at the next step, as in the paper (materials/variants.toml).
 REFERENCE_VARIANT = "frictvisco_check1"
-TEXT_LABELS = {"ln_k": "ln<k>", "shear_stress": "-Pxy", "alpha": "alpha"}
 
 
 def result_file(figures_dir=None):
@@ -203,8 +202,8 @@ def report_section(output, source=None):
     png = source.with_suffix(".png")
     lines += [f"Each variant of `materials/variants.toml` in the ablation ({paths.display(source)}) "
               f"against the most faithful one, `{data['reference']}`, per rate: errors of ln<k> and -Pxy "
-              f"(averaged over gamma >= {fmt(data['gamma_from'])}) and of the P(k) exponent at the last "
-              f"snapshot, with {fmt(data['adequate_sigmas'])} combined seed-to-seed standard errors; a variant "
+              f"(averaged over gamma >= {fmt(data['gamma_from'])}), of the P(k) exponent at the last "
+              f"snapshot and of the bond onset, with {fmt(data['adequate_sigmas'])} combined seed-to-seed standard errors; a variant "
               f"is adequate where every error stays within them. Cost: wall time per unit strain on one core "
               f"(mean +- SE over the runs). The last column, beside the test, is the strain where <k> first "
               f"falls below 90 % of <k>(0) (mean +- SE over the runs). The cheapest variant adequate at every rate is "
