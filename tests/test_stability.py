@@ -250,8 +250,8 @@ def test_past_the_bond_network_limit_the_shear_run_stops(tmp_path, material, var
 # ---------------------------------------------------------------- pair-level scan and figure
 
 def test_pair_scan_and_the_stability_figure(tmp_path, material, variant, cfg, limits, collision):
-    """en's dt error grows with dt (measured -16 % at 0.05, bound 20 %; -75 % at the runs' 0.2,
-    bound the en_tolerance_run_dt of contact_checks.toml); past the limit a collision started
+    """en's dt error grows with dt (measured -16 % at 0.05, bound 20 %; -75 % at 0.2, the largest
+    dt a table uses, bound the en_tolerance_run_dt of contact_checks.toml); past the limit a collision started
     touching (overlap 0 at its one contact step) has en = b - 1 (1e-3); breaking forces stay
     within one load step at every dt. The figure is written."""
     checks = stability.load_checks_config()

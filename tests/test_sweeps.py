@@ -53,7 +53,7 @@ def test_table_lines_are_numbered_as_in_the_file(tmp_path):
     first, second = sweeps.parse_table(table)
     assert (first.lineno, second.lineno) == (4, 5)
     assert (second.preset, second.seed, second.gamma_max) == ("demo", 0, 5.0)
-    assert second.name.startswith("demo_rate-3.0_seed00_frictvisco_dt0.2_rigid_clusters_")
+    assert second.name.startswith("demo_rate-3.0_seed00_frictvisco_dt0.1_rigid_clusters_")
     assert abs(second.shear_rate - 1e-3) < 1e-15
 
 

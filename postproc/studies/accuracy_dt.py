@@ -36,6 +36,7 @@ def measure(study):
     """{log_rate: the comparison of that rate's dts}."""
     result = {}
     for log_rate, runs in sorted(study.by_rate.items()):
+        runs = [r for r in runs if not r.partial]  # a run still going would cut every run's horizon
         horizon = horizon_of(runs)
         by_dt = {dt: observables([r for r in runs if r.config["dt"] == dt], horizon)
                  for dt in sorted({r.config["dt"] for r in runs})}
