@@ -11,6 +11,7 @@ Writes figures/<study>/speed_accuracy_dt.png|pdf.
 from postproc import plotting, text
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM
 from postproc.figures import common
+from postproc.studies import accuracy_dt
 from postproc.studies.accuracy_dt import STEM, result_file
 
 LABELS = {"ln_k": r"$\ln\langle k\rangle$", "shear_stress": r"$-P^*_{xy}$", "alpha": r"$\alpha$ of $P(k)$",
@@ -25,7 +26,7 @@ def read_result(study, figures):
     """The study's json, keyed by log rate."""
     source = result_file(common.figures_dir(study.path, figures))
     data = common.read_result(source, "postproc.studies.accuracy_dt", study.path)
-    return {float(k): v for k, v in data.items()}
+    return data
 
 
 def main(argv=None):
@@ -33,13 +34,14 @@ def main(argv=None):
     result = read_result(study, args.figures)
     fig, axes = plotting.plt.subplots(1, len(LABELS), figsize=(4 * len(LABELS), 4))
     for ax, key in zip(axes, LABELS):
-        for log_rate, comparison in result.items():
-            rows = [r for r in comparison["rows"] if r["dt"] != comparison["reference_dt"]]
+        for cell, comparison in result.items():
+            rows = [r for r in comparison["rows"] if r["dt"] != comparison["reference_dt"] or "variant" in r]
             wall = [r["wall_s_per_strain"] for r in rows]
-            line, = ax.plot(wall, [r[key]["error"] for r in rows], "o-", label=text.rate_label(log_rate))
+            line, = ax.plot(wall, [r[key]["error"] for r in rows], "o-", label=accuracy_dt.cell_text(cell, comparison))
             ax.plot(wall, [ADEQUATE_SIGMAS * r[key]["uncertainty"] for r in rows], ":", color=line.get_color())
             for r in rows:
-                ax.annotate(f"dt={r['dt']:g}", (r["wall_s_per_strain"], r[key]["error"]), fontsize=7)
+                ax.annotate(f"dt={r['dt']:g}" + (f" {r['variant']}" if "variant" in r else ""),
+                            (r["wall_s_per_strain"], r[key]["error"]), fontsize=7)
                 if r["dt"] == args.default_dt:  # the runs' default time step
                     ax.plot(r["wall_s_per_strain"], r[key]["error"], "*", ms=14, color=line.get_color())
         ax.set_xscale("log")
@@ -50,7 +52,7 @@ def main(argv=None):
     common.add_caption(fig, text.caption(study, f"transient gamma >= {GAMMA_FROM}", study.by_rate,
                                          extra=f"dotted: {ADEQUATE_SIGMAS:g} x the combined seed-to-seed "
                                                "uncertainty; largest adequate dt per rate: " +
-                                               ", ".join(f"{text.rate_text(k)}: {v['largest_adequate_dt']:g}"
+                                               ", ".join(f"{accuracy_dt.cell_text(k, v)}: {v['largest_adequate_dt']:g}"
                                                          for k, v in result.items())))
     written = common.save(fig, args.study, STEM, args.figures)
     for path in written:

@@ -14,6 +14,7 @@ import json
 
 from postproc import cli, paths
 from postproc.accuracy import OBSERVABLES, TEXT_LABELS, compare_row, horizon_of, observables
+from postproc.runs import group_by
 from postproc.text import fmt, link, table
 
 STEM = "speed_accuracy_dt"
@@ -24,32 +25,59 @@ def result_file(figures_dir):
     return cli.result_file(STEM, figures_dir)
 
 
-def compare(by_dt):
-    """Errors against the smallest dt, with their uncertainties, and the largest adequate dt."""
-    reference_dt = min(by_dt)
-    rows = [dict(dt=dt, **compare_row(by_dt[dt], by_dt[reference_dt], dt == reference_dt)) for dt in sorted(by_dt)]
-    chosen = max(d for d in sorted(by_dt) if all(r["adequate"] for r in rows if r["dt"] <= d))
-    return {"reference_dt": reference_dt, "rows": rows, "largest_adequate_dt": chosen}
+def compare(by_config, main_variant=None):
+    """Errors against the smallest dt of the main variant, with their uncertainties, and the
+    largest adequate dt (of the main variant). by_config: {dt or (dt, variant): observables}."""
+    def split(key):
+        return key if isinstance(key, tuple) else (key, main_variant)
+    mains = sorted(split(k)[0] for k in by_config if split(k)[1] == main_variant)
+    reference_key = next(k for k in by_config if split(k) == (mains[0], main_variant))
+    reference = by_config[reference_key]
+    rows = []
+    for key in sorted(by_config, key=lambda k: (split(k)[1] != main_variant, split(k))):
+        dt, variant = split(key)
+        row = dict(dt=dt, **compare_row(by_config[key], reference, key == reference_key))
+        if variant != main_variant:
+            row["variant"] = variant
+        rows.append(row)
+    main_rows = [r for r in rows if "variant" not in r]
+    chosen = max(d for d in mains if all(r["adequate"] for r in main_rows if r["dt"] <= d))
+    return {"reference_dt": mains[0], "rows": rows, "largest_adequate_dt": chosen}
+
+
+def cell_name(preset, log_rate, several_presets):
+    return f"{preset} {log_rate:g}" if several_presets else f"{log_rate:g}"
+
+
+def cell_text(cell, comparison):
+    """10^-2.5, or 'lite 10^-2.5' in a study of several presets."""
+    rate = f"10^{float(comparison.get('log_rate', cell)):g}"
+    return rate if " " not in cell else f"{comparison['preset']} {rate}"
 
 
 def measure(study):
-    """{log_rate: the comparison of that rate's dts}."""
+    """{cell: the comparison of its dts}, a cell per rate (per preset and rate when the study has
+    several presets). A run of another variant than the study's most common one (an ablation at
+    some dt) is a row of its own, compared with the same reference."""
+    finished = [r for r in study.used if not r.partial]  # a run still going would cut every run's horizon
+    main_variant = max(group_by(finished, lambda r: r.config["variant"]).items(), key=lambda kv: len(kv[1]))[0]
+    presets = {r.preset for r in finished}
     result = {}
-    for log_rate, runs in sorted(study.by_rate.items()):
-        runs = [r for r in runs if not r.partial]  # a run still going would cut every run's horizon
+    for (preset, log_rate), runs in sorted(group_by(finished, lambda r: (r.preset, r.log_rate)).items()):
         horizon = horizon_of(runs)
-        by_dt = {dt: observables([r for r in runs if r.config["dt"] == dt], horizon)
-                 for dt in sorted({r.config["dt"] for r in runs})}
-        result[log_rate] = compare(by_dt)
+        configs = group_by(runs, lambda r: (r.config["dt"], r.config["variant"]))
+        comparison = compare({key: observables(rs, horizon) for key, rs in configs.items()}, main_variant)
+        comparison.update(log_rate=log_rate, preset=preset, horizon=horizon)
+        result[cell_name(preset, log_rate, len(presets) > 1)] = comparison
     return result
 
 
 def main(argv=None):
     args, study = cli.start(argv, __doc__.splitlines()[0])
     result = measure(study)
-    cli.write_result(result_file(cli.figures_dir(study.path, args.figures)), {str(k): v for k, v in result.items()})
-    for log_rate, comparison in result.items():
-        print(f"10^{log_rate:g}: reference dt {comparison['reference_dt']:g}, "
+    cli.write_result(result_file(cli.figures_dir(study.path, args.figures)), result)
+    for cell, comparison in result.items():
+        print(f"{cell_text(cell, comparison)}: reference dt {comparison['reference_dt']:g}, "
               f"largest adequate dt {comparison['largest_adequate_dt']:g}")
     return 0
 
@@ -75,13 +103,14 @@ def dt_study_lines(accuracy, output):
         return [f"Time step against accuracy ({accuracy.parent.name}): not measured yet (`make study-accuracy`).", ""]
     data = json.loads(accuracy.read_text())
     rows = []
-    for log_rate, comparison in data.items():
+    for cell, comparison in data.items():
         for r in comparison["rows"]:
-            rows.append([f"10^{log_rate}", fmt(r["dt"]), r["runs"], fmt(r["wall_s_per_strain"]),
+            dt = fmt(r["dt"]) + (f" ({r['variant']})" if "variant" in r else "")
+            rows.append([cell_text(cell, comparison), dt, r["runs"], fmt(r["wall_s_per_strain"]),
                          *(f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
                            for k in OBSERVABLES),
                          "yes" if r["adequate"] else "no"])
-    chosen = ", ".join(f"10^{k}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
+    chosen = ", ".join(f"{cell_text(k, v)}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
     png = accuracy.with_suffix(".png")
     return [f"Time step against accuracy ({paths.display(accuracy)}): errors against the smallest "
             f"dt of each rate, with twice the combined seed-to-seed standard error; largest dt whose "
