@@ -28,6 +28,7 @@ import numpy as np
 from scipy import stats
 
 from postproc import cli, estimates, paths
+from postproc.accuracy import bond_onset as onset, horizon_of
 from postproc.runs import group_by
 from postproc.text import fmt, table
 
@@ -55,18 +56,10 @@ def arm_of(run):
     return BASELINE
 
 
-def onset(run, horizon=math.inf):
-    """The broken-bond onset strain, or the horizon (the run's last strain, if smaller) where
-    the run does not get there by then (censored)."""
-    horizon = min(horizon, run.gamma_end)
-    g = estimates.broken_onset_strain(run.column("gamma"), estimates.broken_fraction(run))
-    return g if np.isfinite(g) and g <= horizon else horizon
-
-
 def cell_functions(per_run, runs):
     """per_run for one cell (scene and rate): the onset censored at the strain all its runs
     reached, so that a run that went further (shared with a longer study) reads as the others."""
-    horizon = min(r.gamma_end for r in runs)
+    horizon = horizon_of(runs)
     return dict(per_run, onset=lambda r: onset(r, horizon))
 
 
