@@ -25,18 +25,14 @@ def result_file(figures_dir):
     return cli.result_file(STEM, figures_dir)
 
 
-def compare(by_config, main_variant=None):
+def compare(by_config, main_variant):
     """Errors against the smallest dt of the main variant, with their uncertainties, and the
-    largest adequate dt (of the main variant). by_config: {dt or (dt, variant): observables}."""
-    def split(key):
-        return key if isinstance(key, tuple) else (key, main_variant)
-    mains = sorted(split(k)[0] for k in by_config if split(k)[1] == main_variant)
-    reference_key = next(k for k in by_config if split(k) == (mains[0], main_variant))
-    reference = by_config[reference_key]
+    largest adequate dt (of the main variant). by_config: {(dt, variant): observables}."""
+    mains = sorted(dt for dt, variant in by_config if variant == main_variant)
+    reference = by_config[(mains[0], main_variant)]
     rows = []
-    for key in sorted(by_config, key=lambda k: (split(k)[1] != main_variant, split(k))):
-        dt, variant = split(key)
-        row = dict(dt=dt, **compare_row(by_config[key], reference, key == reference_key))
+    for dt, variant in sorted(by_config, key=lambda k: (k[1] != main_variant, k)):
+        row = dict(dt=dt, **compare_row(by_config[(dt, variant)], reference, (dt, variant) == (mains[0], main_variant)))
         if variant != main_variant:
             row["variant"] = variant
         rows.append(row)
