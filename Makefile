@@ -132,7 +132,7 @@ plugin-clean: ## remove build/plugin/
 
 ##@ Studies (long; resumable: run them again to continue)
 .PHONY: ensemble lite paper study-onset study-accuracy study-readings redraw-readings study-paper redraw-paper stability verify-contact
-ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~15 min on 2 cores) -> reports/ensemble.md
+ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~20 min on 2 cores) -> reports/ensemble.md
 	@# its committed archive (results/ensemble/) is unpacked first: only what it lacks runs
 	$(call UNPACK_IF_ARCHIVED,ensemble)
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/ensemble.table
