@@ -234,6 +234,11 @@ def load_material(path=paths.PAPER_MATERIAL):
     return Material(source=str(path), **values)
 
 
+def default_dt():
+    """run_defaults.toml's dt: the time step of a run whose variant, table line and run file set none."""
+    return float(read_toml(paths.RUN_DEFAULTS)["dt"])
+
+
 def load_variant(name=None, path=paths.VARIANTS):
     """Read one named variant of materials/variants.toml (its default if name is None)."""
     data = read_toml(path)

@@ -13,7 +13,7 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 
 from materials import params
-from postproc import paths, reference_contact
+from postproc import reference_contact
 from yade_scripts.lib.bond_registry import BondRegistry, bond_is_intact
 from yade_scripts.lib.contact_law import ContactModel, SIZE_LARGE, SIZE_SMALL
 
@@ -255,7 +255,7 @@ def check_restitution(material, variant, cfg):
             results.append(judge("oblique restitution et", et, paper_et, col["et_tolerance"], expected=own_et, kind="absolute",
                                  note=f"paper model with disk rotation gives {paper_et:.3f} (stated 0.043); "
                                       f"realisation {variant.unbonded_law}"))
-    run_dt = variant.run_dt(params.read_toml(paths.RUN_DEFAULTS)["dt"])
+    run_dt = variant.run_dt(params.default_dt())
     (en_run, _), _ = collide_in_yade(material, variant, cfg, False, dt=run_dt)
     head_on = (m1, m2, r, r, -col["approach_speed"], 0.0, col["reference_dt"])
     own_en = reference_contact.collide(own_model, *head_on)[0]

@@ -79,7 +79,7 @@ def set_mode(engine, mode, runner):
 def measure(preset, blocks):
     scene = scene_builder.ensure_scene(preset, 0)
     # the stock loop at the dashpot variant's step: the engine is installed on it by hand
-    dt = params.load_variant("bond_dashpots").run_dt(params.read_toml(paths.RUN_DEFAULTS)["dt"])
+    dt = params.load_variant("bond_dashpots").run_dt(params.default_dt())
     config = benchmarks.bench_config(scene, Path(tempfile.mkdtemp(prefix="bench_dash_")), 10.0, dt=dt)
     run = ShearRun(config)
     run.build()

@@ -56,12 +56,8 @@ JSON_NAME = "throughput.json"
 def block_config(scene, folder, steps, **keys):
     """A run file for exactly `steps` steps at RATE and the variant's time step, without the
     start-up energy check (once per run; make bench-run charges it) or progress lines."""
-    dt = params.load_variant(keys.get("variant")).run_dt(run_dt())
+    dt = params.load_variant(keys.get("variant")).run_dt(params.default_dt())
     return benchmarks.bench_config(scene, folder, steps * RATE * dt, RATE, energy_check_steps=0, dt=dt, **keys)
-
-
-def run_dt():
-    return float(params.read_toml(paths.RUN_DEFAULTS)["dt"])
 
 
 def _timed(action):
@@ -251,7 +247,7 @@ def run(presets, rounds=ROUNDS, steps=None, quick=False, lammps=True, venv=DEFAU
     import sys
     log = log or sys.stderr
     material = params.load_material()
-    dt = run_dt()
+    dt = params.default_dt()
     python, info, reason = (None, None, "not asked (--no-lammps)")
     if lammps:
         python, info, reason = lammps_peer.setup_venv(venv, log=log)
