@@ -233,8 +233,8 @@ bench-figures: ## all figures and the report of a synthetic study of 30 runs of 
 bench-dashpots: have-yade ## cost per step of the Python dashpot engine against the stock loop (demo, lite) -> results/bench_dashpots.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_dashpots.py $(PRESETS)
 
-bench-step: have-yade ## where a step goes per scene: engine shares, collider re-sorts (PRESETS="demo lite paper") -> results/step_profile.json
-	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_step.py $(PRESETS)
+bench-step: have-yade ## where a step goes per scene: engine shares, collider re-sorts (PRESETS="demo lite paper") -> results/step_profile.json; STEP_ARGS="--skins 0.05,0.1,0.2" scans the collider skin -> results/collider_skin.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_step.py $(PRESETS) $(STEP_ARGS)
 
 bench-pack: have-yade ## packing a fresh 500- and 1000-disk cluster on one core -> results/bench_packing.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_packing.py

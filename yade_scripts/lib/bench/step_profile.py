@@ -5,8 +5,18 @@ up, then timed over `steps` steps of the bare engine loop with the broken-bond
 check (benchmarks.engine_loop's loop) with O.timingEnabled: each engine's share
 of the engine time, the collider's runs per 1000 steps, and disk-steps per
 second of CPU time (the machine may be shared: shares and counts stay valid).
+
+With --skins a,b,...: the collider skin (verletDist, in d) scanned instead, per preset at
+10^-2.5 and 10^-3.5, rounds interleaved (every skin at a rate, then the next round):
+the bare engine loop's CPU disk-steps/s, its in-round ratio to the default skin, the
+collider's runs and the interactions it keeps (all, real) -> results/collider_skin.json.
+A smaller skin keeps fewer virtual pairs but sorts more often; the shear flow moves the
+disks far from y = 0 fastest, so the balance depends on the rate.
 """
+import dataclasses
 import os
+import shutil
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -14,12 +24,15 @@ from pathlib import Path
 from yade import Omega, timing
 from yade.wrapper import InsertionSortCollider
 
+from materials import params
 from yade_scripts.lib import scene_builder, shear_run
 from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.provenance import project_commit
 
 O = Omega()
 WARM_STEPS = 200
+SKIN_RATES = (10 ** -2.5, 10 ** -3.5)
+SKIN_ROUNDS = 3
 
 
 def profile(preset, steps):
@@ -52,7 +65,71 @@ def profile(preset, steps):
             "cpu_disk_steps_per_s": len(O.bodies) * steps / cpu, "load_average": os.getloadavg()[0]}
 
 
+def skin_block(scene, rate, skin, steps):
+    """CPU seconds of `steps` bare engine steps from the scene at gamma 0 with the collider's skin
+    set to `skin` d (the default variant otherwise), and what the collider did meanwhile."""
+    folder = Path(tempfile.mkdtemp(prefix="collider_skin_"))
+    try:
+        dt = params.default_dt()
+        run = shear_run.ShearRun(benchmarks.bench_config(scene, folder, steps * rate * dt, rate,
+                                                          energy_check_steps=0, dt=dt))
+        run.variant = dataclasses.replace(run.variant, collider_verlet_dist=skin)  # the engines are made with it
+        run.build()
+        collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
+        runs_before, cpu = collider.numAction, time.process_time()
+        O.run(steps, True)
+        cpu = time.process_time() - cpu
+        return {"rate": rate, "skin": skin, "steps": steps, "cpu_s": cpu,
+                "cpu_disk_steps_per_s": len(O.bodies) * steps / cpu,
+                "collider_runs": collider.numAction - runs_before,
+                "interactions": len(O.interactions), "real": O.interactions.countReal(),
+                "load_average": os.getloadavg()[0]}
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def skin_scan(preset, skins, steps, rounds=SKIN_ROUNDS):
+    scene = scene_builder.ensure_scene(preset, 0)
+    default = params.load_variant(None).collider_verlet_dist
+    blocks = [dict(skin_block(scene, rate, skin, steps), round=k)
+              for k in range(rounds) for rate in SKIN_RATES for skin in skins]
+    rows = []
+    for rate in SKIN_RATES:
+        base = {b["round"]: b["cpu_disk_steps_per_s"] for b in blocks if b["rate"] == rate and b["skin"] == default}
+        for skin in skins:
+            mine = [b for b in blocks if b["rate"] == rate and b["skin"] == skin]
+            rows.append({"rate": rate, "skin": skin,
+                         "cpu_disk_steps_per_s": statistics.median(b["cpu_disk_steps_per_s"] for b in mine),
+                         "ratio_to_default": statistics.median(b["cpu_disk_steps_per_s"] / base[b["round"]]
+                                                               for b in mine) if base else None,
+                         "collider_runs_per_1000_steps": 1000 * mine[0]["collider_runs"] / steps,
+                         "interactions": mine[0]["interactions"], "real": mine[0]["real"]})
+    return {"preset": preset, "disks": len(O.bodies), "default_skin": default, "rows": rows, "blocks": blocks}
+
+
+def skins_main(args, skins):
+    steps = benchmarks.pop_int_option(args, "--steps", 150)
+    if not skins or any(not (s > 0) for s in skins):
+        raise SystemExit("--skins: give skins in d, all > 0, e.g. --skins 0.05,0.1,0.2")
+    results = [skin_scan(preset, skins, steps) for preset in (args or ["paper"])]
+    for r in results:
+        print(f"{r['preset']} ({r['disks']} disks), collider skin against the default {r['default_skin']} d:")
+        for row in r["rows"]:
+            print(f"  gamma_dot* {row['rate']:.2e} skin {row['skin']:g}: {row['cpu_disk_steps_per_s']:.3g} "
+                  f"disk-steps per CPU second, {row['ratio_to_default']:.2f}x the default in-round, "
+                  f"{row['collider_runs_per_1000_steps']:.0f} sorts per 1000 steps, "
+                  f"{row['interactions']} interactions ({row['real']} real)")
+    target = benchmarks.write_json("collider_skin.json", {"presets": results, "project_commit": project_commit()})
+    print(f"wrote {target}")
+    return 0
+
+
 def main(args):
+    if "--skins" in args:
+        k = args.index("--skins")
+        skins = [float(s) for s in args[k + 1].split(",") if s]
+        del args[k:k + 2]
+        return skins_main(args, skins)
     steps = benchmarks.pop_int_option(args, "--steps", 1000)
     results = [profile(preset, steps) for preset in (args or ["demo", "lite"])]
     for r in results:
