@@ -215,12 +215,15 @@ def write_if_changed(path, data):
     return True
 
 
-def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB):
+def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
     """Pack the usable runs of study_dir into archive_dir; returns the summary dict.
 
     Raises ArchiveError, having written nothing, when the archive would exceed max_mb.
     Archived runs whose folder is in the study but no longer usable (failed) are
-    removed; archived runs absent from the study are kept and listed.
+    removed; archived runs absent from the study are kept and listed. With only (a set
+    of run names: the study's table lines), a run not named is neither packed nor kept:
+    a table line whose parameters changed names a new run, and its old run must not
+    stand in the archive beside it.
     """
     study_dir, archive_dir = Path(study_dir), Path(archive_dir)
     if study_dir.resolve() == archive_dir.resolve():
@@ -229,15 +232,18 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB):
         runs, _ = scan_study(study_dir)
     except FileNotFoundError as error:
         raise ArchiveError(str(error)) from None
+    existing = archived_runs(archive_dir)
+    not_listed = set() if only is None else ({r.name for r in runs} | set(existing)) - set(only)
+    runs = [r for r in runs if r.name not in not_listed]
     used = usable_runs(runs)
     if not used:
         raise ArchiveError(f"{study_dir}: no usable run to pack (of {len(runs)} read)")
     carriers = field_carriers(used)
-    existing = archived_runs(archive_dir)
-    source_names = {p.name for p in study_dir.iterdir() if p.is_dir()}
+    source_names = {p.name for p in study_dir.iterdir() if p.is_dir()} - not_listed
     used_names = {r.name for r in used}
     dropped = sorted(n for n in existing if n in source_names and n not in used_names)
-    absent = sorted(n for n in existing if n not in source_names)
+    unlisted = sorted(n for n in existing if n in not_listed)
+    absent = sorted(n for n in existing if n not in source_names and n not in not_listed)
     planned, sizes, snapshot_sizes, with_fields = {}, {}, {True: [], False: []}, set()
     for run in used:
         target = archive_dir / run.name
@@ -264,10 +270,11 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB):
             if str(stale.relative_to(target)) not in keep:
                 stale.unlink()
         written += sum(write_if_changed(target / rel, data) for rel, data in files.items())
-    for name in dropped:
+    for name in dropped + unlisted:
         shutil.rmtree(existing[name])
     return dict(runs=len(used), with_fields=len(with_fields), repacked=sorted(planned),
                 files_written=written, dropped=dropped, absent=absent, total_bytes=total,
+                unlisted=unlisted, left_out=sorted(not_listed - set(existing)),
                 run_bytes=sizes, snapshot_bytes=snapshot_sizes, skipped=len(runs) - len(used))
 
 
@@ -285,6 +292,12 @@ def describe_pack(archive_dir, result, max_mb):
     if result["dropped"]:
         lines.append(f"  removed {len(result['dropped'])} archived run(s) no longer usable: "
                      f"{', '.join(result['dropped'])}")
+    if result.get("unlisted"):
+        lines.append(f"  removed {len(result['unlisted'])} archived run(s) no line of the table names: "
+                     f"{', '.join(result['unlisted'])}")
+    if result.get("left_out"):
+        lines.append(f"  left out {len(result['left_out'])} run folder(s) no line of the table names: "
+                     f"{', '.join(result['left_out'])}")
     if result["absent"]:
         lines.append(f"  kept {len(result['absent'])} archived run(s) absent from the study folder: "
                      f"{', '.join(result['absent'])}")
@@ -339,13 +352,22 @@ def main(argv=None):
     pk.add_argument("archive", help="the archive folder, results/<study>")
     pk.add_argument("--max-mb", type=float, default=DEFAULT_MAX_MB,
                     help="refuse (exit 2, nothing written) above this size in 10^6 bytes (default %(default)s)")
+    pk.add_argument("--only", metavar="FILE",
+                    help="a file of run names, one per line (the study table's: sweep.py names TABLE): "
+                         "other runs are not packed, and archived ones are removed")
     up = commands.add_parser("unpack", help="results/<study> -> runs/<study> (only runs absent there)")
     up.add_argument("archive", help="the archive folder, results/<study>")
     up.add_argument("study", help="the study folder, runs/<study>")
     args = p.parse_args(argv)
     try:
         if args.command == "pack":
-            result = pack(args.study, args.archive, args.max_mb)
+            only = None
+            if args.only:
+                try:
+                    only = {line.strip() for line in Path(args.only).read_text().splitlines() if line.strip()}
+                except OSError as error:
+                    raise ArchiveError(f"--only {args.only}: {error.strerror}") from None
+            result = pack(args.study, args.archive, args.max_mb, only)
             print(describe_pack(args.archive, result, args.max_mb))
         else:
             copied, present, stamped = unpack(args.archive, args.study)

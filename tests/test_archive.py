@@ -250,6 +250,28 @@ def test_a_run_that_becomes_unusable_leaves_the_archive(study_dir, tmp_path):
     assert result["dropped"] == ["synthetic_rate-3_seed02"] and not (target / "synthetic_rate-3_seed02").exists()
 
 
+def test_with_a_table_only_its_runs_are_packed_and_kept(study_dir, tmp_path):
+    # a table line whose dt changed names a new run: the old one must leave the archive,
+    # or a report would read both in one cell
+    source = tmp_path / "runs" / "study"
+    shutil.copytree(study_dir, source)
+    target = tmp_path / "results" / "study"
+    archive.pack(source, target)
+    old, absent = "synthetic_rate-3_seed02", "synthetic_rate-2.5_seed01"
+    shutil.rmtree(source / absent)  # archived, its folder gone: kept only if the table names it
+    listed = {p.name for p in source.iterdir() if (p / "run.json").exists()} - {old}
+    result = archive.pack(source, target, only=listed | {absent})
+    assert result["unlisted"] == [old] and not (target / old).exists()
+    assert result["absent"] == [absent] and (target / absent).is_dir()
+    result = archive.pack(source, target, only=listed)
+    assert result["unlisted"] == [absent] and not (target / absent).exists()
+    shutil.copytree(study_dir / absent, source / absent)
+    result = archive.pack(source, target, only=listed)
+    assert result["left_out"] == [absent, old] and not (target / absent).exists()
+    failed = "synthetic_rate-2.5_seed03"  # never packed
+    assert {p.name for p in target.iterdir() if p.is_dir()} == listed - {failed}
+
+
 @pytest.fixture
 def sweep_table(tmp_path):
     """A table of two tiny lines whose study folder (runs/<stem>) is removed afterwards."""

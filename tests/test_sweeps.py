@@ -266,6 +266,27 @@ def test_every_committed_table_parses(table):
     assert sweeps.parse_table(table)
 
 
+ARCHIVES = sorted(p for p in paths.RESULTS.iterdir() if p.is_dir() and any(p.glob("*/run.json"))) \
+    if paths.RESULTS.is_dir() else []
+
+
+@pytest.mark.parametrize("archive", ARCHIVES, ids=lambda p: p.name)
+def test_every_committed_archive_holds_only_runs_its_table_names(archive):
+    # a report reads every archived run of a cell: a run left from a line whose parameters
+    # changed (make archive leaves it out) would be read beside the line's new run
+    table = paths.MATERIALS / "sweeps" / f"{archive.name}.table"
+    assert table.is_file(), f"{archive.name}: no table of that name"
+    archived = {p.parent.name for p in archive.glob("*/run.json")}
+    assert archived <= {line.name for line in sweeps.parse_table(table)}
+
+
+def test_names_prints_each_lines_run_folder(study_table, capsys):
+    table = study_table(HEADER + "demo -2.5 0 5\ndemo -3.0 1 5\n")
+    assert sweeps.main(["names", str(table)]) == 0
+    names = capsys.readouterr().out.split()
+    assert names == [line.name for line in sweeps.parse_table(table)] and len(set(names)) == 2
+
+
 def test_the_compiled_readings_table_mirrors_the_python_one():
     # make study-readings swaps one for the other when the plugin is built: the same
     # runs, each dashpot arm by its compiled twin and nothing else changed

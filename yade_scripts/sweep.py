@@ -1,8 +1,8 @@
-"""Sweep tables for three executors: python3 yade_scripts/sweep.py {makefile,sbatch,summary,plan} TABLE [...]
+"""Sweep tables for three executors: python3 yade_scripts/sweep.py {makefile,sbatch,summary,plan,names} TABLE [...]
 
 makefile writes runs/<study>/sweep.mk (make -j), sbatch runs/<study>/sweep.sbatch (a SLURM
 job array), summary lists done / failed / missing / stale runs, plan prints steps, core-hours
-and disk. See yade_scripts/lib/sweeps.py. Exit codes: 0 done, 1 not all done (summary), 2 bad table.
+and disk, names the run folder of each line (make archive packs only those). See yade_scripts/lib/sweeps.py. Exit codes: 0 done, 1 not all done (summary), 2 bad table.
 """
 import sys
 from pathlib import Path

@@ -466,7 +466,7 @@ def plan(table, throughput):
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
-    commands = ("makefile", "sbatch", "summary", "plan")
+    commands = ("makefile", "sbatch", "summary", "plan", "names")
     if len(argv) < 2 or argv[0] not in commands or (argv[0] == "plan" and len(argv) < 3):
         print(f"usage: python3 yade_scripts/sweep.py {{{','.join(commands)}}} TABLE "
               "[plan: results/throughput.json, or one number in disk-steps/s]", file=sys.stderr)
@@ -479,6 +479,8 @@ def main(argv=None):
             print(write_sbatch(table))
         elif command == "summary":
             return 0 if summary(table) else 1
+        elif command == "names":
+            print("\n".join(line.name for line in parse_table(table)))
         else:
             try:
                 throughput = float(argv[2])
