@@ -68,7 +68,7 @@ def cells(study):
 # ---------------------------------------------------------------- measurements
 
 def run_rows(study):
-    """Per model, scene and rate: runs, seeds, strains reached and wall time (one core per run)."""
+    """Per model, scene and rate: runs, seeds, time steps, strains reached and wall time (one core per run)."""
     rows = []
     for model, by_preset in cells(study).items():
         for preset, runs in by_preset.items():
@@ -76,7 +76,7 @@ def run_rows(study):
                 wall = [r.wall_time_s for r in rs]
                 rows.append({"model": model, "preset": preset, "log_rate": log_rate, "runs": len(rs),
                              "partial": sum(r.partial for r in rs), "seeds": [r.seed for r in rs],
-                             "disks": max(r.n_disks for r in rs),
+                             "disks": max(r.n_disks for r in rs), "dt": sorted({float(r.config["dt"]) for r in rs}),
                              "gamma_reached": [min(r.gamma_reached for r in rs), max(r.gamma_reached for r in rs)],
                              "core_hours": sum(wall) / 3600, "minutes_per_run": sum(wall) / len(wall) / 60})
     return rows
@@ -221,10 +221,13 @@ def scales_section(data, figures, output):
 
 def runs_section(data):
     rows = [[r["model"], r["preset"], rate_text(r["log_rate"]), r["disks"], r["runs"], r["partial"],
-             seeds_text(r["seeds"]), f"{fmt(r['gamma_reached'][0])}..{fmt(r['gamma_reached'][1])}",
+             seeds_text(r["seeds"]), ", ".join(fmt(dt) for dt in r["dt"]),
+             f"{fmt(r['gamma_reached'][0])}..{fmt(r['gamma_reached'][1])}",
              fmt(r["core_hours"]), fmt(r["minutes_per_run"])] for r in data["runs"]]
     return ["## Runs", "",
-            table(["model", "scene", "gamma_dot*", "disks", "runs", "partial", "seeds", "gamma reached",
+            "The two models are compared at the same scene, rate and seeds; dt is the time step of the "
+            "cell's runs (dt 0.2 only where the time-step studies found it adequate, docs/performance.md).", "",
+            table(["model", "scene", "gamma_dot*", "disks", "runs", "partial", "seeds", "dt", "gamma reached",
                    "core-hours", "wall min per run"], rows), ""]
 
 
