@@ -2,7 +2,8 @@
 
 makefile writes runs/<study>/sweep.mk (make -j), sbatch runs/<study>/sweep.sbatch (a SLURM
 job array), summary lists done / failed / missing / stale runs, plan prints steps, core-hours
-and disk, names the run folder of each line (make archive packs only those). See yade_scripts/lib/sweeps.py. Exit codes: 0 done, 1 not all done (summary), 2 bad table.
+and disk, names prints each line's run folder (make archive packs only those). See
+yade_scripts/lib/sweeps.py. Exit codes: 0 done, 1 not all done (summary), 2 bad table.
 """
 import sys
 from pathlib import Path

@@ -17,6 +17,7 @@ import dataclasses
 import os
 import shutil
 import statistics
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -101,16 +102,24 @@ def skin_scan(preset, skins, steps, rounds=SKIN_ROUNDS):
             rows.append({"rate": rate, "skin": skin,
                          "cpu_disk_steps_per_s": statistics.median(b["cpu_disk_steps_per_s"] for b in mine),
                          "ratio_to_default": statistics.median(b["cpu_disk_steps_per_s"] / base[b["round"]]
-                                                               for b in mine) if base else None,
+                                                               for b in mine),
                          "collider_runs_per_1000_steps": 1000 * mine[0]["collider_runs"] / steps,
                          "interactions": mine[0]["interactions"], "real": mine[0]["real"]})
     return {"preset": preset, "disks": len(O.bodies), "default_skin": default, "rows": rows, "blocks": blocks}
 
 
-def skins_main(args, skins):
-    steps = benchmarks.pop_int_option(args, "--steps", 150)
-    if not skins or any(not (s > 0) for s in skins):
-        raise SystemExit("--skins: give skins in d, all > 0, e.g. --skins 0.05,0.1,0.2")
+def skins_main(args, skins_text):
+    try:
+        skins = [float(s) for s in skins_text.split(",") if s.strip()]
+        steps = benchmarks.pop_int_option(args, "--steps", 150)
+    except ValueError:
+        skins, steps = [], 0
+    if not skins or any(not (s > 0) for s in skins) or steps <= 0:
+        print(f"bench-step: --skins {skins_text!r} --steps: give skins in d, all > 0 (e.g. --skins "
+              "0.05,0.1,0.2), and a positive number of steps", file=sys.stderr)
+        return 2
+    default = params.load_variant(None).collider_verlet_dist
+    skins = sorted(set(skins) | {default})  # the in-round ratios are against the default skin
     results = [skin_scan(preset, skins, steps) for preset in (args or ["paper"])]
     for r in results:
         print(f"{r['preset']} ({r['disks']} disks), collider skin against the default {r['default_skin']} d:")
@@ -127,9 +136,9 @@ def skins_main(args, skins):
 def main(args):
     if "--skins" in args:
         k = args.index("--skins")
-        skins = [float(s) for s in args[k + 1].split(",") if s]
+        skins_text = args[k + 1] if k + 1 < len(args) else ""
         del args[k:k + 2]
-        return skins_main(args, skins)
+        return skins_main(args, skins_text)
     steps = benchmarks.pop_int_option(args, "--steps", 1000)
     results = [profile(preset, steps) for preset in (args or ["demo", "lite"])]
     for r in results:
