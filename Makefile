@@ -93,9 +93,9 @@ reference: have-yade ## regenerate the stored regression run of tests/reference/
 ##@ Archives: a study's compact, committed form, results/<study>/ (postproc/archive.py)
 .PHONY: archive unpack redraw
 archive: ## pack the usable runs of runs/<study> into results/<study>/, no checkpoints (over 50 MB refused; MAX_MB=n); with materials/sweeps/<study>.table only its lines' runs: make archive STUDY=x
-	cd $(ROOT) && if [ -f materials/sweeps/$(STUDY).table ]; then \
-	  $(PYTHON) yade_scripts/sweep.py names materials/sweeps/$(STUDY).table > runs/$(STUDY)/.table_runs || exit 2; \
-	  only="--only runs/$(STUDY)/.table_runs"; fi; \
+	cd $(ROOT) && names=$$(mktemp) && trap 'rm -f $$names' EXIT && if [ -f materials/sweeps/$(STUDY).table ]; then \
+	  $(PYTHON) yade_scripts/sweep.py names materials/sweeps/$(STUDY).table > $$names || exit 2; \
+	  only="--only $$names"; fi; \
 	$(PYTHON) -m postproc.archive pack runs/$(STUDY) results/$(STUDY) $$only $(if $(MAX_MB),--max-mb $(MAX_MB))
 
 unpack: ## copy the archived runs absent from runs/<study>/ there, stamped done so that make sweep skips them: make unpack STUDY=x
