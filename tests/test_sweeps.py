@@ -124,7 +124,7 @@ def test_make_sweep_runs_what_is_missing_reports_failures_and_never_redoes(study
     table = study_table(HEADER.replace("gamma_max", "gamma_max  dt") +
                         "tiny  -2.0  0  0.05  0.05\ntiny  -2.5  0  0.05  0.05\ntiny  -2.0  0  0.05  5.0\n")
     first = make_sweep(table, "-j2")
-    assert "2 done, 0 short, 1 failed, 0 missing, 0 differs" in first.stdout, first.stdout + first.stderr
+    assert "2 done, 0 short, 0 started, 1 failed, 0 missing, 0 differs" in first.stdout, first.stdout + first.stderr
     lines = sweeps.parse_table(table)
     assert f"failed   {lines[2].name}  (log runs/" in first.stdout
     stamps = [line.done_stamp for line in lines[:2]]
@@ -236,6 +236,19 @@ def test_a_raised_gamma_max_extends_the_finished_run(study_table):
     rows = RunFolder(longer.run_dir).timeseries.read_text().splitlines()
     # the header plus one row per 0.01 of strain from 0: the extension continued the rows
     assert len(rows) == 1 + 5 and rows_before == 1 + 3, rows
+
+
+def test_a_run_that_stopped_while_running_is_started_not_failed(study_table):
+    # a run being extended, or one killed mid-run, records status "running": the next
+    # sweep resumes it, so summary must not call it failed
+    table = study_table(HEADER + "tiny  -2.0  0  0.02\n")
+    make_sweep(table)
+    (line,) = sweeps.parse_table(table)
+    run_json = RunFolder(line.run_dir).run_json
+    run_json.write_text(json.dumps({**json.loads(run_json.read_text()), "status": "running"}))
+    assert sweeps.run_status(line) == "started"
+    run_json.write_text(json.dumps({**json.loads(run_json.read_text()), "status": "failed: overlap"}))
+    assert sweeps.run_status(line) == "failed"
 
 
 def test_a_run_copied_into_another_study_is_that_studys_run_and_extends_there(study_table):

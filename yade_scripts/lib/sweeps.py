@@ -294,14 +294,16 @@ exec yade -n -j "$THREADS" -x yade_scripts/sweep_run.py {table_path} "$LINE"
     return target
 
 
-STATUSES = ("done", "short", "failed", "missing", "differs")
+STATUSES = ("done", "short", "started", "failed", "missing", "differs")
 
 
 def run_status(line):
     """The line's run as its folder records it, compared with the table line:
     done (finished to the line's gamma_max), short (finished to a smaller strain:
-    the next sweep extends it), failed, missing, or differs (the folder holds
-    another run: its identity or recorded configuration is not the line's)."""
+    the next sweep extends it), started (running now, or stopped without a failure,
+    e.g. killed: a folder cannot tell the two apart; the next sweep resumes it),
+    failed, missing, or differs (the folder holds another run: its identity or
+    recorded configuration is not the line's)."""
     folder = RunFolder(line.run_dir)
     if not folder.run_json.exists():
         return "failed" if line.log_file.exists() and line.log_file.stat().st_size else "missing"
@@ -313,13 +315,15 @@ def run_status(line):
     if status == "finished":
         half_step = 0.5 * line.shear_rate * line.dt
         return "done" if recorded.get("gamma_reached", 0.0) >= line.gamma_max - half_step else "short"
+    if status == "running":
+        return "started"
     return "failed" if status.startswith("failed") or line.log_file.exists() else "missing"
 
 
 def summary(table):
     rows = [(line, run_status(line)) for line in parse_table(table)]
     for line, status in rows:
-        where = f"  (log {relative(line.log_file)})" if status == "failed" and line.log_file.exists() else ""
+        where = f"  (log {relative(line.log_file)})" if status in ("failed", "started") and line.log_file.exists() else ""
         print(f"{status:8s} {line.name}{where}")
     counts = {s: sum(1 for _, st in rows if st == s) for s in STATUSES}
     print(f"{Path(table).name}: " + ", ".join(f"{counts[s]} {s}" for s in STATUSES))
