@@ -41,7 +41,12 @@ def fmt_estimate(entry, digits=2):
 
 
 def table(header, rows):
-    """A Markdown table ('|' inside a cell escaped)."""
+    """A Markdown table ('|' inside a cell escaped); a row of another width than the header is a
+    bug of its caller (Markdown would shift its cells under the wrong columns): ValueError."""
+    rows = [list(row) for row in rows]
+    for row in rows:
+        if len(row) != len(header):
+            raise ValueError(f"table row of {len(row)} cells under {len(header)} columns: {row}")
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     lines += ["| " + " | ".join(str(c).replace("|", "\\|") for c in row) + " |" for row in rows]
     return "\n".join(lines)

@@ -296,3 +296,11 @@ def test_intervals_open_on_one_side_are_written_so():
     assert fmt_interval((0.5, math.inf)) == "[0.5, inf)"
     assert fmt_interval((-math.inf, 0.7)) == "(-inf, 0.7]"
     assert fmt_interval((0.5, 0.7)) == "[0.5, 0.7]" and fmt_interval((np.nan, 1.0)) == "n/a"
+
+
+def test_a_table_row_of_another_width_is_refused():
+    # Markdown would shift such a row's cells under the wrong columns without a word
+    from postproc.text import table
+    assert table(["a", "b"], [[1, 2]]).splitlines()[-1] == "| 1 | 2 |"
+    with pytest.raises(ValueError, match="3 cells under 2 columns"):
+        table(["a", "b"], [[1, 2, 3]])

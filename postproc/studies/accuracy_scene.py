@@ -160,6 +160,13 @@ def main(argv=None):
 
 # ---------------------------------------------------------------- report
 
+def report_headers():
+    """The columns of report_rows, in its order (the paper-scene report's scale rungs use them too)."""
+    return ["gamma_dot*", "preset", "disks", "runs", "wall s per unit strain", "ln<k>", "-Pxy", "alpha",
+            "error of ln<k>", "error of ln(<k>/<k>_0)", "error of -Pxy", "error of alpha",
+            "error of the bond onset", "adequate", "onset strain", f"<k>/<k>(0) at {fmt(onset.paper_onset())}"]
+
+
 def report_rows(data):
     rows = []
     for log_rate, comparison in data.items():
@@ -203,11 +210,7 @@ def report_section(output, source=None):
             f"The last two columns, beside the test, are the onset strain (<k> first below "
             f"{fmt(100 * estimates.ONSET_FRACTION)} % of <k>(0)) and <k>/<k>(0) at gamma = "
             f"{fmt(onset.paper_onset())}, the paper's onset (mean +- SE over the runs).", "",
-            table(["gamma_dot*", "preset", "disks", "runs", "wall s per unit strain", "ln<k>", "-Pxy", "alpha",
-                   "error of ln<k>", "error of ln(<k>/<k>_0)", "error of -Pxy", "error of alpha",
-                   "error of the bond onset", "adequate",
-                   "onset strain", f"<k>/<k>(0) at {fmt(onset.paper_onset())}"],
-                  report_rows(data)), "",
+            table(report_headers(), report_rows(data)), "",
             f"![scene size against accuracy]({link(png, output)})", ""]
     return "\n".join(text)
 

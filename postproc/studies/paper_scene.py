@@ -206,15 +206,14 @@ def scales_section(data, figures, output):
         return lines + ["Needs the paper scene and a smaller one at the same rate and model.", ""]
     lines += [f"Each scene's transient means (gamma >= {fmt(accuracy_scene.GAMMA_FROM)}) and alpha at its last "
               "snapshot against the paper scene's, with twice the combined seed-to-seed standard error "
-              "(postproc.studies.accuracy_scene): a scene is adequate when ln<k>, -Pxy and alpha all stay within "
-              "it. Cost: wall time per unit strain of one run on one core, the runs two at a time on this "
+              "(postproc.studies.accuracy_scene): a scene is adequate when ln<k>, -Pxy, alpha and the bond onset "
+              f"({fmt(100 * estimates.ONSET_BROKEN_FRACTION)} % of the bonds broken) all stay within it. Cost: wall time per unit strain of one run on one core, the runs two at a time on this "
               "2-core machine. The clusters of the demo scene are half the size (250/500 disks), which "
-              "ln(<k>/<k>_0) removes from ln<k>.", ""]
+              "ln(<k>/<k>_0) removes from ln<k>. The last two columns are the onset strain (<k> first below "
+              f"{fmt(100 * estimates.ONSET_FRACTION)} % of <k>(0)) and <k>/<k>(0) at the paper's onset, mean +- SE.", ""]
     for model, result in data["scales"].items():
         lines += [f"### {model}", "",
-                  table(["gamma_dot*", "scene", "disks", "runs", "wall s per strain", "ln<k>", "-Pxy", "alpha",
-                         "ln<k> error", "ln(<k>/<k>_0) error", "-Pxy error", "alpha error", "adequate",
-                         "onset", "<k>/<k>(0) at the paper's onset"], accuracy_scene.report_rows(result)), ""]
+                  table(accuracy_scene.report_headers(), accuracy_scene.report_rows(result)), ""]
     lines += [f"![Scale rungs: error against the paper scene over cost]({link(Path(figures) / f'{NAME}.png', output)})", ""]
     return lines
 
