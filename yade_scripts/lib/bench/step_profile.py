@@ -15,7 +15,6 @@ disks far from y = 0 fastest, so the balance depends on the rate.
 """
 import dataclasses
 import os
-import shutil
 import statistics
 import sys
 import tempfile
@@ -27,7 +26,7 @@ from yade.wrapper import InsertionSortCollider
 
 from materials import params
 from yade_scripts.lib import scene_builder, shear_run
-from yade_scripts.lib.bench import benchmarks
+from yade_scripts.lib.bench import benchmarks, throughput
 from yade_scripts.lib.provenance import project_commit
 
 O = Omega()
@@ -69,11 +68,8 @@ def profile(preset, steps):
 def skin_block(scene, rate, skin, steps):
     """CPU seconds of `steps` bare engine steps from the scene at gamma 0 with the collider's skin
     set to `skin` d (the default variant otherwise), and what the collider did meanwhile."""
-    folder = Path(tempfile.mkdtemp(prefix="collider_skin_"))
-    try:
-        dt = params.default_dt()
-        run = shear_run.ShearRun(benchmarks.bench_config(scene, folder, steps * rate * dt, rate,
-                                                          energy_check_steps=0, dt=dt))
+    def timed(config):
+        run = shear_run.ShearRun(config)
         run.variant = dataclasses.replace(run.variant, collider_verlet_dist=skin)  # the engines are made with it
         run.build()
         collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
@@ -85,8 +81,7 @@ def skin_block(scene, rate, skin, steps):
                 "collider_runs": collider.numAction - runs_before,
                 "interactions": len(O.interactions), "real": O.interactions.countReal(),
                 "load_average": os.getloadavg()[0]}
-    finally:
-        shutil.rmtree(folder, ignore_errors=True)
+    return throughput.yade_block(timed, scene, steps, rate)
 
 
 def skin_scan(preset, skins, steps, rounds=SKIN_ROUNDS):

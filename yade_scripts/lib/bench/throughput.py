@@ -53,11 +53,11 @@ LOOPS = ("bare", "run_loop", "bond_dashpots", "lammps")
 JSON_NAME = "throughput.json"
 
 
-def block_config(scene, folder, steps, **keys):
-    """A run file for exactly `steps` steps at RATE and the variant's time step, without the
-    start-up energy check (once per run; make bench-run charges it) or progress lines."""
+def block_config(scene, folder, steps, rate=RATE, **keys):
+    """A run file for exactly `steps` steps at rate (RATE unless given) and the variant's time step,
+    without the start-up energy check (once per run; make bench-run charges it) or progress lines."""
     dt = params.load_variant(keys.get("variant")).run_dt(params.default_dt())
-    return benchmarks.bench_config(scene, folder, steps * RATE * dt, RATE, energy_check_steps=0, dt=dt, **keys)
+    return benchmarks.bench_config(scene, folder, steps * rate * dt, rate, energy_check_steps=0, dt=dt, **keys)
 
 
 def _timed(action):
@@ -86,10 +86,11 @@ def run_loop_block(config):
             "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds)}
 
 
-def yade_block(function, scene, steps, **keys):
+def yade_block(function, scene, steps, rate=RATE, **keys):
+    """function(run config of the block) in a temporary folder, removed afterwards."""
     folder = Path(tempfile.mkdtemp(prefix="throughput_"))
     try:
-        return function(block_config(scene, folder, steps, **keys))
+        return function(block_config(scene, folder, steps, rate, **keys))
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
