@@ -5,7 +5,7 @@ Entry: yade -n -x yade_scripts/measure_throughput.py [PRESET ...] (make bench-th
 For each preset (scene seed 0, built if missing) every round times one block of each, in
 this order (A, B, C, D, A, B, C, D, ...), each block from the scene at gamma 0 with the
 run's defaults (frictvisco, run_defaults.toml's dt, rigid_clusters start) at gamma_dot* = 10^-2.5, the
-fastest rate of the studies, where rows are densest:
+fastest rate of the studies, where rows are densest (--log-rate for another, written to its own json):
 - bare: YADE's engines only, one O.run of the block (no broken-bond check, no rows);
 - run_loop: ShearRun.loop, what a real run does per step: the broken-bond check every
   20 steps, a row every 0.01 in gamma (bond refresh, fragments, stress, health check),
@@ -25,6 +25,7 @@ of a core the process got), "wall" from wall seconds; each is the median over ro
 (interleaved pairs). On this shared 2-core VM the CPU seconds of the same block still
 varied up to 2x with the load (contention, steal), LAMMPS's least: compare in-round ratios.
 """
+import math
 import os
 import platform
 import shutil
@@ -98,12 +99,12 @@ def yade_block(function, scene, steps, rate=RATE, **keys):
 class LammpsSide:
     """The LAMMPS peer of one preset, or the reason it is skipped."""
 
-    def __init__(self, python, scene, workdir, material, dt, skin=lammps_peer.SKIN):
+    def __init__(self, python, scene, workdir, material, dt, skin=lammps_peer.SKIN, rate=RATE):
         self.peer, self.skipped = None, None
         if python is None:
             return
-        data = lammps_peer.write_data(scene_builder.load_scene(scene), Path(workdir) / "scene.data", RATE)
-        script = lammps_peer.write_input(Path(workdir) / "in.peer", data, RATE, dt, material, skin=skin)
+        data = lammps_peer.write_data(scene_builder.load_scene(scene), Path(workdir) / "scene.data", rate)
+        script = lammps_peer.write_input(Path(workdir) / "in.peer", data, rate, dt, material, skin=skin)
         self.peer = lammps_peer.Peer(python, script, workdir)
 
     def block(self, steps):
@@ -152,17 +153,17 @@ def summarise(blocks, disks):
 
 
 def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_reason, material, dt, log,
-                   lammps_skin=lammps_peer.SKIN):
+                   lammps_skin=lammps_peer.SKIN, rate=RATE):
     scene = scene_builder.ensure_scene(preset, 0)
     data = scene_builder.load_scene(scene)
     disks, bonds = len(data.radii), len(data.bonds)
     workdir = Path(tempfile.mkdtemp(prefix=f"lammps_{preset}_"))
-    lammps = LammpsSide(lammps_python, scene, workdir, material, dt, lammps_skin)
+    lammps = LammpsSide(lammps_python, scene, workdir, material, dt, lammps_skin, rate)
     skipped = lammps_reason
-    plan = [("bare", lambda: yade_block(bare_block, scene, steps)),
-            ("run_loop", lambda: yade_block(run_loop_block, scene, steps))]
+    plan = [("bare", lambda: yade_block(bare_block, scene, steps, rate)),
+            ("run_loop", lambda: yade_block(run_loop_block, scene, steps, rate))]
     if dashpot_steps:
-        plan.append(("bond_dashpots", lambda: yade_block(run_loop_block, scene, dashpot_steps,
+        plan.append(("bond_dashpots", lambda: yade_block(run_loop_block, scene, dashpot_steps, rate,
                                                          variant=DASHPOT_VARIANT)))
     if lammps.peer is not None:
         plan.append(("lammps", lambda: lammps.block(steps)))
@@ -242,9 +243,17 @@ def read_json(path):
         return {}
 
 
+def json_name(rate):
+    """throughput.json at the default rate (what make plan reads); another rate has its own file."""
+    if rate == RATE:
+        return JSON_NAME
+    return f"throughput_rate{math.log10(rate):+.1f}.json"
+
+
 def run(presets, rounds=ROUNDS, steps=None, quick=False, lammps=True, venv=DEFAULT_VENV,
-        dashpots_everywhere=False, lammps_skin=lammps_peer.SKIN, log=None):
-    """Measure each preset and merge it into results/throughput.json (other presets kept)."""
+        dashpots_everywhere=False, lammps_skin=lammps_peer.SKIN, log=None, rate=RATE):
+    """Measure each preset and merge it into results/throughput.json, or the rate's own file
+    (other presets kept)."""
     import sys
     log = log or sys.stderr
     material = params.load_material()
@@ -254,8 +263,8 @@ def run(presets, rounds=ROUNDS, steps=None, quick=False, lammps=True, venv=DEFAU
         python, info, reason = lammps_peer.setup_venv(venv, log=log)
         if reason:
             print(f"lammps: skipped: {reason}", file=log, flush=True)
-    target = paths.RESULTS / JSON_NAME
-    data = read_json(target)
+    name = json_name(rate)
+    data = read_json(paths.RESULTS / name)
     data.setdefault("presets", {})
     for preset in presets:
         n = steps or BLOCK_STEPS.get(preset, 189)
@@ -265,14 +274,14 @@ def run(presets, rounds=ROUNDS, steps=None, quick=False, lammps=True, venv=DEFAU
         if steps:
             d = max(20, steps // 10) if (d or dashpots_everywhere) else 0
         data["presets"][preset] = dict(
-            measure_preset(preset, rounds, n, d, python, reason, material, dt, log, lammps_skin),
-            measured=time.strftime("%Y-%m-%d %H:%M:%S"), rate=RATE, dt=dt)
+            measure_preset(preset, rounds, n, d, python, reason, material, dt, log, lammps_skin, rate),
+            measured=time.strftime("%Y-%m-%d %H:%M:%S"), rate=rate, dt=dt)
         data.update(machine=machine(), yade_version=yade_version(), project_commit=project_commit(),
                     lammps=dict(info or {}, venv=str(venv), wheel=lammps_peer.WHEEL,
                                 skipped=reason) if lammps else {"skipped": reason},
                     lammps_model=lammps_peer.MODEL_SUMMARY,
                     units="disk-steps per second; *_disk_steps_per_s per core (CPU seconds), *_wall per wall second")
-        benchmarks.write_json(JSON_NAME, data)  # after each preset: a long run keeps what it has
+        benchmarks.write_json(name, data)  # after each preset: a long run keeps what it has
         print(report_line(preset, data["presets"][preset]), file=log, flush=True)
     return data
 
@@ -300,13 +309,19 @@ def main(argv):
                         help="the LAMMPS venv (made if missing; default results/lammps_venv or $LAMMPS_VENV)")
     parser.add_argument("--dashpots-everywhere", action="store_true",
                         help="also time the bond-dashpot variant on presets other than demo and lite")
+    parser.add_argument("--log-rate", type=float, default=math.log10(RATE),
+                        help="log10 of gamma_dot* (default -2.5, the fastest rate, what make plan reads; "
+                             "another rate writes results/throughput_rate<LOG>.json)")
     parser.add_argument("--lammps-skin", type=float, default=lammps_peer.SKIN,
                         help="LAMMPS's neighbour skin in d (default 0.1, our collider's; see lammps_peer.input_script)")
     args = parser.parse_args(argv)
     unknown = [p for p in args.presets if p not in params.read_toml(paths.SCENE_PRESETS)]
     if unknown:
         parser.error(f"unknown preset(s) {', '.join(unknown)}")
+    if not (math.isfinite(args.log_rate) and args.log_rate < 0):
+        parser.error(f"--log-rate {args.log_rate}: give log10 of a shear rate below 1, e.g. -3.5")
     rounds = args.rounds or (2 if args.quick else ROUNDS)
     run(args.presets, rounds=rounds, steps=args.steps, quick=args.quick, lammps=not args.no_lammps,
-        venv=Path(args.venv), dashpots_everywhere=args.dashpots_everywhere, lammps_skin=args.lammps_skin)
+        venv=Path(args.venv), dashpots_everywhere=args.dashpots_everywhere, lammps_skin=args.lammps_skin,
+        rate=RATE if math.isclose(args.log_rate, math.log10(RATE)) else 10 ** args.log_rate)
     return 0
