@@ -8,7 +8,7 @@ YADE_PY := /usr/lib/x86_64-linux-gnu/yade-double/py
 export PYTHONPATH := $(ROOT):$(YADE_PY)
 export MPLCONFIGDIR := $(ROOT)/.mplconfig
 export OMP_NUM_THREADS ?= 1
-DEB_PACKAGES := yade python3-numpy python3-scipy python3-matplotlib python3-pandas python3-pytest
+DEB_PACKAGES := yade python3-numpy python3-scipy python3-matplotlib python3-pandas python3-pytest libjemalloc2
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 NPROC := $(shell nproc)
 PRESET ?= demo
@@ -22,6 +22,14 @@ PLUGIN_PREFIX := $(ROOT)/build/plugin/prefix
 PLUGIN_BUILT := $(wildcard $(PLUGIN_PREFIX)/lib/x86_64-linux-gnu/yade-double/libdashpotlaw.so)
 ifneq ($(PLUGIN_BUILT),)
 export YADE_PREFIX ?= $(PLUGIN_PREFIX)
+endif
+# jemalloc instead of glibc's malloc in every process started from here: YADE allocates each
+# body and interaction on its own, and with jemalloc a step of the lite and paper scenes is
+# 1.2-1.5x faster, with identical results (make bench-alloc; tests/test_allocator.py).
+# make ... JEMALLOC= turns it off.
+JEMALLOC ?= $(shell $(PYTHON) -c 'import sys; sys.path.insert(0, "$(ROOT)"); from postproc import paths; print(paths.JEMALLOC)' 2>/dev/null)
+ifneq ($(wildcard $(JEMALLOC)),)
+export LD_PRELOAD := $(strip $(JEMALLOC) $(filter-out $(JEMALLOC),$(LD_PRELOAD)))
 endif
 STUDY_OF = $(basename $(notdir $(1)))
 # shell text: resume study $(1) from its archive in results/ when it has one (make unpack)
@@ -220,9 +228,12 @@ verify-contact: have-yade ## pair-level checks of the contact law against the pa
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/verify_contact.py $(VARIANTS)
 
 ##@ Benchmarks (timings: never part of make test)
-.PHONY: bench-throughput bench-run bench-sweep bench-figures bench-pack bench-fragments bench-dashpots bench-step
+.PHONY: bench-throughput bench-run bench-sweep bench-figures bench-pack bench-fragments bench-dashpots bench-step bench-alloc
 bench-throughput: have-yade ## per preset (PRESETS=demo lite paper): bare loop, run loop, bond dashpots, LAMMPS peer -> results/throughput.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/measure_throughput.py $(PRESETS) $(THROUGHPUT_ARGS)
+
+bench-alloc: have-yade deps ## glibc's malloc against jemalloc, run-loop blocks in processes of each (PRESETS=demo lite paper) -> results/allocator.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_alloc.py $(PRESETS) $(ALLOC_ARGS)
 
 bench-run: have-yade ## cost of recording/fragments/checkpoints over the bare engine loop (demo, lite) -> results/bench_run.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_run.py $(PRESETS)

@@ -1,6 +1,7 @@
 """Who made a run: the project's commit and the time, recorded in every run.json and results file."""
 import datetime
 import subprocess
+from pathlib import Path
 
 from postproc import paths
 
@@ -18,3 +19,12 @@ def project_commit():
 
 def now():
     return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+
+def allocator():
+    """The malloc this process runs with: "jemalloc" when preloaded (the Makefile does), else "glibc".
+    Results do not depend on it, a run's wall time does."""
+    try:
+        return "jemalloc" if "libjemalloc" in Path("/proc/self/maps").read_text() else "glibc"
+    except OSError:
+        return "unknown"

@@ -28,7 +28,7 @@ from yade_scripts.lib import dashpots, scene_builder, shear_state
 from yade_scripts.lib.bond_registry import BondRegistry, scan_bonds
 from yade_scripts.lib.contact_law import ContactModel, check_dashpot_engine
 from yade_scripts.lib.energy_balance import CHECKED_LAWS, EnergyBalance
-from yade_scripts.lib.provenance import now, project_commit
+from yade_scripts.lib.provenance import allocator, now, project_commit
 from yade_scripts.lib.run_config import BOOKKEEPING_KEYS, identity_hash, resolve, same_run
 
 O = Omega()
@@ -339,7 +339,8 @@ class ShearRun:
             self.write_run_json(config=self.config.as_dict(), identity=self.identity, physics=self.physics,
                                 seed=self.config.seed, status="running",
                                 yade_version=yade.config.version, project_commit=project_commit(),
-                                started=now(), threads=O.numThreads, steps_total=self.steps_total, scene_info=self.scene_info,
+                                allocator=allocator(), started=now(), threads=O.numThreads,
+                                steps_total=self.steps_total, scene_info=self.scene_info,
                                 snapshot_strains_kept=list(self.config.kept_snapshot_strains),
                                 steps_per_record=self.steps_per_record, wall_time_s=0.0, resumes=[])
             self.timeseries.write_text(",".join(TIMESERIES_COLUMNS) + "\n")
@@ -352,7 +353,8 @@ class ShearRun:
             self.sync_steps = self.sync_points_every(self.config.sync_steps)
             here = dict(recorded["config"], output=self.config.as_dict()["output"])
             self.write_run_json(config=here, project_commit_on_resume=project_commit(),
-                                resumes=recorded.get("resumes", []) + [{"at": now(), "step": self.steps_done()}])
+                                resumes=recorded.get("resumes", []) + [{"at": now(), "step": self.steps_done(),
+                                                                         "allocator": allocator()}])
             if status == "extend":
                 config = dict(here, gamma_max=self.config.gamma_max, snapshot_strains=list(self.config.snapshot_strains))
                 self.write_run_json(config=config, status="running", steps_total=self.steps_total,

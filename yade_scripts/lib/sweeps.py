@@ -287,6 +287,8 @@ RESOURCES=({resources})
 LINE=${{LINES[$SLURM_ARRAY_TASK_ID]}}
 THREADS=${{SLURM_CPUS_PER_TASK:-1}}
 export OMP_NUM_THREADS=$THREADS
+# jemalloc where the node has it (the results do not depend on it; a step is faster)
+if [ -e {shlex.quote(str(paths.JEMALLOC))} ]; then export LD_PRELOAD={shlex.quote(str(paths.JEMALLOC))}${{LD_PRELOAD:+ $LD_PRELOAD}}; fi
 exec yade -n -j "$THREADS" -x yade_scripts/sweep_run.py {table_path} "$LINE"
 """
     target.write_text(text)
