@@ -25,7 +25,8 @@ export YADE_PREFIX ?= $(PLUGIN_PREFIX)
 endif
 # jemalloc instead of glibc's malloc in every process started from here: YADE allocates each
 # body and interaction on its own, and with jemalloc a step of the lite and paper scenes is
-# 1.2-1.5x faster, with identical results (make bench-alloc; tests/test_allocator.py).
+# 1.1-1.25x faster once a run's heap is reused (1.07x a whole lite run), with identical
+# results (make bench-alloc; tests/test_allocator.py).
 # make ... JEMALLOC= turns it off.
 JEMALLOC ?= $(shell $(PYTHON) -c 'import sys; sys.path.insert(0, "$(ROOT)"); from postproc import paths; print(paths.JEMALLOC)' 2>/dev/null)
 ifneq ($(wildcard $(JEMALLOC)),)

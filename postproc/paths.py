@@ -21,7 +21,7 @@ PAIR_TIME_STEP_RESULTS = RESULTS / "pair_time_step.json"
 CLUSTER_LIBRARY = ROOT / "library" / "clusters"
 SCENES = ROOT / "scenes"
 # Debian libjemalloc2 (make deps): the Makefile preloads it into every YADE it starts
-# (a step 1.2-1.5x faster on the larger scenes, results identical: make bench-alloc)
+# (a step up to 1.25x faster on the larger scenes, results identical: make bench-alloc)
 JEMALLOC = Path("/usr/lib/x86_64-linux-gnu/libjemalloc.so.2")
 RUNS = ROOT / "runs"
 FIGURES = ROOT / "figures"

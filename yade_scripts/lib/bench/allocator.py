@@ -22,7 +22,6 @@ from yade_scripts.lib import provenance
 
 ALLOCATORS = ("glibc", "jemalloc")
 ROUNDS = 3
-BLOCK_STEPS = {"demo": 2016, "lite": 441, "paper": 189}
 LOG_RATES = (-2.5, -3.5)
 JSON_NAME = "allocator.json"
 ENTRY = paths.YADE_SCRIPTS / "bench_alloc.py"
@@ -101,6 +100,7 @@ def main(argv):
     if unknown or not log_rates or any(not r < 0 for r in log_rates) or args.rounds < 1:
         parser.error(f"give known presets ({', '.join(unknown) or 'ok'}), rates below 1 as log10 "
                      f"(--log-rates {args.log_rates!r}) and at least one round")
+    from yade_scripts.lib.bench import benchmarks, throughput  # YADE's side: this driver runs under yade -x
     if not paths.JEMALLOC.exists():
         print(f"bench-alloc: {paths.JEMALLOC} is missing (Debian libjemalloc2: make deps)", file=sys.stderr)
         return 2
@@ -109,7 +109,7 @@ def main(argv):
         for preset in args.presets:
             for log_rate in log_rates:
                 for allocator in ALLOCATORS:
-                    answer = spawn(allocator, preset, log_rate, BLOCK_STEPS.get(preset, 189))
+                    answer = spawn(allocator, preset, log_rate, throughput.BLOCK_STEPS.get(preset, 189))
                     records.append(dict(answer, preset=preset, log_rate=log_rate, round=round_))
                     rates = ", ".join(f"{answer['disks'] * b['steps'] / b['cpu_s']:.3g}" for b in answer["blocks"])
                     print(f"round {round_ + 1} {preset} 10^{log_rate} {allocator:8s}: {rates} disk-steps/s per core "
@@ -118,9 +118,8 @@ def main(argv):
     for row in rows:
         print(f"{row['preset']} 10^{row['log_rate']}: jemalloc / glibc {row['block1']['jemalloc_over_glibc']:.2f} "
               f"(first block), {row['block2']['jemalloc_over_glibc']:.2f} (second)", file=sys.stderr)
-    from yade_scripts.lib.bench import benchmarks, throughput
     target = benchmarks.write_json(JSON_NAME, {
-        "rows": rows, "records": records, "rounds": args.rounds, "block_steps": BLOCK_STEPS,
+        "rows": rows, "records": records, "rounds": args.rounds, "block_steps": throughput.BLOCK_STEPS,
         "jemalloc": str(paths.JEMALLOC), "measured": time.strftime("%Y-%m-%d %H:%M:%S"),
         "machine": throughput.machine(), "project_commit": throughput.project_commit()})
     print(f"wrote {target}", file=sys.stderr)
