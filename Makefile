@@ -28,7 +28,8 @@ endif
 # 1.1-1.25x faster once a run's heap is reused (1.07x a whole lite run), with identical
 # results (make bench-alloc; tests/test_allocator.py).
 # make ... JEMALLOC= turns it off.
-JEMALLOC ?= $(shell $(PYTHON) -c 'import sys; sys.path.insert(0, "$(ROOT)"); from postproc import paths; print(paths.JEMALLOC)' 2>/dev/null)
+# the file is postproc/paths.py's JEMALLOC (tests/test_allocator.py checks they agree)
+JEMALLOC ?= /usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 ifneq ($(wildcard $(JEMALLOC)),)
 export LD_PRELOAD := $(strip $(JEMALLOC) $(filter-out $(JEMALLOC),$(LD_PRELOAD)))
 endif

@@ -41,6 +41,11 @@ def runs(tmp_path_factory, material):
     return folders
 
 
+def test_the_makefile_preloads_the_library_the_project_names():
+    lines = [line for line in (paths.ROOT / "Makefile").read_text().splitlines() if line.startswith("JEMALLOC ?=")]
+    assert [line.split("?=", 1)[1].strip() for line in lines] == [str(paths.JEMALLOC)]
+
+
 def test_each_run_records_the_allocator_it_ran_with(runs):
     for name, folder in runs.items():
         assert json.loads((folder / "run.json").read_text())["allocator"] == name

@@ -207,10 +207,12 @@ def scales_section(data, figures, output):
     lines += [f"Each scene's transient means (gamma >= {fmt(accuracy_scene.GAMMA_FROM)}) and alpha at its last "
               "snapshot against the paper scene's, with twice the combined seed-to-seed standard error "
               "(postproc.studies.accuracy_scene): a scene is adequate when ln<k>, -Pxy, alpha and the bond onset "
-              f"({fmt(100 * estimates.ONSET_BROKEN_FRACTION)} % of the bonds broken) all stay within it. Cost: wall time per unit strain of one run on one core, the runs two at a time on this "
+              f"({fmt(100 * estimates.ONSET_BROKEN_FRACTION)} % of the bonds broken) all stay within it. "
+              "Cost: wall time per unit strain of one run on one core, the runs two at a time on this "
               "2-core machine. The clusters of the demo scene are half the size (250/500 disks), which "
               "ln(<k>/<k>_0) removes from ln<k>. The last two columns are the onset strain (<k> first below "
-              f"{fmt(100 * estimates.ONSET_FRACTION)} % of <k>(0)) and <k>/<k>(0) at the paper's onset, mean +- SE.", ""]
+              f"{fmt(100 * estimates.ONSET_FRACTION)} % of <k>(0)) and <k>/<k>(0) at the paper's onset, "
+              "mean +- SE.", ""]
     for model, result in data["scales"].items():
         lines += [f"### {model}", "",
                   table(accuracy_scene.report_headers(), accuracy_scene.report_rows(result)), ""]

@@ -121,6 +121,6 @@ def main(argv):
     target = benchmarks.write_json(JSON_NAME, {
         "rows": rows, "records": records, "rounds": args.rounds, "block_steps": throughput.BLOCK_STEPS,
         "jemalloc": str(paths.JEMALLOC), "measured": time.strftime("%Y-%m-%d %H:%M:%S"),
-        "machine": throughput.machine(), "project_commit": throughput.project_commit()})
+        "machine": throughput.machine(), "project_commit": provenance.project_commit()})
     print(f"wrote {target}", file=sys.stderr)
     return 0
