@@ -112,7 +112,9 @@ class ContactModel:
         check_dashpot_engine(variant)
         self.bonding_materials = [self._bonding_material(size) for size in (SIZE_SMALL, SIZE_LARGE)]
         self.unbonded_materials = [self._unbonded_material(size) for size in (SIZE_SMALL, SIZE_LARGE)]
-        self.ig2 = Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=1.0)
+        # updateRotations off: the twist and bending it accumulates feed only the moment law, which
+        # every material here switches off (momentRotationLaw = False); 4 % of a paper-scene step
+        self.ig2 = Ig2_Sphere_Sphere_ScGeom6D(interactionDetectionFactor=1.0, updateRotations=False)
         self.bo1 = Bo1_Sphere_Aabb(aabbEnlargeFactor=1.0)
         self.ip2_cohesive = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=False, setCohesionOnNewContacts=False)
         self.newton = None

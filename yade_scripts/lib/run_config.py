@@ -28,12 +28,15 @@ DEFAULTS_FILE = paths.RUN_DEFAULTS
 # Keys that change the trajectory (record_interval too: each record makes the bond list exact).
 IDENTITY_KEYS = ("shear_rate", "dt", "start", "record_interval", "seed")
 # Keys that change neither the physics nor what a run records (sync_steps moves
-# the reloads, which reorder force sums: round-off only; the limits only stop a
+# the reloads and sorted_reloads orders them, which reorders force sums: round-off
+# only; the limits only stop a
 # failing run). A folder recorded with other values holds the same run, and a
 # resumed run keeps the folder's values, so that it still repeats its
 # uninterrupted self exactly.
-BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "sync_steps", "max_overlap",
+BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "sync_steps", "sorted_reloads", "max_overlap",
                     "max_kinetic_energy_per_disk", "max_energy_gain", "energy_check_steps", "stability_fraction")
+# The values of bookkeeping keys added later, for the folders recorded before them.
+BEFORE_THE_KEY = {"sorted_reloads": False}
 # Keys a finished run may be asked to go beyond: it is extended (resumed), never redone.
 EXTENDABLE_KEYS = ("gamma_max", "snapshot_strains")
 # Where a folder lives is not what it holds: a run copied into another study's folder
@@ -104,6 +107,7 @@ class RunConfig:
     snapshot_strains: tuple
     checkpoint_interval_s: float
     sync_steps: int
+    sorted_reloads: bool
     progress_interval_s: float
     max_overlap: float
     max_kinetic_energy_per_disk: float
@@ -235,8 +239,9 @@ def load_run_config(path):
         merged[key] = float(value)
     if merged["start"] not in STARTS:
         _fail(path, "start", merged["start"], f"must be one of {', '.join(STARTS)}")
-    if not isinstance(merged["vtk"], bool):
-        _fail(path, "vtk", merged["vtk"], "must be true or false")
+    for key in ("vtk", "sorted_reloads"):
+        if not isinstance(merged[key], bool):
+            _fail(path, key, merged[key], "must be true or false")
     strains = merged["snapshot_strains"]
     if not isinstance(strains, list) or any(not isinstance(g, (int, float)) or g < 0 for g in strains):
         _fail(path, "snapshot_strains", strains, "must be a list of strains >= 0")

@@ -29,7 +29,7 @@ from yade_scripts.lib.bond_registry import BondRegistry, scan_bonds
 from yade_scripts.lib.contact_law import ContactModel, check_dashpot_engine
 from yade_scripts.lib.energy_balance import CHECKED_LAWS, EnergyBalance
 from yade_scripts.lib.provenance import allocator, now, project_commit
-from yade_scripts.lib.run_config import BOOKKEEPING_KEYS, identity_hash, resolve, same_run
+from yade_scripts.lib.run_config import BEFORE_THE_KEY, BOOKKEEPING_KEYS, identity_hash, resolve, same_run
 
 O = Omega()
 CELL_DEPTH = 10.0  # in d: the periodic cell must be deeper than twice the largest Aabb
@@ -216,6 +216,7 @@ class ShearRun:
         if checkpoint:
             self.save_checkpoint()
         else:
+            O.interactions.serializeSorted = self.config.sorted_reloads
             O.saveTmp(SYNC_SLOT)
             O.loadTmp(SYNC_SLOT)
 
@@ -224,6 +225,7 @@ class ShearRun:
         target = self.folder.checkpoint(O.iter)
         name = target.name
         tmp = self.out / (name + ".tmp.yade.gz")
+        O.interactions.serializeSorted = self.config.sorted_reloads
         O.save(str(tmp))
         os.replace(tmp, target)
         O.load(str(target))
@@ -348,10 +350,11 @@ class ShearRun:
             self.resume()
             recorded = json.loads(self.run_json.read_text())
             # the folder's sync points and limits, not the run file's: see run_config.BOOKKEEPING_KEYS
-            kept = {k: v for k, v in recorded["config"].items() if k in KEPT_ON_RESUME}
+            kept = {k: recorded["config"].get(k, BEFORE_THE_KEY.get(k)) for k in KEPT_ON_RESUME
+                    if k in recorded["config"] or k in BEFORE_THE_KEY}
             self.config = dataclasses.replace(self.config, **kept)
             self.sync_steps = self.sync_points_every(self.config.sync_steps)
-            here = dict(recorded["config"], output=self.config.as_dict()["output"])
+            here = dict(recorded["config"], **kept, output=self.config.as_dict()["output"])
             self.write_run_json(config=here, project_commit_on_resume=project_commit(),
                                 resumes=recorded.get("resumes", []) + [{"at": now(), "step": self.steps_done(),
                                                                          "allocator": allocator()}])

@@ -12,6 +12,10 @@ fastest rate of the studies, where rows are densest (--log-rate for another, wri
   the health checks between rows. Left out as once-per-run or scheduled costs (make
   bench-run charges them: about 1 % together): row 0, the start-up energy check, sync
   reloads (every 20 000 steps), snapshots and checkpoints;
+- reloaded: the same loop after one sync reload (ShearRun.sync, as at every sync_steps and
+  resume), which is where most of a long run's steps are: a loaded scene lays out its bodies
+  and interactions in memory otherwise than a built one; reloaded_unsorted: the same with
+  sorted_reloads = false, the interactions in their saved order (the runs before the key);
 - bond_dashpots: the same loop with the bond_dashpots variant (the Python dashpot engine,
   yade_scripts/lib/dashpots.py), on fewer steps (it is 15-20x dearer per step);
 - lammps: the exported scene in LAMMPS (lammps_peer.py) for the bare block's steps, in
@@ -50,7 +54,7 @@ DASHPOT_STEPS = {"demo": 189, "lite": 63}  # paper: not timed unless asked (--da
 DASHPOT_VARIANT = "bond_dashpots"
 ROUNDS = 3
 DEFAULT_VENV = paths.RESULTS / "lammps_venv"
-LOOPS = ("bare", "run_loop", "bond_dashpots", "lammps")
+LOOPS = ("bare", "run_loop", "reloaded", "reloaded_unsorted", "bond_dashpots", "lammps")
 JSON_NAME = "throughput.json"
 
 
@@ -75,16 +79,22 @@ def bare_block(config):
     return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "intact_bonds": len(run.registry.bonds)}
 
 
-def run_loop_block(config):
+def run_loop_block(config, reload=False):
     run = benchmarks.TimedShearRun(config)
     run.out.mkdir(parents=True, exist_ok=True)
     run.build()
+    if reload:
+        run.sync(checkpoint=False)
     with open(run.timeseries, "a") as handle:  # row 0: once per run, not per step
         run.record(handle)
     run.inside["seconds_in_rows"] = 0.0
     wall, cpu = _timed(run.loop)
     return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "rows": run.state["rows"] - 1,
             "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds)}
+
+
+def reloaded_block(config):
+    return run_loop_block(config, reload=True)
 
 
 def yade_block(function, scene, steps, rate=RATE, **keys):
@@ -139,7 +149,8 @@ def summarise(blocks, disks):
         per_core = [rate_of(b, disks, "cpu_s") for b in mine if b.get("cpu_s")]
         out[f"{loop}_disk_steps_per_s_range"] = [min(per_core), max(per_core)] if per_core else None
     ratios = {}
-    for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("bond_dashpots", "run_loop")):
+    for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("reloaded", "lammps"),
+                     ("reloaded", "run_loop"), ("reloaded", "reloaded_unsorted"), ("bond_dashpots", "run_loop")):
         for kind, key in (("", "cpu_s"), ("_wall", "wall_s")):
             paired = []
             for round_ in sorted({b["round"] for b in blocks}):
@@ -161,7 +172,9 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
     lammps = LammpsSide(lammps_python, scene, workdir, material, dt, lammps_skin, rate)
     skipped = lammps_reason
     plan = [("bare", lambda: yade_block(bare_block, scene, steps, rate)),
-            ("run_loop", lambda: yade_block(run_loop_block, scene, steps, rate))]
+            ("run_loop", lambda: yade_block(run_loop_block, scene, steps, rate)),
+            ("reloaded", lambda: yade_block(reloaded_block, scene, steps, rate)),
+            ("reloaded_unsorted", lambda: yade_block(reloaded_block, scene, steps, rate, sorted_reloads=False))]
     if dashpot_steps:
         plan.append(("bond_dashpots", lambda: yade_block(run_loop_block, scene, dashpot_steps, rate,
                                                          variant=DASHPOT_VARIANT)))
@@ -291,8 +304,10 @@ def report_line(preset, p):
         return "-" if x is None else f"{x:.3g}"
     r = p["ratios"]
     return (f"{preset}: per core bare {fmt(p['bare_disk_steps_per_s'])}, run loop {fmt(p['run_loop_disk_steps_per_s'])}, "
+            f"reloaded {fmt(p['reloaded_disk_steps_per_s'])} (unsorted {fmt(p['reloaded_unsorted_disk_steps_per_s'])}), "
             f"bond_dashpots {fmt(p['bond_dashpots_disk_steps_per_s'])}, LAMMPS {fmt(p['lammps_disk_steps_per_s'])} "
-            f"disk-steps/s; run loop / LAMMPS {fmt(r['run_loop_over_lammps'])}, run loop / bare "
+            f"disk-steps/s; run loop / LAMMPS {fmt(r['run_loop_over_lammps'])}, reloaded / LAMMPS "
+            f"{fmt(r['reloaded_over_lammps'])}, run loop / bare "
             f"{fmt(r['run_loop_over_bare'])}; load {_load(p['load'][0])} -> {_load(p['load'][1])}"
             + (f"; LAMMPS skipped: {p['lammps_skipped']}" if p.get("lammps_skipped") else ""))
 
