@@ -193,6 +193,23 @@ def test_plan_uses_each_presets_own_run_loop_number(tmp_path, capsys):
     assert abs(hours - expected) < 1e-12 * expected
 
 
+def test_plan_costs_the_steps_after_the_first_reload_at_the_reloaded_rate(tmp_path):
+    """A run's first sync_steps run on the built scene, the rest after a reload, slower (the json's
+    reloaded_disk_steps_per_s): a line of 10^-3.5 to gamma 5 has more steps than sync_steps."""
+    table = tmp_path / "t.table"
+    table.write_text(HEADER + "lite -3.5 0 5\n")
+    path = throughput_file(tmp_path, {"lite": 1.0e6})
+    data = json.loads(path.read_text())
+    data["presets"]["lite"]["reloaded_disk_steps_per_s"] = 0.5e6
+    path.write_text(json.dumps(data))
+    hours, _ = sweeps.plan(table, path)
+    (line,) = sweeps.parse_table(table)
+    sync = sweeps.run_defaults()["sync_steps"]
+    assert line.steps > 2 * sync
+    expected = (sync / 1.0e6 + (line.steps - sync) / 0.5e6) * sweeps.disks_of("lite") / 3600
+    assert abs(hours - expected) < 1e-12 * expected
+
+
 def test_plan_falls_back_to_the_nearest_measured_preset_and_says_so(tmp_path, capsys):
     table = tmp_path / "t.table"
     table.write_text(HEADER + "paper -2.5 0 5\n")

@@ -341,6 +341,8 @@ ROW_BYTES = 300
 
 
 THROUGHPUT_KEY = "run_loop_disk_steps_per_s"  # per core: the whole run loop (make bench-throughput)
+# per core: the run loop after a sync reload, where a run's steps past its first sync_steps are
+RELOADED_KEY = "reloaded_disk_steps_per_s"
 
 
 class ThroughputError(ValueError):
@@ -348,10 +350,11 @@ class ThroughputError(ValueError):
 
 
 def read_throughput(source):
-    """{preset: (disks, disk-steps/s, what)} from results/throughput.json (its "presets", each
-    with its run-loop number per core), or from a number (every preset alike)."""
+    """{preset: (disks, disk-steps/s, what, disk-steps/s after a reload or None)} from
+    results/throughput.json (its "presets", each with its run-loop numbers per core), or from a
+    number (every preset alike, before and after reloads)."""
     if isinstance(source, (int, float)):
-        return {None: (None, float(source), "given on the command line")}
+        return {None: (None, float(source), "given on the command line", None)}
     try:
         data = json.loads(Path(source).read_text())
     except (OSError, ValueError) as error:
@@ -362,29 +365,40 @@ def read_throughput(source):
         if rate:
             load = entry.get("load") or [[None]]
             load = load[0][0] if load and load[0] else None
+            reloaded = entry.get(RELOADED_KEY)
             what = (f"{preset}'s run loop per core, {entry.get('measured', '?')}"
-                    + (f", load {load:.1f}" if load is not None else ""))
-            measured[preset] = (entry.get("disks") or disks_of(preset), float(rate), what)
+                    + (f", load {load:.1f}" if load is not None else "")
+                    + (f"; after a reload {float(reloaded):.3g}" if reloaded else ""))
+            measured[preset] = (entry.get("disks") or disks_of(preset), float(rate), what,
+                                float(reloaded) if reloaded else None)
     if not measured and data.get("disk_steps_per_s"):  # the file's old form: one bare-loop number
         measured["demo"] = (data.get("disks") or disks_of("demo"), float(data["disk_steps_per_s"]),
-                            "the old single number (demo's bare loop): run make bench-throughput")
+                            "the old single number (demo's bare loop): run make bench-throughput", None)
     if not measured:
         raise ThroughputError(f"{source} holds no run-loop throughput (make bench-throughput writes it)")
     return measured
 
 
 def throughput_for(preset, measured):
-    """(disk-steps/s, the preset it comes from, note): the preset's own number, else the
-    measured preset nearest in disk count (a disk's cost grows with the scene), said so."""
+    """(disk-steps/s, the preset it comes from, note, disk-steps/s after a reload): the preset's
+    own numbers, else those of the measured preset nearest in disk count (a disk's cost grows
+    with the scene), said so. Without a number after a reload, the run loop's stands for it."""
     if None in measured:
-        return measured[None][1], None, measured[None][2]
+        return measured[None][1], None, measured[None][2], measured[None][1]
     if preset in measured:
-        return measured[preset][1], preset, measured[preset][2]
+        return measured[preset][1], preset, measured[preset][2], measured[preset][3] or measured[preset][1]
     disks = disks_of(preset)
     nearest = min(measured, key=lambda p: (abs(math.log(measured[p][0] / disks)), p))
     return (measured[nearest][1], nearest,
             f"{preset} not measured: {nearest}'s number ({measured[nearest][0]} disks, against {disks}); "
-            f"make bench-throughput PRESETS={preset} measures it")
+            f"make bench-throughput PRESETS={preset} measures it", measured[nearest][3] or measured[nearest][1])
+
+
+def planned_seconds(steps, disks, fresh, reloaded, sync_steps):
+    """Core seconds of a run of `steps` steps: its first sync_steps at the run loop's rate on the
+    built scene, the rest at its rate after a reload (every sync point reloads the scene)."""
+    first = min(steps, sync_steps)
+    return (first / fresh + (steps - first) / reloaded) * disks
 
 
 def measured_run(line):
@@ -411,7 +425,8 @@ def cell_of(line):
 def plan(table, throughput):
     """Print runs, steps, core-hours and disk of a table; throughput: the results/throughput.json
     path, or its read_throughput dict, or one number in disk-steps/s for every preset. Each line
-    uses its own preset's run-loop number (or the nearest measured preset's, said so).
+    uses its own preset's run-loop numbers (or the nearest measured preset's, said so): on the
+    built scene for its first sync_steps, after a reload for the rest (planned_seconds).
 
     Lines whose runs exist (runs/ or the study's archive in results/) show their measured
     core-hours; what is left is costed at the measured rate of its cell (same preset, rate,
@@ -423,7 +438,7 @@ def plan(table, throughput):
     used = {}
     for preset in dict.fromkeys(line.preset for line in lines):
         used[preset] = throughput_for(preset, measured)
-        rate, source, note = used[preset]
+        rate, source, note, _ = used[preset]
         print(f"throughput for {preset}: {rate:.3g} disk-steps/s ({note})")
     timed = {line: measured_run(line) for line in lines}
     cell_rates = {}
@@ -436,8 +451,9 @@ def plan(table, throughput):
           f" {'measured':>9s} {'left':>8s}")
     for line in lines:
         disks = disks_of(line.preset)
-        rate = used[line.preset][0]
-        hours = line.steps * disks / rate / 3600
+        fresh, reloaded = used[line.preset][0], used[line.preset][3]
+        hours = planned_seconds(line.steps, disks, fresh, reloaded, defaults["sync_steps"]) / 3600
+        rate = line.steps * disks / (hours * 3600)  # the line's mean
         snapshots = sum(1 for g in defaults["snapshot_strains"] if g <= line.gamma_max)
         rows = line.gamma_max / defaults["record_interval"]
         size = disks * (snapshots * SNAPSHOT_BYTES_PER_DISK + CHECKPOINT_BYTES_PER_DISK) + rows * ROW_BYTES
@@ -450,12 +466,14 @@ def plan(table, throughput):
         line_left = steps_left * disks / cell_rates.get(cell_of(line), rate) / 3600
         if run is not None:
             spent += core_s / 3600
-            planned_spent += min(steps_done, line.steps) * disks / rate / 3600
+            planned_spent += planned_seconds(min(steps_done, line.steps), disks, fresh, reloaded,
+                                             defaults["sync_steps"]) / 3600
         left += line_left if line.local else 0.0
         print(f"{line.name:40s} {disks:6d} {line.steps:10d} {rate:12.3g} {hours:8.2f} {size / 1e6:8.1f}"
               f" {(f'{core_s / 3600:.2f}' if run else '-'):>9s} {line_left:8.2f}"
               + ("" if line.local else "  (cluster)"))
-    rates = ", ".join(f"{p} {r:.3g}" + (f" (from {s})" if s not in (p, None) else "") for p, (r, s, _) in used.items())
+    rates = ", ".join(f"{p} {r:.3g}" + (f" ({a:.3g} after a reload)" if a != r else "")
+                      + (f" (from {s})" if s not in (p, None) else "") for p, (r, s, _, a) in used.items())
     print(f"{Path(table).name}: {len(lines)} runs, {total_hours:.1f} core-hours at {rates} disk-steps/s, "
           f"{total_bytes / 1e9:.2f} GB")
     local = [line for line in lines if line.local]
