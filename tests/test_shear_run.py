@@ -4,11 +4,7 @@ fragments, exact resume after kill -9, refusal of bad input, failure detection.
 Runs are real YADE runs (in-process, or `yade -n -x` where a process must be killed).
 """
 import json
-import os
 import re
-import signal
-import subprocess
-import time
 
 import numpy as np
 import pandas as pd
@@ -19,6 +15,8 @@ from postproc import paths
 from postproc.fragments import fragment_stats
 from yade_scripts.lib import hand_built_scenes, run_config
 from yade_scripts.lib.shear_run import RunError, ShearRun
+
+from shear_processes import kill_after_a_checkpoint, yade_run
 
 
 def write_run(tmp_path, name, scene_path, **keys):
@@ -161,12 +159,6 @@ def test_contacts_across_the_boundary_see_its_velocity(tmp_path, material, start
         assert broken < crossing, (broken, crossing)
 
 
-def yade_run(path, **kwargs):
-    return subprocess.Popen(["yade", "-n", "-x", str(paths.YADE_SCRIPTS / "shear.py"), str(path)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=paths.ROOT,
-                            env=dict(os.environ, OMP_NUM_THREADS="1"), **kwargs)
-
-
 @pytest.mark.parametrize("variant, gamma_max, dt", [
     ("frictvisco", 1.5, 0.05),
     # the Python dashpot engine is a PyRunner in the saved scene: resumed, it must link to the new
@@ -185,16 +177,7 @@ def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, 
     assert done.returncode == 0, err
     killed = write_run(tmp_path, "killed", scenes["lattice9"][0], **keys)
     out = tmp_path / "killed"
-    process = yade_run(killed)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        rows = (out / "timeseries.csv").read_text().count("\n") if (out / "timeseries.csv").exists() else 0
-        if (out / "checkpoint.json").exists() and rows > 20:
-            break
-        time.sleep(0.05)
-    os.kill(process.pid, signal.SIGKILL)
-    process.wait()
-    rows_at_kill = (out / "timeseries.csv").read_text().count("\n")
+    rows_at_kill = kill_after_a_checkpoint(yade_run(killed), out)
     assert rows_at_kill < 2 + round(gamma_max / 0.01), "the run must be killed before it ends"
     killed = write_run(tmp_path, "killed", scenes["lattice9"][0], **dict(keys, sync_steps=300))
     resumed = yade_run(killed)

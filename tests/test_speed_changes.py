@@ -13,10 +13,6 @@ from the first rows (interactions erased and created while it runs), with a relo
 200 steps.
 """
 import json
-import os
-import signal
-import subprocess
-import time
 
 import numpy as np
 import pandas as pd
@@ -24,6 +20,8 @@ import pytest
 
 from postproc import paths
 from yade_scripts.lib import hand_built_scenes, run_config
+
+from shear_processes import SHEAR, kill_after_a_checkpoint, yade_run
 
 KEYS = {"shear_rate": 0.01, "start": "affine", "sync_steps": 200}
 # One thread sums the same forces in a different order: the differences measured on this run
@@ -47,14 +45,7 @@ def write_run(folder, name, scene, **keys):
     return path
 
 
-def yade_run(path, entry=paths.YADE_SCRIPTS / "shear.py"):
-    """A run in its own one-thread YADE process: two threads sum forces in a varying order."""
-    return subprocess.Popen(["yade", "-n", "-x", str(entry), str(path)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=paths.ROOT,
-                            env=dict(os.environ, OMP_NUM_THREADS="1"))
-
-
-def shear(path, entry=paths.YADE_SCRIPTS / "shear.py"):
+def shear(path, entry=SHEAR):
     process = yade_run(path, entry)
     _, err = process.communicate(timeout=300)
     assert process.returncode == 0, err[-2000:]
@@ -102,16 +93,8 @@ def test_a_folder_from_before_the_key_resumes_with_its_own_reloads(tmp_path, sce
     _, err = reference.communicate(timeout=300)
     assert reference.returncode == 0, err
     out = tmp_path / "old"
-    process = yade_run(write_run(tmp_path, "old", scene, **keys))
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        rows = (out / "timeseries.csv").read_text().count("\n") if (out / "timeseries.csv").exists() else 0
-        if (out / "checkpoint.json").exists() and rows > 20:
-            break
-        time.sleep(0.05)
-    os.kill(process.pid, signal.SIGKILL)
-    process.wait()
-    assert (out / "timeseries.csv").read_text().count("\n") < 102, "the run must be killed before it ends"
+    rows_at_kill = kill_after_a_checkpoint(yade_run(write_run(tmp_path, "old", scene, **keys)), out)
+    assert rows_at_kill < 102, "the run must be killed before it ends"
     record = json.loads((out / "run.json").read_text())
     del record["config"]["sorted_reloads"]
     (out / "run.json").write_text(json.dumps(record))
