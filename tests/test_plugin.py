@@ -10,8 +10,13 @@ needed). With it (make test sets YADE_PREFIX when build/plugin/ exists):
     criteria: positions within round-off over 300 steps at dt 0.04 (the lattice's limit with the
     dashpots). Measured here: max |dx| 7.1e-15 / 1.1e-14 d (cell L = 22 d: a few ulps), dissipation
     3.3e-15 / 5.4e-14 relative, the same bonds broken; tolerance 1e-12 d and 1e-12.
+(c) SceneCompactor: after a load it moves every body, state, shape, bound, interaction, geometry
+    and physics to fresh consecutive memory with unchanged values, and a run that compacts after
+    every reload has the timeseries of one that does not, byte for byte (a round-off change shows:
+    sorted and unsorted reloads differ in bytes, tests/test_speed_changes.py).
 The refusal of a compiled variant without the plugin (exit 2, one line) runs in every case.
 """
+import json
 import os
 import subprocess
 import sys
@@ -27,6 +32,8 @@ from yade_scripts.lib import contact_law, dashpots, hand_built_scenes, shear_run
 from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.pair_checks import KINEMATIC, PairScene
 from yade_scripts.lib.shear_run import ShearRun
+
+from shear_processes import SHEAR, yade_run
 
 O = Omega()
 ROOT = Path(__file__).resolve().parent.parent
@@ -225,3 +232,74 @@ def test_a_compiled_variant_without_the_plugin_is_refused_before_it_runs(lattice
     # not built: "make plugin YADE_SRC=..."; built (this machine) but started without the prefix: "YADE_PREFIX=..."
     assert ("make plugin" in lines[0]) if not contact_law.plugin_built() else ("YADE_PREFIX=" in lines[0])
     assert not (tmp_path / "out" / "timeseries.csv").exists()
+
+
+# -- SceneCompactor: a loaded scene copied into consecutive memory --------------------------------
+COMPACTOR_MISSING = (None if hasattr(__import__("yade.wrapper").wrapper, contact_law.COMPACTOR)
+                     else WHY or "the plugin was built before SceneCompactor: make plugin YADE_SRC=... again")
+needs_compactor = pytest.mark.skipif(COMPACTOR_MISSING is not None, reason=COMPACTOR_MISSING or "")
+NO_COMPACTION = ROOT / "tests" / "no_compaction_shear.py"
+# the 3 x 3 lattice from the affine start (tests/test_speed_changes.py's): bonds break from the
+# first rows, interactions are erased and created, and a reload every 200 steps is compacted
+COMPACTION_RUN = {"shear_rate": 0.01, "start": "affine", "sync_steps": 200, "gamma_max": 0.4}
+
+
+def _address(obj):
+    """The C++ address YADE's repr gives ("<Body instance at 0x...>")."""
+    return int(repr(obj).rsplit(" at ", 1)[1].rstrip(">"), 16)
+
+
+def _body_values():
+    return [(tuple(b.state.pos), tuple(b.state.vel), tuple(b.state.angVel), b.state.mass, b.state.blockedDOFs,
+             b.shape.radius, len(b.intrs())) for b in O.bodies]
+
+
+def _interaction_values():
+    return [(i.id1, i.id2, tuple(i.phys.normalForce), tuple(i.phys.shearForce), tuple(i.geom.normal),
+             i.geom.penetrationDepth, i.isReal) for i in O.interactions if i.isReal]
+
+
+@needs_compactor
+def test_compaction_copies_the_bodies_into_consecutive_memory_with_their_values(tmp_path):
+    scene = tmp_path / "lattice9.npz"
+    hand_built_scenes.lattice_cluster_scene(scene, params.load_material(), 3, 6.0, 13.0)
+    run = ShearRun(benchmarks.bench_config(scene, tmp_path, 0.05, rate=0.01, start="affine"))
+    run.build()
+    O.run(100, True)
+    run.sync(checkpoint=False)  # compacts
+    O.saveTmp("compaction_test")
+    O.loadTmp("compaction_test")  # a loaded scene, not compacted
+    loaded = [_address(b) for b in O.bodies]
+    bodies, interactions = _body_values(), _interaction_values()
+    copied = getattr(__import__("yade.wrapper").wrapper, contact_law.COMPACTOR).compact()
+    compacted = [_address(b) for b in O.bodies]
+    # every body, state, shape and bound and every interaction, geometry and physics
+    assert copied == 4 * len(O.bodies) + len(O.interactions) + 2 * O.interactions.countReal()
+    assert not set(loaded) & set(compacted)
+    strides = np.diff(compacted)
+    # loaded, bodies lie between their interactions (strides of 1-4 Body sizes); copied, one
+    # after the other: one stride for all but the few where the allocator starts a new slab
+    assert np.mean(strides == np.median(strides)) > 0.9 > np.mean(np.diff(loaded) == np.median(strides))
+    assert repr(_body_values()) == repr(bodies)  # repr: nan (a loaded geometry's depth) equals itself
+    assert repr(_interaction_values()) == repr(interactions)
+    O.run(50, True)  # the copies step
+
+
+@needs_compactor
+def test_compacted_reloads_change_no_result(tmp_path):
+    scene = tmp_path / "lattice9.npz"
+    hand_built_scenes.lattice_cluster_scene(scene, params.load_material(), 3, 6.0, 13.0)
+    series = []
+    for entry in (SHEAR, NO_COMPACTION):
+        keys = dict(COMPACTION_RUN, scene=str(scene), output=str(tmp_path / entry.stem))
+        path = tmp_path / f"{entry.stem}.toml"
+        path.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in keys.items()))
+        process = yade_run(path, entry)
+        _, err = process.communicate(timeout=300)
+        assert process.returncode == 0, err[-2000:]
+        series.append((tmp_path / entry.stem / "timeseries.csv").read_bytes())
+    rows = [s.decode().splitlines() for s in series]
+    assert len(rows[0]) > 20
+    bonds = [int(r.split(",")[rows[0][0].split(",").index("intact_bonds")]) for r in rows[0][1:]]
+    assert bonds[-1] < bonds[0]  # bonds broke while it ran: interactions erased between reloads
+    assert series[0] == series[1]

@@ -50,6 +50,22 @@ PLUGIN_PREFIX = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.
                              "build", "plugin", "prefix")
 
 
+COMPACTOR = "SceneCompactor"
+
+
+def compact_scene():
+    """After a load: copy the scene's interactions, then its bodies, into consecutive memory,
+    where the plugin's SceneCompactor is loaded (yade_scripts/plugin/src/SceneCompactor.hpp).
+    A loaded scene interleaves them (YADE saves each body with its interactions) and steps
+    1.2-2x slower; the copies hold the same values in the same orders, so results do not
+    change (tests/test_plugin.py). Without the plugin, nothing happens; returns whether it ran."""
+    compactor = getattr(yade.wrapper, COMPACTOR, None)
+    if compactor is None:
+        return False
+    compactor.compact()
+    return True
+
+
 def compiled_laws_loaded():
     """The compiled dashpot laws are registered in this YADE (the plugin is built and YADE_PREFIX set)."""
     return hasattr(yade.wrapper, COMPILED_BOND_LAW) and hasattr(yade.wrapper, COMPILED_CONTACT_LAW)

@@ -26,7 +26,7 @@ from postproc.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
 from postproc.vtk_files import write_vtk
 from yade_scripts.lib import dashpots, scene_builder, shear_state
 from yade_scripts.lib.bond_registry import BondRegistry, scan_bonds
-from yade_scripts.lib.contact_law import ContactModel, check_dashpot_engine
+from yade_scripts.lib.contact_law import ContactModel, check_dashpot_engine, compact_scene
 from yade_scripts.lib.energy_balance import CHECKED_LAWS, EnergyBalance
 from yade_scripts.lib.provenance import allocator, now, project_commit
 from yade_scripts.lib.run_config import BEFORE_THE_KEY, BOOKKEEPING_KEYS, identity_hash, resolve, same_run
@@ -219,6 +219,7 @@ class ShearRun:
             O.interactions.serializeSorted = self.config.sorted_reloads
             O.saveTmp(SYNC_SLOT)
             O.loadTmp(SYNC_SLOT)
+            compact_scene()
 
     def save_checkpoint(self):
         """Write checkpoint_<iter>.yade.gz, then reload the scene from it (see sync)."""
@@ -229,6 +230,7 @@ class ShearRun:
         O.save(str(tmp))
         os.replace(tmp, target)
         O.load(str(target))
+        compact_scene()
         previous = json.loads(self.checkpoint_json.read_text())["file"] if self.checkpoint_json.exists() else None
         state = dict(self.state, file=name, iter=O.iter, cluster_id_file=self.folder.cluster_id.name)
         write_text_atomic(self.checkpoint_json, json.dumps(state, indent=1))  # the commit point
@@ -238,6 +240,7 @@ class ShearRun:
     def resume(self):
         state = json.loads(self.checkpoint_json.read_text())
         O.load(str(self.out / state["file"]))
+        compact_scene()
         if O.iter != state["iter"]:
             raise RunError(f"checkpoint {state['file']} is at step {O.iter}, its record says {state['iter']}")
         self.state = {k: state[k] for k in ("iter_start", "time_start", "rows", "bonds_at_last_row", "snapshots_done")}

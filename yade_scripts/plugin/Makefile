@@ -41,9 +41,10 @@ LIBS      = -L$(SYS_LIBDIR) -Wl,-rpath,$(SYS_LIBDIR) -lyade -lpkg_dem -lpkg_comm
             -lboost_python$(PYVER) -lboost_serialization -lboost_iostreams -lboost_system -lboost_filesystem \
             -lboost_date_time -lboost_regex -lboost_log -lboost_program_options -lboost_thread -lgmp -lmpfr
 
-SRCS = $(HERE)/src/DashpotLaws.cpp
-HDRS = $(HERE)/src/DashpotLaws.hpp
-SO   = $(BUILD)/lib/libdashpotlaw.so
+# One object per source: a change to one recompiles only it (each takes minutes).
+UNITS = DashpotLaws SceneCompactor
+OBJS  = $(UNITS:%=$(BUILD)/obj/%.o)
+SO    = $(BUILD)/lib/libdashpotlaw.so
 
 .PHONY: all check missing-dev-packages dev-packages prefix clean
 all: check $(SO) prefix
@@ -69,9 +70,14 @@ missing-dev-packages:
 dev-packages:
 	@echo $(DEV_PACKAGES)
 
-$(SO): $(SRCS) $(HDRS)
+$(BUILD)/obj/%.o: $(HERE)/src/%.cpp $(HERE)/src/%.hpp
 	mkdir -p $(dir $@)
-	$(NICE) $(CXX) $(CXXFLAGS) $(DEFS) $(INCS) -shared -o $@.tmp $(SRCS) $(LIBS)
+	$(NICE) $(CXX) $(CXXFLAGS) $(DEFS) $(INCS) -c -o $@.tmp $<
+	mv $@.tmp $@
+
+$(SO): $(OBJS)
+	mkdir -p $(dir $@)
+	$(NICE) $(CXX) $(CXXFLAGS) -shared -o $@.tmp $(OBJS) $(LIBS)
 	mv $@.tmp $@
 
 # Shadow prefix: symlinks (not copies: a copied libpkg_dem.so double-frees at exit) to every installed

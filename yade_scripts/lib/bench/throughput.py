@@ -14,8 +14,11 @@ fastest rate of the studies, where rows are densest (--log-rate for another, wri
   reloads (every 20 000 steps), snapshots and checkpoints;
 - reloaded: the same loop after one sync reload (ShearRun.sync, as at every sync_steps and
   resume), which is where most of a long run's steps are: a loaded scene lays out its bodies
-  and interactions in memory otherwise than a built one; reloaded_unsorted: the same with
-  sorted_reloads = false, the interactions in their saved order (the runs before the key);
+  and interactions in memory otherwise than a built one (YADE loads each body's interactions
+  between the bodies); without the plugin's compaction, as on a machine without the plugin;
+  reloaded_unsorted: the same with sorted_reloads = false, the interactions in their saved
+  order (the runs before the key); reloaded_compacted: the same with the plugin's
+  SceneCompactor after the reload (what a run does where the plugin is loaded), timed only there;
 - bond_dashpots: the same loop with the bond_dashpots variant (the Python dashpot engine,
   yade_scripts/lib/dashpots.py), on fewer steps (it is 15-20x dearer per step);
 - lammps: the exported scene in LAMMPS (lammps_peer.py) for the bare block's steps, in
@@ -39,11 +42,12 @@ import tempfile
 import time
 from pathlib import Path
 
+import yade
 from yade import Omega
 
 from materials import params
 from postproc import paths
-from yade_scripts.lib import scene_builder
+from yade_scripts.lib import contact_law, scene_builder, shear_run
 from yade_scripts.lib.bench import benchmarks, lammps_peer
 
 O = Omega()
@@ -54,7 +58,7 @@ DASHPOT_STEPS = {"demo": 189, "lite": 63}  # paper: not timed unless asked (--da
 DASHPOT_VARIANT = "bond_dashpots"
 ROUNDS = 3
 DEFAULT_VENV = paths.RESULTS / "lammps_venv"
-LOOPS = ("bare", "run_loop", "reloaded", "reloaded_unsorted", "bond_dashpots", "lammps")
+LOOPS = ("bare", "run_loop", "reloaded", "reloaded_unsorted", "reloaded_compacted", "bond_dashpots", "lammps")
 JSON_NAME = "throughput.json"
 
 
@@ -93,8 +97,20 @@ def run_loop_block(config, reload=False):
             "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds)}
 
 
-def reloaded_block(config):
-    return run_loop_block(config, reload=True)
+def reloaded_block(config, compacted=False):
+    """The run loop after one sync reload; without the plugin's compaction unless asked
+    (compacted: what a run does where the plugin is loaded, contact_law.compact_scene)."""
+    saved = shear_run.compact_scene
+    if not compacted:
+        shear_run.compact_scene = lambda: False
+    try:
+        return run_loop_block(config, reload=True)
+    finally:
+        shear_run.compact_scene = saved
+
+
+def compactor_loaded():
+    return hasattr(yade.wrapper, contact_law.COMPACTOR)
 
 
 def yade_block(function, scene, steps, rate=RATE, **keys):
@@ -150,7 +166,8 @@ def summarise(blocks, disks):
         out[f"{loop}_disk_steps_per_s_range"] = [min(per_core), max(per_core)] if per_core else None
     ratios = {}
     for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("reloaded", "lammps"),
-                     ("reloaded", "run_loop"), ("reloaded", "reloaded_unsorted"), ("bond_dashpots", "run_loop")):
+                     ("reloaded", "run_loop"), ("reloaded", "reloaded_unsorted"), ("reloaded_compacted", "reloaded"),
+                     ("reloaded_compacted", "lammps"), ("bond_dashpots", "run_loop")):
         for kind, key in (("", "cpu_s"), ("_wall", "wall_s")):
             paired = []
             for round_ in sorted({b["round"] for b in blocks}):
@@ -175,6 +192,9 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
             ("run_loop", lambda: yade_block(run_loop_block, scene, steps, rate)),
             ("reloaded", lambda: yade_block(reloaded_block, scene, steps, rate)),
             ("reloaded_unsorted", lambda: yade_block(reloaded_block, scene, steps, rate, sorted_reloads=False))]
+    if compactor_loaded():
+        plan.append(("reloaded_compacted", lambda: yade_block(lambda c: reloaded_block(c, compacted=True), scene,
+                                                              steps, rate)))
     if dashpot_steps:
         plan.append(("bond_dashpots", lambda: yade_block(run_loop_block, scene, dashpot_steps, rate,
                                                          variant=DASHPOT_VARIANT)))
@@ -209,6 +229,8 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
               "bonds": bonds, "rounds": rounds, "block_steps": steps, "dashpot_block_steps": dashpot_steps or None,
               "dashpot_variant": DASHPOT_VARIANT, "lammps_skin": lammps_skin, **summarise(blocks, disks),
               "load": [list(load_start), list(os.getloadavg())], "blocks": blocks}
+    if not compactor_loaded():
+        result["reloaded_compacted_skipped"] = contact_law.why_compiled_laws_missing() or "the plugin predates SceneCompactor"
     if not dashpot_steps:
         result["bond_dashpots_skipped"] = "not timed on this preset (15-20x dearer per step; --dashpots-everywhere)"
     if skipped or lammps.peer is None:
@@ -304,10 +326,11 @@ def report_line(preset, p):
         return "-" if x is None else f"{x:.3g}"
     r = p["ratios"]
     return (f"{preset}: per core bare {fmt(p['bare_disk_steps_per_s'])}, run loop {fmt(p['run_loop_disk_steps_per_s'])}, "
-            f"reloaded {fmt(p['reloaded_disk_steps_per_s'])} (unsorted {fmt(p['reloaded_unsorted_disk_steps_per_s'])}), "
+            f"reloaded {fmt(p['reloaded_disk_steps_per_s'])} (unsorted {fmt(p['reloaded_unsorted_disk_steps_per_s'])}, "
+            f"compacted {fmt(p['reloaded_compacted_disk_steps_per_s'])}), "
             f"bond_dashpots {fmt(p['bond_dashpots_disk_steps_per_s'])}, LAMMPS {fmt(p['lammps_disk_steps_per_s'])} "
             f"disk-steps/s; run loop / LAMMPS {fmt(r['run_loop_over_lammps'])}, reloaded / LAMMPS "
-            f"{fmt(r['reloaded_over_lammps'])}, run loop / bare "
+            f"{fmt(r['reloaded_over_lammps'])}, compacted / LAMMPS {fmt(r['reloaded_compacted_over_lammps'])}, run loop / bare "
             f"{fmt(r['run_loop_over_bare'])}; load {_load(p['load'][0])} -> {_load(p['load'][1])}"
             + (f"; LAMMPS skipped: {p['lammps_skipped']}" if p.get("lammps_skipped") else ""))
 
