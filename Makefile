@@ -230,7 +230,7 @@ verify-contact: have-yade ## pair-level checks of the contact law against the pa
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/verify_contact.py $(VARIANTS)
 
 ##@ Benchmarks (timings: never part of make test)
-.PHONY: bench-throughput bench-run bench-sweep bench-figures bench-pack bench-fragments bench-dashpots bench-step bench-alloc
+.PHONY: bench-throughput bench-run bench-sweep bench-figures bench-pack bench-fragments bench-dashpots bench-step bench-alloc bench-layout
 bench-throughput: have-yade ## per preset (PRESETS=demo lite paper): bare loop, run loop, bond dashpots, LAMMPS peer -> results/throughput.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/measure_throughput.py $(PRESETS) $(THROUGHPUT_ARGS)
 
@@ -248,6 +248,9 @@ bench-figures: ## all figures and the report of a synthetic study of 30 runs of 
 
 bench-dashpots: have-yade ## cost per step of the Python dashpot engine against the stock loop (demo, lite) -> results/bench_dashpots.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_dashpots.py $(PRESETS)
+
+bench-layout: have-yade ## memory layout and step cost of a built, a loaded and a compacted scene (PRESETS="demo lite"; compacted only with the plugin) -> results/layout.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_layout.py $(PRESETS) $(LAYOUT_ARGS)
 
 bench-step: have-yade ## where a step goes per scene: engine shares, collider re-sorts (PRESETS="demo lite paper") -> results/step_profile.json; STEP_ARGS="--skins 0.05,0.1,0.2" scans the collider skin -> results/collider_skin.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_step.py $(PRESETS) $(STEP_ARGS)
