@@ -341,8 +341,9 @@ ROW_BYTES = 300
 
 
 THROUGHPUT_KEY = "run_loop_disk_steps_per_s"  # per core: the whole run loop (make bench-throughput)
-# per core: the run loop after a sync reload, where a run's steps past its first sync_steps are
-RELOADED_KEY = "reloaded_disk_steps_per_s"
+# per core: the run loop after a sync reload, where a run's steps past its first sync_steps are;
+# compacted where the benchmark found the plugin's SceneCompactor, as the runs of that machine do
+RELOADED_KEYS = ("reloaded_compacted_disk_steps_per_s", "reloaded_disk_steps_per_s")
 
 
 class ThroughputError(ValueError):
@@ -365,10 +366,12 @@ def read_throughput(source):
         if rate:
             load = entry.get("load") or [[None]]
             load = load[0][0] if load and load[0] else None
-            reloaded = entry.get(RELOADED_KEY)
+            key = next((k for k in RELOADED_KEYS if entry.get(k)), None)
+            reloaded = entry.get(key) if key else None
             what = (f"{preset}'s run loop per core, {entry.get('measured', '?')}"
                     + (f", load {load:.1f}" if load is not None else "")
-                    + (f"; after a reload {float(reloaded):.3g}" if reloaded else ""))
+                    + (f"; after a reload {float(reloaded):.3g}" if reloaded else "")
+                    + (" (compacted: the plugin)" if key == RELOADED_KEYS[0] else ""))
             measured[preset] = (entry.get("disks") or disks_of(preset), float(rate), what,
                                 float(reloaded) if reloaded else None)
     if not measured and data.get("disk_steps_per_s"):  # the file's old form: one bare-loop number
