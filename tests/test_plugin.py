@@ -14,7 +14,11 @@ needed). With it (make test sets YADE_PREFIX when build/plugin/ exists):
     and physics to fresh consecutive memory with unchanged values, and a run that compacts after
     every reload has the timeseries of one that does not, byte for byte (a round-off change shows:
     sorted and unsorted reloads differ in bytes, tests/test_speed_changes.py).
-The refusal of a compiled variant without the plugin (exit 2, one line) runs in every case.
+(d) ShearFrameSortTrigger: on a small scene whose clusters collide and break, it re-sorts less
+    than YADE's own trigger and the scene has the same contacts at every step; run_defaults'
+    sort_trigger 'auto' is it exactly where it is loaded.
+The refusals of a compiled variant and of sort_trigger = 'unsheared' without the plugin (exit 2,
+one line) run in every case.
 """
 import json
 import os
@@ -303,3 +307,67 @@ def test_compacted_reloads_change_no_result(tmp_path):
     bonds = [int(r.split(",")[rows[0][0].split(",").index("intact_bonds")]) for r in rows[0][1:]]
     assert bonds[-1] < bonds[0]  # bonds broke while it ran: interactions erased between reloads
     assert series[0] == series[1]
+
+
+# -- ShearFrameSortTrigger: the collider's re-sort trigger in the unsheared frame ----------------
+TRIGGER_MISSING = (None if contact_law.sort_trigger_loaded()
+                   else contact_law.why_plugin_missing(contact_law.SORT_TRIGGER))
+needs_trigger = pytest.mark.skipif(TRIGGER_MISSING is not None, reason=TRIGGER_MISSING or "")
+TRIGGER_STEPS = 400
+# a cell of 3 x 3 clusters (L = 39 d) at 0.01 from the affine start: a disk at the top moves 0.01 d
+# per step with the flow, so YADE's trigger re-sorts every ~6 steps while the clusters collide and
+# break (2592 bonds to 180); measured: 66 re-sorts with YADE's trigger, 11 with the plugin's, the same
+# contacts at every step and here the same positions to the bit. On larger scenes they differ in
+# round-off (demo, 600 steps: 7e-13 d; interactions made at other steps sum forces in another
+# order): 1e-9 d allows that and fails on a missed or late contact (a 1e-3 d overlap in one step)
+TRIGGER_POSITIONS = 1e-9
+
+
+def _contacts_per_step(scene, folder, trigger):
+    (folder / trigger).mkdir()
+    run = ShearRun(benchmarks.bench_config(scene, folder / trigger, 0.2, rate=0.01, start="affine", dt=0.05,
+                                           sort_trigger=trigger))
+    run.build()
+    collider = next(e for e in O.engines if isinstance(e, contact_law.InsertionSortCollider))
+    sorts, contacts, bonds = collider.numAction, [], [len(run.registry.bonds)]
+    for _ in range(TRIGGER_STEPS):
+        O.step()
+        contacts.append(sorted((i.id1, i.id2) for i in O.interactions if i.isReal))
+    positions = np.array([tuple(b.state.pos) for b in O.bodies])
+    run.registry.refresh()
+    return collider.numAction - sorts, contacts, positions, bonds + [len(run.registry.bonds)]
+
+
+@needs_trigger
+def test_the_unsheared_trigger_sorts_less_and_finds_the_same_contacts(tmp_path):
+    scene = tmp_path / "lattice9.npz"
+    hand_built_scenes.lattice_cluster_scene(scene, params.load_material(), 3, 6.0, 13.0)
+    stock_sorts, stock, stock_positions, stock_bonds = _contacts_per_step(scene, tmp_path, "absolute")
+    sorts, contacts, positions, bonds = _contacts_per_step(scene, tmp_path, "unsheared")
+    assert sorts < stock_sorts / 2, (sorts, stock_sorts)
+    assert stock_bonds[1] < stock_bonds[0], "bonds must break while it runs"
+    differ = [k for k in range(TRIGGER_STEPS) if contacts[k] != stock[k]]
+    assert not differ, f"other contacts at steps {differ[:5]}"
+    assert bonds == stock_bonds
+    assert np.max(np.abs(positions - stock_positions)) <= TRIGGER_POSITIONS
+
+
+def test_auto_is_the_plugins_trigger_where_it_is_loaded_else_yades(lattice, tmp_path):
+    run = ShearRun(benchmarks.bench_config(lattice, tmp_path, 0.01, rate=0.01))
+    assert run.config.sort_trigger == ("unsheared" if contact_law.sort_trigger_loaded() else "absolute")
+    run.build()
+    names = [type(e).__name__ for e in O.engines]
+    assert (contact_law.SORT_TRIGGER in names) == contact_law.sort_trigger_loaded()
+
+
+def test_the_unsheared_trigger_without_the_plugin_is_refused_before_it_runs(lattice, tmp_path):
+    run_file = tmp_path / "run.toml"
+    run_file.write_text(f'scene = "{lattice}"\nshear_rate = 0.01\ngamma_max = 0.1\noutput = "{tmp_path / "out"}"\n'
+                        'sort_trigger = "unsheared"\n')
+    done = subprocess.run(["yade", "-n", "-x", str(ROOT / "yade_scripts" / "shear.py"), str(run_file)],
+                          env=_environment(False), capture_output=True, text=True, timeout=300)
+    assert done.returncode == 2, done.stderr
+    lines = [line for line in done.stderr.splitlines() if line.startswith("shear:")]
+    assert len(lines) == 1, done.stderr
+    assert "sort_trigger = 'unsheared' needs the plugin's ShearFrameSortTrigger" in lines[0], lines[0]
+    assert not (tmp_path / "out").exists()

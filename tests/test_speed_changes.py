@@ -6,7 +6,9 @@
 - Sorted reloads (run_defaults' sorted_reloads): a reload writes the interactions in
   body-id order, which reorders force sums only; a run must equal its unsorted twin to
   round-off, and a folder recorded before the key existed must resume with its old
-  (unsorted) reloads, so that it still repeats its uninterrupted self exactly.
+  (unsorted) reloads, so that it still repeats its uninterrupted self exactly. The same for
+  sort_trigger: a folder from before it resumes with YADE's own trigger (tests/test_plugin.py
+  checks the plugin's).
 
 The scene is the 3 x 3 lattice of bonded clusters from the affine start, which breaks bonds
 from the first rows (interactions erased and created while it runs), with a reload every
@@ -86,9 +88,12 @@ def test_sorted_reloads_change_round_off_only(tmp_path, scene):
 
 
 def test_a_folder_from_before_the_key_resumes_with_its_own_reloads(tmp_path, scene):
-    """Killed, its run.json stripped of sorted_reloads (as a folder made before the key), and
-    started again under the new default (sorted): byte-identical to an uninterrupted unsorted run."""
-    keys = dict(gamma_max=1.0, snapshot_strains=[0.0], checkpoint_interval_s=1e-6, sorted_reloads=False)
+    """Killed, its run.json stripped of sorted_reloads and sort_trigger (as a folder made before the
+    keys), and started again under the new defaults (sorted; the plugin's trigger where it is
+    loaded): byte-identical to an uninterrupted unsorted run with YADE's trigger."""
+    new_keys = ("sorted_reloads", "sort_trigger")
+    keys = dict(gamma_max=1.0, snapshot_strains=[0.0], checkpoint_interval_s=1e-6, sorted_reloads=False,
+                sort_trigger="absolute")
     reference = yade_run(write_run(tmp_path, "reference", scene, **keys))
     _, err = reference.communicate(timeout=300)
     assert reference.returncode == 0, err
@@ -96,10 +101,12 @@ def test_a_folder_from_before_the_key_resumes_with_its_own_reloads(tmp_path, sce
     rows_at_kill = kill_after_a_checkpoint(yade_run(write_run(tmp_path, "old", scene, **keys)), out)
     assert rows_at_kill < 102, "the run must be killed before it ends"
     record = json.loads((out / "run.json").read_text())
-    del record["config"]["sorted_reloads"]
+    for key in new_keys:
+        del record["config"][key]
     (out / "run.json").write_text(json.dumps(record))
-    resumed = yade_run(write_run(tmp_path, "old", scene, **{k: v for k, v in keys.items() if k != "sorted_reloads"}))
+    resumed = yade_run(write_run(tmp_path, "old", scene, **{k: v for k, v in keys.items() if k not in new_keys}))
     _, err = resumed.communicate(timeout=300)
     assert resumed.returncode == 0 and "resuming at gamma" in err, err
-    assert json.loads((out / "run.json").read_text())["config"]["sorted_reloads"] is False
+    config = json.loads((out / "run.json").read_text())["config"]
+    assert config["sorted_reloads"] is False and config["sort_trigger"] == "absolute"
     assert (out / "timeseries.csv").read_bytes() == (tmp_path / "reference" / "timeseries.csv").read_bytes()

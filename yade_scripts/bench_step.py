@@ -1,8 +1,10 @@
 """Where a step goes: yade -n -x yade_scripts/bench_step.py [PRESET ...] [--steps N] -> results/step_profile.json
                     yade -n -x yade_scripts/bench_step.py [PRESET ...] --skins 0.05,0.1,0.2 -> results/collider_skin.json
+                    yade -n -x yade_scripts/bench_step.py [PRESET ...] --sort-triggers [--steps N] -> results/sort_triggers.json
 
 Per-engine shares of a step and the collider's re-sorts per 1000 steps, per scene; or the
-bare loop's speed against the collider skin (yade_scripts/lib/bench/step_profile.py).
+bare loop's speed against the collider skin, or how often the collider would re-sort with a
+trigger in its own unsheared frame (yade_scripts/lib/bench/step_profile.py).
 """
 import sys
 from pathlib import Path

@@ -66,6 +66,31 @@ def compact_scene():
     return True
 
 
+SORT_TRIGGER = "ShearFrameSortTrigger"
+
+
+def sort_trigger_loaded():
+    """The plugin's ShearFrameSortTrigger is registered in this YADE."""
+    return hasattr(yade.wrapper, SORT_TRIGGER)
+
+
+def resolve_sort_trigger(value):
+    """run_defaults' sort_trigger for this YADE: 'auto' is 'unsheared' where the plugin's
+    ShearFrameSortTrigger is loaded, else 'absolute' (YADE's own); 'unsheared' without it is
+    refused with one line."""
+    if value == "auto":
+        return "unsheared" if sort_trigger_loaded() else "absolute"
+    if value == "unsheared" and not sort_trigger_loaded():
+        raise params.ParameterError(f"sort_trigger = 'unsheared' needs the plugin's {SORT_TRIGGER}: "
+                                    f"{why_plugin_missing(SORT_TRIGGER)}")
+    return value
+
+
+def sort_trigger_engine():
+    """The engine that goes right after the NewtonIntegrator (yade_scripts/plugin/src/ShearFrameSortTrigger.hpp)."""
+    return getattr(yade.wrapper, SORT_TRIGGER)()
+
+
 def compiled_laws_loaded():
     """The compiled dashpot laws are registered in this YADE (the plugin is built and YADE_PREFIX set)."""
     return hasattr(yade.wrapper, COMPILED_BOND_LAW) and hasattr(yade.wrapper, COMPILED_CONTACT_LAW)
@@ -75,15 +100,21 @@ def plugin_built():
     return os.path.exists(os.path.join(PLUGIN_PREFIX, "lib", "x86_64-linux-gnu", "yade-double", "libdashpotlaw.so"))
 
 
+def why_plugin_missing(what, optional=""):
+    """One line: why yade.wrapper has no `what` of the plugin here."""
+    if not plugin_built():
+        return f"the plugin is not built: make plugin YADE_SRC=/path/to/yade-2023.02a{optional}"
+    if not hasattr(yade.wrapper, what):
+        return (f"the plugin is built but not loaded (or older than {what}: make plugin again): run with "
+                f"YADE_PREFIX={PLUGIN_PREFIX} (make sets it; now YADE_PREFIX={os.environ.get('YADE_PREFIX', '(unset)')})")
+    return None
+
+
 def why_compiled_laws_missing():
     """One line: why yade.wrapper has no compiled dashpot law here (None if it has them)."""
     if compiled_laws_loaded():
         return None
-    if not plugin_built():
-        return ("the compiled dashpot law is not built: make plugin YADE_SRC=/path/to/yade-2023.02a "
-                "(optional; the default dashpot_engine = 'python' needs nothing)")
-    return (f"the compiled dashpot law is built but not loaded: run with YADE_PREFIX={PLUGIN_PREFIX} "
-            f"(make sets it; now YADE_PREFIX={os.environ.get('YADE_PREFIX', '(unset)')})")
+    return why_plugin_missing(COMPILED_BOND_LAW, " (optional; the default dashpot_engine = 'python' needs nothing)")
 
 
 def check_dashpot_engine(variant):

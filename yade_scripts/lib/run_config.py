@@ -29,14 +29,19 @@ DEFAULTS_FILE = paths.RUN_DEFAULTS
 IDENTITY_KEYS = ("shear_rate", "dt", "start", "record_interval", "seed")
 # Keys that change neither the physics nor what a run records (sync_steps moves
 # the reloads and sorted_reloads orders them, which reorders force sums: round-off
-# only; the limits only stop a
+# only; sort_trigger moves the collider's re-sorts, not the contacts it finds: round-off
+# only too; the limits only stop a
 # failing run). A folder recorded with other values holds the same run, and a
 # resumed run keeps the folder's values, so that it still repeats its
 # uninterrupted self exactly.
-BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "sync_steps", "sorted_reloads", "max_overlap",
+BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "sync_steps", "sorted_reloads", "sort_trigger",
+                    "max_overlap",
                     "max_kinetic_energy_per_disk", "max_energy_gain", "energy_check_steps", "stability_fraction")
 # The values of bookkeeping keys added later, for the folders recorded before them.
-BEFORE_THE_KEY = {"sorted_reloads": False}
+BEFORE_THE_KEY = {"sorted_reloads": False, "sort_trigger": "absolute"}
+# The collider's re-sort trigger (contact_law.resolve_sort_trigger): auto, YADE's own
+# (absolute), or the plugin's ShearFrameSortTrigger (unsheared).
+SORT_TRIGGERS = ("auto", "absolute", "unsheared")
 # Keys a finished run may be asked to go beyond: it is extended (resumed), never redone.
 EXTENDABLE_KEYS = ("gamma_max", "snapshot_strains")
 # Where a folder lives is not what it holds: a run copied into another study's folder
@@ -108,6 +113,7 @@ class RunConfig:
     checkpoint_interval_s: float
     sync_steps: int
     sorted_reloads: bool
+    sort_trigger: str
     progress_interval_s: float
     max_overlap: float
     max_kinetic_energy_per_disk: float
@@ -239,6 +245,8 @@ def load_run_config(path):
         merged[key] = float(value)
     if merged["start"] not in STARTS:
         _fail(path, "start", merged["start"], f"must be one of {', '.join(STARTS)}")
+    if merged["sort_trigger"] not in SORT_TRIGGERS:
+        _fail(path, "sort_trigger", merged["sort_trigger"], f"must be one of {', '.join(SORT_TRIGGERS)}")
     for key in ("vtk", "sorted_reloads"):
         if not isinstance(merged[key], bool):
             _fail(path, key, merged[key], "must be true or false")

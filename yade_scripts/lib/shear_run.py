@@ -26,7 +26,8 @@ from postproc.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
 from postproc.vtk_files import write_vtk
 from yade_scripts.lib import dashpots, scene_builder, shear_state
 from yade_scripts.lib.bond_registry import BondRegistry, scan_bonds
-from yade_scripts.lib.contact_law import ContactModel, check_dashpot_engine, compact_scene
+from yade_scripts.lib.contact_law import (ContactModel, check_dashpot_engine, compact_scene, resolve_sort_trigger,
+                                          sort_trigger_engine)
 from yade_scripts.lib.energy_balance import CHECKED_LAWS, EnergyBalance
 from yade_scripts.lib.provenance import allocator, now, project_commit
 from yade_scripts.lib.run_config import BEFORE_THE_KEY, BOOKKEEPING_KEYS, identity_hash, resolve, same_run
@@ -57,7 +58,8 @@ class RunError(RuntimeError):
 
 class ShearRun:
     def __init__(self, config, log=sys.stderr):
-        self.config = config
+        # 'auto' becomes what this YADE can do, and a new run records that (a resumed one its folder's)
+        self.config = config = dataclasses.replace(config, sort_trigger=resolve_sort_trigger(config.sort_trigger))
         self.log = log
         self.out = config.output_dir
         self.physics = config.physics()
@@ -116,6 +118,8 @@ class ShearRun:
                               f"{recorded.get('identity', 'none')}, now {self.identity})")
         if changed:
             raise RunError(f"output folder {self.out} holds a different run (differs in: {', '.join(changed)})")
+        # a folder that re-sorted in the unsheared frame resumes only where it still can (its checkpoints hold the engine)
+        resolve_sort_trigger(recorded.get("config", {}).get("sort_trigger", BEFORE_THE_KEY["sort_trigger"]))
         if recorded.get("status") == "finished":
             if recorded.get("steps_done", self.steps_total) >= self.steps_total:
                 return "finished"
@@ -137,7 +141,7 @@ class ShearRun:
         O.cell.homoDeform = 2
         model = ContactModel(self.material, self.variant)
         model.register_materials()
-        O.engines = model.engines()
+        O.engines = model.engines() + ([sort_trigger_engine()] if self.config.sort_trigger == "unsheared" else [])
         O.dt = self.config.dt
         for (x, y), radius, mass in zip(scene.positions, scene.radii, scene.masses):
             body = model.disk((x, y), radius)

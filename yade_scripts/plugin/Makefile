@@ -42,7 +42,7 @@ LIBS      = -L$(SYS_LIBDIR) -Wl,-rpath,$(SYS_LIBDIR) -lyade -lpkg_dem -lpkg_comm
             -lboost_date_time -lboost_regex -lboost_log -lboost_program_options -lboost_thread -lgmp -lmpfr
 
 # One object per source: a change to one recompiles only it (each takes minutes).
-UNITS = DashpotLaws SceneCompactor
+UNITS = DashpotLaws SceneCompactor ShearFrameSortTrigger
 OBJS  = $(UNITS:%=$(BUILD)/obj/%.o)
 SO    = $(BUILD)/lib/libdashpotlaw.so
 

@@ -12,6 +12,16 @@ the bare engine loop's CPU disk-steps/s, its in-round ratio to the default skin,
 collider's runs and the interactions it keeps (all, real) -> results/collider_skin.json.
 A smaller skin keeps fewer virtual pairs but sorts more often; the shear flow moves the
 disks far from y = 0 fastest, so the balance depends on the rate.
+
+With --sort-triggers: how often the collider would have to re-sort, per preset at the same two
+rates, if its trigger measured a disk's displacement in the frame its bounds live in (the
+unsheared cell, Cell.unshearPt, where the imposed shear moves no disk) instead of in
+absolute coordinates (NewtonIntegrator's trigger, which counts the shear flow): one disk
+moved a full skin since the last sort in that frame. The absolute-coordinate count of the
+same rule is beside it and must equal the collider's real re-sorts (a check of the count).
+Where the plugin's ShearFrameSortTrigger is loaded, the bare loop is then timed with each
+trigger (run_defaults' sort_trigger), interleaved, and the in-round speed-up given
+-> results/sort_triggers.json.
 """
 import dataclasses
 import os
@@ -21,11 +31,12 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 from yade import Omega, timing
 from yade.wrapper import InsertionSortCollider
 
 from materials import params
-from yade_scripts.lib import scene_builder, shear_run
+from yade_scripts.lib import contact_law, scene_builder, shear_run
 from yade_scripts.lib.bench import benchmarks, throughput
 from yade_scripts.lib.provenance import project_commit
 
@@ -103,6 +114,89 @@ def skin_scan(preset, skins, steps, rounds=SKIN_ROUNDS):
     return {"preset": preset, "disks": len(O.bodies), "default_skin": default, "rows": rows, "blocks": blocks}
 
 
+def trigger_count_block(scene, rate, steps):
+    """The collider's re-sorts over `steps` bare engine steps from the scene at gamma 0 (YADE's own
+    trigger), and the counts of the full-skin displacement rule in absolute and in unsheared coordinates."""
+    def counted(config):
+        run = shear_run.ShearRun(config)
+        run.build()
+        collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
+        skin = collider.verletDist
+        bodies = [b for b in O.bodies if b.bound is not None]
+
+        def now():
+            absolute = np.array([b.state.pos for b in bodies])
+            return absolute, absolute @ np.array(O.cell.unshearTrsf).T
+
+        O.step()  # the first sort: bounds made
+        runs_before = collider.numAction
+        reference = list(now())
+        counts = [0, 0]
+        for _ in range(steps):
+            O.step()
+            for k, position in enumerate(now()):
+                if (np.abs(position - reference[k]).max(axis=1) > skin).any():
+                    counts[k] += 1
+                    reference[k] = position
+        return {"rate": rate, "steps": steps, "skin": skin, "collider_runs": collider.numAction - runs_before,
+                "absolute_rule": counts[0], "unsheared_rule": counts[1]}
+    return throughput.yade_block(counted, scene, steps, rate, sort_trigger="absolute")
+
+
+def trigger_timed_block(scene, rate, steps, trigger):
+    """CPU seconds and re-sorts of `steps` bare engine steps from gamma 0 with sort_trigger `trigger`."""
+    def timed(config):
+        run = shear_run.ShearRun(config)
+        run.build()
+        collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
+        runs_before, cpu = collider.numAction, time.process_time()
+        O.run(steps, True)
+        cpu = time.process_time() - cpu
+        return {"rate": rate, "trigger": trigger, "steps": steps, "cpu_s": cpu,
+                "cpu_disk_steps_per_s": len(O.bodies) * steps / cpu, "collider_runs": collider.numAction - runs_before,
+                "interactions": len(O.interactions), "real": O.interactions.countReal(),
+                "load_average": os.getloadavg()[0]}
+    return throughput.yade_block(timed, scene, steps, rate, sort_trigger=trigger)
+
+
+def triggers_main(args):
+    try:
+        steps = benchmarks.pop_int_option(args, "--steps", 300)
+        rounds = benchmarks.pop_int_option(args, "--rounds", SKIN_ROUNDS)
+    except ValueError:
+        steps = rounds = 0
+    if steps <= 0 or rounds <= 0:
+        print("bench-step: --sort-triggers [--steps N] [--rounds R]: give positive numbers", file=sys.stderr)
+        return 2
+    timed = contact_law.sort_trigger_loaded()
+    if not timed:
+        print(f"bench-step: counts only, no timing: {contact_law.why_plugin_missing(contact_law.SORT_TRIGGER)}",
+              flush=True)
+    results = []
+    for preset in args or ["demo", "lite", "paper"]:
+        scene = scene_builder.ensure_scene(preset, 0)
+        rows = []
+        for rate in SKIN_RATES:
+            row = trigger_count_block(scene, rate, steps)
+            line = (f"{preset} gamma_dot* {rate:.2e}, {steps} steps from gamma 0: {row['collider_runs']} re-sorts "
+                    f"(the absolute-coordinate rule: {row['absolute_rule']}), {row['unsheared_rule']} by the "
+                    f"unsheared-frame rule")
+            if timed:  # interleaved: absolute, unsheared, absolute, ...
+                blocks = [trigger_timed_block(scene, rate, steps, trigger)
+                          for _ in range(rounds) for trigger in ("absolute", "unsheared")]
+                pairs = list(zip(blocks[0::2], blocks[1::2]))
+                row.update(blocks=blocks, speedup=statistics.median(a["cpu_s"] / u["cpu_s"] for a, u in pairs),
+                           sorts={t: blocks[k]["collider_runs"] for k, t in enumerate(("absolute", "unsheared"))})
+                line += (f"; timed, {rounds} rounds: ShearFrameSortTrigger {row['sorts']['unsheared']} re-sorts against "
+                         f"{row['sorts']['absolute']}, {row['speedup']:.2f}x the bare loop's speed (median in-round)")
+            rows.append(row)
+            print(line, flush=True)
+        results.append({"preset": preset, "disks": len(O.bodies), "rows": rows})
+    target = benchmarks.write_json("sort_triggers.json", {"presets": results, "project_commit": project_commit()})
+    print(f"wrote {target}")
+    return 0
+
+
 def skins_main(args, skins_text):
     try:
         skins = [float(s) for s in skins_text.split(",") if s.strip()]
@@ -129,6 +223,9 @@ def skins_main(args, skins_text):
 
 
 def main(args):
+    if "--sort-triggers" in args:
+        args.remove("--sort-triggers")
+        return triggers_main(args)
     if "--skins" in args:
         k = args.index("--skins")
         skins_text = args[k + 1] if k + 1 < len(args) else ""
