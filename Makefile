@@ -252,7 +252,7 @@ bench-dashpots: have-yade ## cost per step of the Python dashpot engine against 
 bench-layout: have-yade ## memory layout and step cost of a built, a loaded and a compacted scene (PRESETS="demo lite"; compacted only with the plugin) -> results/layout.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_layout.py $(PRESETS) $(LAYOUT_ARGS)
 
-bench-step: have-yade ## where a step goes per scene: engine shares, collider re-sorts (PRESETS="demo lite paper") -> results/step_profile.json; STEP_ARGS="--skins 0.05,0.1,0.2" scans the collider skin -> results/collider_skin.json
+bench-step: have-yade ## where a step goes per scene: engine shares, collider re-sorts (PRESETS="demo lite paper") -> results/step_profile.json; STEP_ARGS="--skins 0.05,0.1,0.2" scans the collider skin -> results/collider_skin.json; STEP_ARGS="--sort-triggers" counts the re-sorts each trigger needs (and times both with the plugin) -> results/sort_triggers.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_step.py $(PRESETS) $(STEP_ARGS)
 
 bench-pack: have-yade ## packing a fresh 500- and 1000-disk cluster on one core -> results/bench_packing.json

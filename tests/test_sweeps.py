@@ -227,6 +227,23 @@ def test_plan_takes_the_compacted_reload_rate_where_the_benchmark_timed_it(tmp_p
     assert "after a reload 8e+05 (compacted: the plugin)" in capsys.readouterr().out
 
 
+def test_plan_takes_the_plugins_trigger_rate_for_the_built_scene_where_the_benchmark_timed_it(tmp_path, capsys):
+    """Where the plugin's ShearFrameSortTrigger was loaded, bench-throughput times run_loop_plugin too,
+    and that machine's runs use the trigger: the plan costs the steps before the first reload at it."""
+    table = tmp_path / "t.table"
+    table.write_text(HEADER + "lite -3.5 0 5\n")
+    path = throughput_file(tmp_path, {"lite": 1.0e6})
+    data = json.loads(path.read_text())
+    data["presets"]["lite"].update(run_loop_plugin_disk_steps_per_s=1.25e6, reloaded_compacted_disk_steps_per_s=0.8e6)
+    path.write_text(json.dumps(data))
+    hours, _ = sweeps.plan(table, path)
+    (line,) = sweeps.parse_table(table)
+    sync = sweeps.run_defaults()["sync_steps"]
+    expected = (sync / 1.25e6 + (line.steps - sync) / 0.8e6) * sweeps.disks_of("lite") / 3600
+    assert abs(hours - expected) < 1e-12 * expected
+    assert "(the plugin's trigger)" in capsys.readouterr().out
+
+
 def test_plan_falls_back_to_the_nearest_measured_preset_and_says_so(tmp_path, capsys):
     table = tmp_path / "t.table"
     table.write_text(HEADER + "paper -2.5 0 5\n")

@@ -340,7 +340,9 @@ CHECKPOINT_BYTES_PER_DISK = 400
 ROW_BYTES = 300
 
 
-THROUGHPUT_KEY = "run_loop_disk_steps_per_s"  # per core: the whole run loop (make bench-throughput)
+# per core: the whole run loop (make bench-throughput); with the plugin's collider trigger where the
+# benchmark found it, as the runs of that machine use it
+THROUGHPUT_KEYS = ("run_loop_plugin_disk_steps_per_s", "run_loop_disk_steps_per_s")
 # per core: the run loop after a sync reload, where a run's steps past its first sync_steps are;
 # compacted where the benchmark found the plugin's SceneCompactor, as the runs of that machine do
 RELOADED_KEYS = ("reloaded_compacted_disk_steps_per_s", "reloaded_disk_steps_per_s")
@@ -362,13 +364,15 @@ def read_throughput(source):
         raise ThroughputError(f"cannot read throughput file {source}: {error} (make bench-throughput writes it)")
     measured = {}
     for preset, entry in data.get("presets", {}).items():
-        rate = entry.get(THROUGHPUT_KEY)
+        built = next((k for k in THROUGHPUT_KEYS if entry.get(k)), None)
+        rate = entry.get(built) if built else None
         if rate:
             load = entry.get("load") or [[None]]
             load = load[0][0] if load and load[0] else None
             key = next((k for k in RELOADED_KEYS if entry.get(k)), None)
             reloaded = entry.get(key) if key else None
             what = (f"{preset}'s run loop per core, {entry.get('measured', '?')}"
+                    + (" (the plugin's trigger)" if built == THROUGHPUT_KEYS[0] else "")
                     + (f", load {load:.1f}" if load is not None else "")
                     + (f"; after a reload {float(reloaded):.3g}" if reloaded else "")
                     + (" (compacted: the plugin)" if key == RELOADED_KEYS[0] else ""))

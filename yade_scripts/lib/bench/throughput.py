@@ -7,6 +7,8 @@ this order (A, B, C, D, A, B, C, D, ...), each block from the scene at gamma 0 w
 run's defaults (frictvisco, run_defaults.toml's dt, rigid_clusters start) at gamma_dot* = 10^-2.5, the
 fastest rate of the studies, where rows are densest (--log-rate for another, written to its own json):
 - bare: YADE's engines only, one O.run of the block (no broken-bond check, no rows);
+  this and the next three with YADE's own collider trigger (sort_trigger "absolute"), as on
+  a machine without the plugin;
 - run_loop: ShearRun.loop, what a real run does per step: the broken-bond check every
   20 steps, a row every 0.01 in gamma (bond refresh, fragments, stress, health check),
   the health checks between rows. Left out as once-per-run or scheduled costs (make
@@ -18,7 +20,9 @@ fastest rate of the studies, where rows are densest (--log-rate for another, wri
   between the bodies); without the plugin's compaction, as on a machine without the plugin;
   reloaded_unsorted: the same with sorted_reloads = false, the interactions in their saved
   order (the runs before the key); reloaded_compacted: the same with the plugin's
-  SceneCompactor after the reload (what a run does where the plugin is loaded), timed only there;
+  SceneCompactor after the reload and its ShearFrameSortTrigger (what a run does where the
+  plugin is loaded), timed only there; run_loop_plugin: run_loop with the plugin's trigger
+  (a run's steps before its first reload where the plugin is loaded), timed only there;
 - bond_dashpots: the same loop with the bond_dashpots variant (the Python dashpot engine,
   yade_scripts/lib/dashpots.py), on fewer steps (it is 15-20x dearer per step);
 - lammps: the exported scene in LAMMPS (lammps_peer.py) for the bare block's steps, in
@@ -58,7 +62,9 @@ DASHPOT_STEPS = {"demo": 189, "lite": 63}  # paper: not timed unless asked (--da
 DASHPOT_VARIANT = "bond_dashpots"
 ROUNDS = 3
 DEFAULT_VENV = paths.RESULTS / "lammps_venv"
-LOOPS = ("bare", "run_loop", "reloaded", "reloaded_unsorted", "reloaded_compacted", "bond_dashpots", "lammps")
+LOOPS = ("bare", "run_loop", "reloaded", "reloaded_unsorted", "run_loop_plugin", "reloaded_compacted", "bond_dashpots",
+         "lammps")
+STOCK = {"sort_trigger": "absolute"}  # YADE's own collider trigger: the loops of a machine without the plugin
 JSON_NAME = "throughput.json"
 
 
@@ -167,7 +173,8 @@ def summarise(blocks, disks):
     ratios = {}
     for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("reloaded", "lammps"),
                      ("reloaded", "run_loop"), ("reloaded", "reloaded_unsorted"), ("reloaded_compacted", "reloaded"),
-                     ("reloaded_compacted", "lammps"), ("bond_dashpots", "run_loop")):
+                     ("reloaded_compacted", "lammps"), ("run_loop_plugin", "run_loop"), ("run_loop_plugin", "lammps"),
+                     ("bond_dashpots", "run_loop")):
         for kind, key in (("", "cpu_s"), ("_wall", "wall_s")):
             paired = []
             for round_ in sorted({b["round"] for b in blocks}):
@@ -188,10 +195,13 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
     workdir = Path(tempfile.mkdtemp(prefix=f"lammps_{preset}_"))
     lammps = LammpsSide(lammps_python, scene, workdir, material, dt, lammps_skin, rate)
     skipped = lammps_reason
-    plan = [("bare", lambda: yade_block(bare_block, scene, steps, rate)),
-            ("run_loop", lambda: yade_block(run_loop_block, scene, steps, rate)),
-            ("reloaded", lambda: yade_block(reloaded_block, scene, steps, rate)),
-            ("reloaded_unsorted", lambda: yade_block(reloaded_block, scene, steps, rate, sorted_reloads=False))]
+    plan = [("bare", lambda: yade_block(bare_block, scene, steps, rate, **STOCK)),
+            ("run_loop", lambda: yade_block(run_loop_block, scene, steps, rate, **STOCK)),
+            ("reloaded", lambda: yade_block(reloaded_block, scene, steps, rate, **STOCK)),
+            ("reloaded_unsorted", lambda: yade_block(reloaded_block, scene, steps, rate, sorted_reloads=False,
+                                                     **STOCK))]
+    if contact_law.sort_trigger_loaded():
+        plan.append(("run_loop_plugin", lambda: yade_block(run_loop_block, scene, steps, rate)))
     if compactor_loaded():
         plan.append(("reloaded_compacted", lambda: yade_block(lambda c: reloaded_block(c, compacted=True), scene,
                                                               steps, rate)))
@@ -230,7 +240,9 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
               "dashpot_variant": DASHPOT_VARIANT, "lammps_skin": lammps_skin, **summarise(blocks, disks),
               "load": [list(load_start), list(os.getloadavg())], "blocks": blocks}
     if not compactor_loaded():
-        result["reloaded_compacted_skipped"] = contact_law.why_compiled_laws_missing() or "the plugin predates SceneCompactor"
+        result["reloaded_compacted_skipped"] = contact_law.why_plugin_missing(contact_law.COMPACTOR)
+    if not contact_law.sort_trigger_loaded():
+        result["run_loop_plugin_skipped"] = contact_law.why_plugin_missing(contact_law.SORT_TRIGGER)
     if not dashpot_steps:
         result["bond_dashpots_skipped"] = "not timed on this preset (15-20x dearer per step; --dashpots-everywhere)"
     if skipped or lammps.peer is None:
@@ -328,9 +340,11 @@ def report_line(preset, p):
     return (f"{preset}: per core bare {fmt(p['bare_disk_steps_per_s'])}, run loop {fmt(p['run_loop_disk_steps_per_s'])}, "
             f"reloaded {fmt(p['reloaded_disk_steps_per_s'])} (unsorted {fmt(p['reloaded_unsorted_disk_steps_per_s'])}, "
             f"compacted {fmt(p['reloaded_compacted_disk_steps_per_s'])}), "
+            f"run loop with the plugin's trigger {fmt(p['run_loop_plugin_disk_steps_per_s'])}, "
             f"bond_dashpots {fmt(p['bond_dashpots_disk_steps_per_s'])}, LAMMPS {fmt(p['lammps_disk_steps_per_s'])} "
             f"disk-steps/s; run loop / LAMMPS {fmt(r['run_loop_over_lammps'])}, reloaded / LAMMPS "
-            f"{fmt(r['reloaded_over_lammps'])}, compacted / LAMMPS {fmt(r['reloaded_compacted_over_lammps'])}, run loop / bare "
+            f"{fmt(r['reloaded_over_lammps'])}, compacted / LAMMPS {fmt(r['reloaded_compacted_over_lammps'])}, "
+            f"plugin's trigger / LAMMPS {fmt(r['run_loop_plugin_over_lammps'])}, run loop / bare "
             f"{fmt(r['run_loop_over_bare'])}; load {_load(p['load'][0])} -> {_load(p['load'][1])}"
             + (f"; LAMMPS skipped: {p['lammps_skipped']}" if p.get("lammps_skipped") else ""))
 
