@@ -239,8 +239,7 @@ def test_a_compiled_variant_without_the_plugin_is_refused_before_it_runs(lattice
 
 
 # -- SceneCompactor: a loaded scene copied into consecutive memory --------------------------------
-COMPACTOR_MISSING = (None if hasattr(__import__("yade.wrapper").wrapper, contact_law.COMPACTOR)
-                     else WHY or "the plugin was built before SceneCompactor: make plugin YADE_SRC=... again")
+COMPACTOR_MISSING = contact_law.why_plugin_missing(contact_law.COMPACTOR)
 needs_compactor = pytest.mark.skipif(COMPACTOR_MISSING is not None, reason=COMPACTOR_MISSING or "")
 NO_COMPACTION = ROOT / "tests" / "no_compaction_shear.py"
 # the 3 x 3 lattice from the affine start (tests/test_speed_changes.py's): bonds break from the

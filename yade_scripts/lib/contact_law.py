@@ -104,10 +104,12 @@ def why_plugin_missing(what, optional=""):
     """One line: why yade.wrapper has no `what` of the plugin here."""
     if not plugin_built():
         return f"the plugin is not built: make plugin YADE_SRC=/path/to/yade-2023.02a{optional}"
-    if not hasattr(yade.wrapper, what):
-        return (f"the plugin is built but not loaded (or older than {what}: make plugin again): run with "
-                f"YADE_PREFIX={PLUGIN_PREFIX} (make sets it; now YADE_PREFIX={os.environ.get('YADE_PREFIX', '(unset)')})")
-    return None
+    if hasattr(yade.wrapper, what):
+        return None
+    if hasattr(yade.wrapper, COMPILED_BOND_LAW):  # loaded, but built before `what` existed
+        return f"the plugin was built before {what}: make plugin YADE_SRC=/path/to/yade-2023.02a again"
+    return (f"the plugin is built but not loaded: run with YADE_PREFIX={PLUGIN_PREFIX} "
+            f"(make sets it; now YADE_PREFIX={os.environ.get('YADE_PREFIX', '(unset)')})")
 
 
 def why_compiled_laws_missing():

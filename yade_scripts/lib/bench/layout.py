@@ -110,7 +110,7 @@ def measure(preset, rounds, steps, log):
               "pages": {how: next(b for b in blocks if b["setup"] == how)["layout"] for how in setups},
               "blocks": blocks}
     if "compacted" not in setups:
-        result["compacted_skipped"] = contact_law.why_compiled_laws_missing() or "the plugin predates SceneCompactor"
+        result["compacted_skipped"] = contact_law.why_plugin_missing(contact_law.COMPACTOR)
     return result
 
 
