@@ -210,19 +210,27 @@ def test_plan_costs_the_steps_after_the_first_reload_at_the_reloaded_rate(tmp_pa
     assert abs(hours - expected) < 1e-12 * expected
 
 
-def test_plan_takes_the_compacted_reload_rate_where_the_benchmark_timed_it(tmp_path, capsys):
-    """Where the plugin's SceneCompactor was loaded, bench-throughput times reloaded_compacted too, and
-    that machine's runs compact after every reload: the plan costs their steps at that rate."""
+def lite_slow_plan(tmp_path, built, reloaded, **rates):
+    """make plan's core-hours for a lite line at 10^-3.5 to gamma 5 with the json's lite entry
+    given `rates`, and those the plan must give at `built` disk-steps/s before the first reload
+    and `reloaded` after it."""
     table = tmp_path / "t.table"
     table.write_text(HEADER + "lite -3.5 0 5\n")
     path = throughput_file(tmp_path, {"lite": 1.0e6})
     data = json.loads(path.read_text())
-    data["presets"]["lite"].update(reloaded_disk_steps_per_s=0.5e6, reloaded_compacted_disk_steps_per_s=0.8e6)
+    data["presets"]["lite"].update(rates)
     path.write_text(json.dumps(data))
     hours, _ = sweeps.plan(table, path)
     (line,) = sweeps.parse_table(table)
     sync = sweeps.run_defaults()["sync_steps"]
-    expected = (sync / 1.0e6 + (line.steps - sync) / 0.8e6) * sweeps.disks_of("lite") / 3600
+    return hours, (sync / built + (line.steps - sync) / reloaded) * sweeps.disks_of("lite") / 3600
+
+
+def test_plan_takes_the_compacted_reload_rate_where_the_benchmark_timed_it(tmp_path, capsys):
+    """Where the plugin's SceneCompactor was loaded, bench-throughput times reloaded_compacted too, and
+    that machine's runs compact after every reload: the plan costs their steps at that rate."""
+    hours, expected = lite_slow_plan(tmp_path, 1.0e6, 0.8e6, reloaded_disk_steps_per_s=0.5e6,
+                                     reloaded_compacted_disk_steps_per_s=0.8e6)
     assert abs(hours - expected) < 1e-12 * expected
     assert "after a reload 8e+05 (compacted: the plugin)" in capsys.readouterr().out
 
@@ -230,16 +238,8 @@ def test_plan_takes_the_compacted_reload_rate_where_the_benchmark_timed_it(tmp_p
 def test_plan_takes_the_plugins_trigger_rate_for_the_built_scene_where_the_benchmark_timed_it(tmp_path, capsys):
     """Where the plugin's ShearFrameSortTrigger was loaded, bench-throughput times run_loop_plugin too,
     and that machine's runs use the trigger: the plan costs the steps before the first reload at it."""
-    table = tmp_path / "t.table"
-    table.write_text(HEADER + "lite -3.5 0 5\n")
-    path = throughput_file(tmp_path, {"lite": 1.0e6})
-    data = json.loads(path.read_text())
-    data["presets"]["lite"].update(run_loop_plugin_disk_steps_per_s=1.25e6, reloaded_compacted_disk_steps_per_s=0.8e6)
-    path.write_text(json.dumps(data))
-    hours, _ = sweeps.plan(table, path)
-    (line,) = sweeps.parse_table(table)
-    sync = sweeps.run_defaults()["sync_steps"]
-    expected = (sync / 1.25e6 + (line.steps - sync) / 0.8e6) * sweeps.disks_of("lite") / 3600
+    hours, expected = lite_slow_plan(tmp_path, 1.25e6, 0.8e6, run_loop_plugin_disk_steps_per_s=1.25e6,
+                                     reloaded_compacted_disk_steps_per_s=0.8e6)
     assert abs(hours - expected) < 1e-12 * expected
     assert "(the plugin's trigger)" in capsys.readouterr().out
 

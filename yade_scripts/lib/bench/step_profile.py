@@ -20,8 +20,9 @@ absolute coordinates (NewtonIntegrator's trigger, which counts the shear flow): 
 moved a full skin since the last sort in that frame. The absolute-coordinate count of the
 same rule is beside it and must equal the collider's real re-sorts (a check of the count).
 Where the plugin's ShearFrameSortTrigger is loaded, the bare loop is then timed with each
-trigger (run_defaults' sort_trigger), interleaved, and the in-round speed-up given
--> results/sort_triggers.json.
+trigger (run_defaults' sort_trigger), interleaved, and the in-round speed-up given, and both
+scenes are stepped again side by side: the steps at which their real contacts differ (none
+expected) and how far apart the disks end -> results/sort_triggers.json.
 """
 import dataclasses
 import os
@@ -76,23 +77,27 @@ def profile(preset, steps):
             "cpu_disk_steps_per_s": len(O.bodies) * steps / cpu, "load_average": os.getloadavg()[0]}
 
 
-def skin_block(scene, rate, skin, steps):
-    """CPU seconds of `steps` bare engine steps from the scene at gamma 0 with the collider's skin
-    set to `skin` d (the default variant otherwise), and what the collider did meanwhile."""
+def timed_bare_block(scene, rate, steps, labels, skin=None, **keys):
+    """CPU seconds of `steps` bare engine steps from the scene at gamma 0 (the run file's `keys`; the
+    collider's skin set to `skin` d if given), and what the collider did meanwhile; `labels` added."""
     def timed(config):
         run = shear_run.ShearRun(config)
-        run.variant = dataclasses.replace(run.variant, collider_verlet_dist=skin)  # the engines are made with it
+        if skin is not None:
+            run.variant = dataclasses.replace(run.variant, collider_verlet_dist=skin)  # the engines are made with it
         run.build()
         collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
         runs_before, cpu = collider.numAction, time.process_time()
         O.run(steps, True)
         cpu = time.process_time() - cpu
-        return {"rate": rate, "skin": skin, "steps": steps, "cpu_s": cpu,
-                "cpu_disk_steps_per_s": len(O.bodies) * steps / cpu,
-                "collider_runs": collider.numAction - runs_before,
-                "interactions": len(O.interactions), "real": O.interactions.countReal(),
-                "load_average": os.getloadavg()[0]}
-    return throughput.yade_block(timed, scene, steps, rate)
+        return dict(labels, rate=rate, steps=steps, cpu_s=cpu, cpu_disk_steps_per_s=len(O.bodies) * steps / cpu,
+                    collider_runs=collider.numAction - runs_before, interactions=len(O.interactions),
+                    real=O.interactions.countReal(), load_average=os.getloadavg()[0])
+    return throughput.yade_block(timed, scene, steps, rate, **keys)
+
+
+def skin_block(scene, rate, skin, steps):
+    """A timed bare block with the collider's skin set to `skin` d (the default variant otherwise)."""
+    return timed_bare_block(scene, rate, steps, {"skin": skin}, skin=skin)
 
 
 def skin_scan(preset, skins, steps, rounds=SKIN_ROUNDS):
@@ -144,19 +149,30 @@ def trigger_count_block(scene, rate, steps):
 
 
 def trigger_timed_block(scene, rate, steps, trigger):
-    """CPU seconds and re-sorts of `steps` bare engine steps from gamma 0 with sort_trigger `trigger`."""
-    def timed(config):
+    """A timed bare block with sort_trigger `trigger`."""
+    return timed_bare_block(scene, rate, steps, {"trigger": trigger}, sort_trigger=trigger)
+
+
+def trigger_contacts_block(scene, rate, steps, trigger):
+    """The real contacts after each of `steps` steps from gamma 0 with sort_trigger `trigger`, and the
+    final positions."""
+    def stepped(config):
         run = shear_run.ShearRun(config)
         run.build()
-        collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
-        runs_before, cpu = collider.numAction, time.process_time()
-        O.run(steps, True)
-        cpu = time.process_time() - cpu
-        return {"rate": rate, "trigger": trigger, "steps": steps, "cpu_s": cpu,
-                "cpu_disk_steps_per_s": len(O.bodies) * steps / cpu, "collider_runs": collider.numAction - runs_before,
-                "interactions": len(O.interactions), "real": O.interactions.countReal(),
-                "load_average": os.getloadavg()[0]}
-    return throughput.yade_block(timed, scene, steps, rate, sort_trigger=trigger)
+        contacts = []
+        for _ in range(steps):
+            O.step()
+            contacts.append({(i.id1, i.id2) for i in O.interactions if i.isReal})
+        return contacts, np.array([tuple(b.state.pos) for b in O.bodies])
+    return throughput.yade_block(stepped, scene, steps, rate, sort_trigger=trigger)
+
+
+def same_contacts(scene, rate, steps):
+    """Steps at which the two triggers' scenes have other real contacts, and their largest position gap."""
+    (stock, stock_positions), (mine, positions) = (trigger_contacts_block(scene, rate, steps, trigger)
+                                                   for trigger in ("absolute", "unsheared"))
+    return {"steps": steps, "steps_with_other_contacts": sum(a != b for a, b in zip(stock, mine)),
+            "max_position_gap": float(np.max(np.abs(positions - stock_positions)))}
 
 
 def triggers_main(args):
@@ -187,8 +203,11 @@ def triggers_main(args):
                 pairs = list(zip(blocks[0::2], blocks[1::2]))
                 row.update(blocks=blocks, speedup=statistics.median(a["cpu_s"] / u["cpu_s"] for a, u in pairs),
                            sorts={t: blocks[k]["collider_runs"] for k, t in enumerate(("absolute", "unsheared"))})
+                row["same_contacts"] = same_contacts(scene, rate, steps)
                 line += (f"; timed, {rounds} rounds: ShearFrameSortTrigger {row['sorts']['unsheared']} re-sorts against "
-                         f"{row['sorts']['absolute']}, {row['speedup']:.2f}x the bare loop's speed (median in-round)")
+                         f"{row['sorts']['absolute']}, {row['speedup']:.2f}x the bare loop's speed (median in-round); "
+                         f"other contacts at {row['same_contacts']['steps_with_other_contacts']} of {steps} steps, "
+                         f"positions {row['same_contacts']['max_position_gap']:.2g} d apart")
             rows.append(row)
             print(line, flush=True)
         results.append({"preset": preset, "disks": len(O.bodies), "rows": rows})
