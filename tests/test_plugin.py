@@ -18,7 +18,8 @@ needed). With it (make test sets YADE_PREFIX when build/plugin/ exists):
     than YADE's own trigger and the scene has the same contacts at every step; run_defaults'
     sort_trigger 'auto' is it exactly where it is loaded.
 The refusals of a compiled variant and of sort_trigger = 'unsheared' without the plugin (exit 2,
-one line) run in every case.
+one line), and of going on without it with a folder that used the trigger (a finished one is
+left alone), run in every case.
 """
 import json
 import os
@@ -370,3 +371,31 @@ def test_the_unsheared_trigger_without_the_plugin_is_refused_before_it_runs(latt
     assert len(lines) == 1, done.stderr
     assert "sort_trigger = 'unsheared' needs the plugin's ShearFrameSortTrigger" in lines[0], lines[0]
     assert not (tmp_path / "out").exists()
+
+
+def test_a_folder_that_used_the_plugins_trigger_goes_on_only_with_it(tmp_path):
+    """Finished, it is left alone anywhere; asked to go further without the plugin (its checkpoint
+    holds the engine), it is refused before anything runs: exit 2, one line, the folder untouched."""
+    scene = tmp_path / "lattice9.npz"
+    hand_built_scenes.lattice_cluster_scene(scene, params.load_material(), 3, 6.0, 13.0)
+
+    def shear(gamma_max):
+        run_file = tmp_path / "run.toml"
+        run_file.write_text(f'scene = "{scene}"\nshear_rate = 0.01\ngamma_max = {gamma_max}\n'
+                            f'output = "{tmp_path / "out"}"\nsort_trigger = "absolute"\n')
+        return subprocess.run(["yade", "-n", "-x", str(ROOT / "yade_scripts" / "shear.py"), str(run_file)],
+                              env=_environment(False), capture_output=True, text=True, timeout=300)
+    done = shear(0.02)
+    assert done.returncode == 0, done.stderr
+    record = json.loads((tmp_path / "out" / "run.json").read_text())
+    record["config"]["sort_trigger"] = "unsheared"  # as a run made where the plugin was loaded
+    (tmp_path / "out" / "run.json").write_text(json.dumps(record))
+    before = (tmp_path / "out" / "timeseries.csv").read_bytes()
+    again = shear(0.02)
+    assert again.returncode == 0 and "already finished" in again.stderr, again.stderr
+    further = shear(0.04)
+    assert further.returncode == 2, further.stderr
+    lines = [line for line in further.stderr.splitlines() if line.startswith("shear:")]
+    assert len(lines) == 1 and "sort_trigger = 'unsheared' needs the plugin's ShearFrameSortTrigger" in lines[0], \
+        further.stderr
+    assert (tmp_path / "out" / "timeseries.csv").read_bytes() == before

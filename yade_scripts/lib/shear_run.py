@@ -118,16 +118,20 @@ class ShearRun:
                               f"{recorded.get('identity', 'none')}, now {self.identity})")
         if changed:
             raise RunError(f"output folder {self.out} holds a different run (differs in: {', '.join(changed)})")
-        # a folder that re-sorted in the unsheared frame resumes only where it still can (its checkpoints hold the engine)
-        resolve_sort_trigger(recorded.get("config", {}).get("sort_trigger", BEFORE_THE_KEY["sort_trigger"]))
         if recorded.get("status") == "finished":
             if recorded.get("steps_done", self.steps_total) >= self.steps_total:
                 return "finished"
             if not self.checkpoint_json.exists():
                 raise RunError(f"output folder {self.out}: finished to gamma {recorded.get('gamma_reached')} "
                                f"without a final checkpoint, cannot extend it to {self.config.gamma_max}")
-            return "extend"
-        return "resume" if self.checkpoint_json.exists() else "new"
+            status = "extend"
+        elif self.checkpoint_json.exists():
+            status = "resume"
+        else:
+            return "new"
+        # a folder that re-sorted in the unsheared frame goes on only where it still can (its checkpoints hold the engine)
+        resolve_sort_trigger(recorded.get("config", {}).get("sort_trigger", BEFORE_THE_KEY["sort_trigger"]))
+        return status
 
     # -- building ------------------------------------------------------------
     def build(self):
