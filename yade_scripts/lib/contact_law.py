@@ -59,11 +59,15 @@ def compact_scene():
     A loaded scene interleaves them (YADE saves each body with its interactions) and steps
     1.2-2x slower; the copies hold the same values in the same orders, so results do not
     change (tests/test_plugin.py). Without the plugin, nothing happens; returns whether it ran."""
-    compactor = getattr(yade.wrapper, COMPACTOR, None)
-    if compactor is None:
+    if not compactor_loaded():
         return False
-    compactor.compact()
+    getattr(yade.wrapper, COMPACTOR).compact()
     return True
+
+
+def compactor_loaded():
+    """The plugin's SceneCompactor is registered in this YADE."""
+    return hasattr(yade.wrapper, COMPACTOR)
 
 
 SORT_TRIGGER = "ShearFrameSortTrigger"

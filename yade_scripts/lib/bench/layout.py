@@ -86,7 +86,7 @@ def block(scene, how, steps):
 
 def measure(preset, rounds, steps, log):
     scene = scene_builder.ensure_scene(preset, 0)
-    setups = [s for s in SETUPS if s != "compacted" or throughput.compactor_loaded()]
+    setups = [s for s in SETUPS if s != "compacted" or contact_law.compactor_loaded()]
     blocks = []
     for round_ in range(rounds):
         for how in setups:

@@ -46,7 +46,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import yade
 from yade import Omega
 
 from materials import params
@@ -113,10 +112,6 @@ def reloaded_block(config, compacted=False):
         return run_loop_block(config, reload=True)
     finally:
         shear_run.compact_scene = saved
-
-
-def compactor_loaded():
-    return hasattr(yade.wrapper, contact_law.COMPACTOR)
 
 
 def yade_block(function, scene, steps, rate=RATE, **keys):
@@ -202,7 +197,7 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
                                                      **STOCK))]
     if contact_law.sort_trigger_loaded():
         plan.append(("run_loop_plugin", lambda: yade_block(run_loop_block, scene, steps, rate)))
-    if compactor_loaded():
+    if contact_law.compactor_loaded():
         plan.append(("reloaded_compacted", lambda: yade_block(lambda c: reloaded_block(c, compacted=True), scene,
                                                               steps, rate)))
     if dashpot_steps:
@@ -239,7 +234,7 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
               "bonds": bonds, "rounds": rounds, "block_steps": steps, "dashpot_block_steps": dashpot_steps or None,
               "dashpot_variant": DASHPOT_VARIANT, "lammps_skin": lammps_skin, **summarise(blocks, disks),
               "load": [list(load_start), list(os.getloadavg())], "blocks": blocks}
-    if not compactor_loaded():
+    if not contact_law.compactor_loaded():
         result["reloaded_compacted_skipped"] = contact_law.why_plugin_missing(contact_law.COMPACTOR)
     if not contact_law.sort_trigger_loaded():
         result["run_loop_plugin_skipped"] = contact_law.why_plugin_missing(contact_law.SORT_TRIGGER)
