@@ -72,6 +72,7 @@ class Claim:
     runs: str
     verdict: str
     log_rate: float = None
+    strain: float = None  # the strain the claim is read at, where it names one
 
 
 def verdict(value, interval, allowed):

@@ -123,3 +123,31 @@ def test_a_missing_rate_is_costed_at_the_speed_of_the_nearest_rate_run(tmp_path)
     cost = paper_scene.missing_costs(study)[DASHPOTS]["-3.5"]
     assert cost["from_rates"] == [-3.0]
     assert cost["core_hours_per_run"] == pytest.approx(120.0 * 10 ** 0.5 / 3600, rel=EXACT)
+
+
+def test_a_claim_beyond_the_runs_strain_is_costed_and_an_unrun_cell_shows_the_smaller_scene(tmp_path):
+    # runs to gamma 2 and 60 (1 + seed) s each (120 s on average): alpha at gamma 5 is out of reach, and
+    # extending a run by 3 in gamma costs 120 * 3 / 2 s at its own speed; the dashpot model did not run
+    # the paper scene at 10^-3, the small scene did, so that cell quotes the small scene's verdict
+    shared = dict(seeds=(0, 1, 2), n_rows=41, gamma_max=2.0, snapshot_strains=(0.0, 2.0), stress_noise=0.0)
+    lines = (("paper_study", None, (-3.0, -2.5), ("paper", 800, 16)),
+             ("paper_study_dashpots", DASHPOTS, (-2.5,), ("paper", 800, 16)),
+             ("paper_rungs_dashpots", DASHPOTS, (-3.0, -2.5), ("small", 200, 2)))
+    for name, variant, rates, (preset, disks, clusters) in lines:
+        for folder in write_synthetic_study(tmp_path / name, log_rates=rates, preset=preset, n_disks=disks,
+                                            n_clusters=clusters, **shared):
+            relabel(folder, "variant", variant or readings.BASELINE_VARIANT, 1.0)
+            relabel(folder, "scene", f"scenes/{preset}_seed{{seed:02d}}.npz", 1.0)
+    study = paper_scene.merged([tmp_path / name for name, *_ in lines])
+    data = json.loads(json.dumps(paper_scene.measure(study, [], n_boot=200)))
+    table = "\n".join(paper_scene.claims_section(data))
+    alpha = next(row for row in table.splitlines() if row.startswith("| P(k) ~ k^-alpha") and "(10^-2.5)" in row)
+    today = alpha.split(" | ")[2]
+    assert today == f"not measured: 10^-2.5 runs end at gamma 2, ~{120.0 * 3 / 2 / 3600:.3g} more core-hours per run " \
+                    "to gamma 5"
+    small = {c["claim"]: c for c in data["claims"][DASHPOTS]["small"]}
+    onset = next(row for row in table.splitlines() if row.startswith("| <k> starts to fall") and "(10^-3)" in row)
+    name = onset.split(" | ")[0].lstrip("| ")
+    dashpots = onset.split(" | ")[3].rstrip(" |")
+    assert dashpots.startswith("not run: ~")
+    assert dashpots.endswith(f"; small scene: {paper_scene.value_cell(small[name])}")

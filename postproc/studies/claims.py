@@ -121,7 +121,7 @@ def claim_alpha(study, readings):
         if m is None:
             rows.append(Claim("alpha", name, paper_text, allowed, math.nan, (math.nan, math.nan),
                               f"no snapshot at gamma = {fmt(paper['strain'])}", runs_text(runs),
-                              NOT_MEASURED, log_rate))
+                              NOT_MEASURED, log_rate, paper["strain"]))
             continue
         b = m.exponent
         interval = m.interval()
@@ -133,7 +133,7 @@ def claim_alpha(study, readings):
             paper_text, allowed, b.alpha, interval,
             f"alpha = {fmt(b.alpha)}, {fmt_interval(interval)} (MLE, k in {estimates.K_MIN}..{paper['k_max']}, "
             f"{b.n_samples} fragments; run bootstrap alone {fmt_interval((b.low, b.high))}) at gamma = {fmt(strain)}",
-            runs_text(m.runs), v, log_rate))
+            runs_text(m.runs), v, log_rate, paper["strain"]))
     return rows, note
 
 
@@ -176,7 +176,7 @@ def claim_stress_rate(study):
             f"Bagnold slope {fmt(paper['value'])}; much weaker: {fmt_range(allowed)}", allowed, e.value, interval,
             f"log-log slope {fmt(e.value)} ± {fmt(e.stderr, 2)}, {fmt_interval(interval)} over "
             f"{len(points)} rates; -Pxy/kn: {values or 'none'}",
-            runs_text(used), v))
+            runs_text(used), v, strain=strain))
     return rows
 
 
@@ -269,7 +269,8 @@ def claim_alpha_like_for_like(study, readings):
         claim = f"like-for-like: P(k) ~ k^-alpha for k <~ 100, methods' spread ({rate_text(log_rate)})"
         if m is None:
             rows.append(Claim("alpha_methods", claim, paper_text, allowed, math.nan, (math.nan, math.nan),
-                              "no snapshot", runs_text(study.by_rate[log_rate]), NOT_MEASURED, log_rate))
+                              "no snapshot", runs_text(study.by_rate[log_rate]), NOT_MEASURED, log_rate,
+                              paper["strain"]))
             continue
         interval = m.interval()
         v = verdict(m.value, interval, allowed)
@@ -283,7 +284,7 @@ def claim_alpha_like_for_like(study, readings):
             f"D = {fmt(scan.distance_chosen, 2)}, {scan.n_chosen} fragments); {methods}; spread "
             f"{fmt_interval(m.spread())}; union of the intervals {fmt_interval(interval)} at gamma = "
             f"{fmt(readings.alpha_strain)}",
-            runs_text(m.fixed.runs), v, log_rate))
+            runs_text(m.fixed.runs), v, log_rate, paper["strain"]))
     return rows
 
 

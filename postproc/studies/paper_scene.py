@@ -21,6 +21,7 @@ import math
 from pathlib import Path
 
 from postproc import cli, estimates, paths
+from postproc.paper import NOT_MEASURED
 from postproc.report import newest_finish
 from postproc.runs import Study, group_by, group_by_rate, open_study, usable_runs
 from postproc.studies import accuracy_scene, claims, readings
@@ -101,6 +102,18 @@ def scale_rungs(study):
     return out
 
 
+def seconds_per_t0(runs):
+    """Wall seconds per unit of simulated time t0 over runs (one core each)."""
+    return sum(r.wall_time_s for r in runs) / sum(r.gamma_reached / r.rate for r in runs)
+
+
+def timed_paper_runs(study):
+    """{model: {log_rate: [runs]}} of the paper-scene runs with a wall time and some strain."""
+    paper_runs = [r for r in study.used if r.preset == REFERENCE_PRESET
+                  and math.isfinite(r.wall_time_s) and r.gamma_reached > 0]
+    return {model: group_by_rate(runs) for model, runs in group_by(paper_runs, readings.arm_of).items()}
+
+
 def missing_costs(study):
     """{model: {log_rate: cost}} for the paper-scene rates another model ran and this one did not.
 
@@ -110,31 +123,35 @@ def missing_costs(study):
     where more bonds survive, so the nearest rate's speed is the least optimistic one measured):
     what a reader needs to see why a cell is empty.
     """
-    paper_runs = [r for r in study.used if r.preset == REFERENCE_PRESET]
-    every_rate = group_by_rate(paper_runs)
+    every_rate = group_by_rate([r for r in study.used if r.preset == REFERENCE_PRESET])
     out = {}
-    for model, runs in group_by(paper_runs, readings.arm_of).items():
-        have = group_by_rate([r for r in runs if math.isfinite(r.wall_time_s) and r.gamma_reached > 0])
-        if not have:
-            continue
-        ran = group_by_rate(runs)
+    for model, have in timed_paper_runs(study).items():
         for log_rate, rs in every_rate.items():
-            if log_rate in ran:
+            if log_rate in have:
                 continue
             nearest = min(have, key=lambda lr: (abs(lr - log_rate), lr))
-            timed = have[nearest]
-            seconds_per_t0 = sum(r.wall_time_s for r in timed) / sum(r.gamma_reached / r.rate for r in timed)
             gamma = max(r.gamma_reached for r in rs)
             out.setdefault(model, {})[str(log_rate)] = {
-                "gamma": gamma, "core_hours_per_run": seconds_per_t0 * gamma / 10 ** log_rate / 3600,
+                "gamma": gamma, "core_hours_per_run": seconds_per_t0(have[nearest]) * gamma / 10 ** log_rate / 3600,
                 "from_rates": [nearest]}
     return out
+
+
+def paper_speeds(study):
+    """{model: {log_rate: {"gamma": the strain every run reached, "seconds_per_t0": ...}}} on the paper scene.
+
+    What it costs to extend a cell's runs (gamma_max is not in a run's identity) to a strain a claim needs.
+    """
+    return {model: {str(log_rate): {"gamma": min(r.gamma_reached for r in rs), "seconds_per_t0": seconds_per_t0(rs)}
+                    for log_rate, rs in by_rate.items()}
+            for model, by_rate in timed_paper_runs(study).items()}
 
 
 def measure(study, sources, n_boot=estimates.N_BOOTSTRAP):
     return {"sources": [str(paths.display(Path(s).resolve())) for s in sources],
             "newest_finish": newest_finish(study), "runs_read": len(study.runs), "runs_used": len(study.used),
             "runs": run_rows(study), "claims": claim_rows(study, n_boot), "not_run": missing_costs(study),
+            "speeds": paper_speeds(study),
             # every section groups by readings.arm_of: today's model, or a run's variant by its name
             "models": readings.measure(study), "scales": scale_rungs(study)}
 
@@ -157,6 +174,35 @@ def not_run_cell(cost):
             f"(at the speed of its {rates} runs)")
 
 
+def short_cell(claim, speeds):
+    """'not measured: 10^-3 runs end at gamma 2, ~4.1 more core-hours per run to gamma 5', or the plain cell.
+
+    For a claim read at a strain some of the paper-scene runs it needs do not reach: what extending
+    them would cost at their own measured speed.
+    """
+    strain = claim.get("strain")
+    if strain is None or not claim["verdict"].startswith(NOT_MEASURED):
+        return value_cell(claim)
+    rates = [str(claim["log_rate"])] if claim["log_rate"] is not None else list(speeds)
+    short = [(lr, speeds[lr]) for lr in rates if lr in speeds and speeds[lr]["gamma"] < strain]
+    if not short:
+        return value_cell(claim)
+    parts = [f"{rate_text(float(lr))} runs end at gamma {fmt(s['gamma'])}, ~"
+             f"{fmt(s['seconds_per_t0'] * (strain - s['gamma']) / 10 ** float(lr) / 3600)} more core-hours per run "
+             f"to gamma {fmt(strain)}" for lr, s in short]
+    return "not measured: " + "; ".join(parts)
+
+
+def smaller_scene_cell(by_preset, name):
+    """'lite scene: 0.05 [0.02, 0.08]: disagrees' from the largest smaller scene that measured the claim, or None."""
+    for preset in reversed([p for p in by_preset if p != REFERENCE_PRESET]):
+        claim = next((c for c in by_preset[preset] if c["claim"] == name), None)
+        if claim is not None and claim["value"] is not None and math.isfinite(claim["value"]) \
+                and not claim["verdict"].startswith(NOT_MEASURED):
+            return f"{preset} scene: {value_cell(claim)}"
+    return None
+
+
 def claims_section(data):
     """Claims at the paper's scale for both models, then every scene's verdicts."""
     models = list(data["claims"])
@@ -164,13 +210,21 @@ def claims_section(data):
     names = list(dict.fromkeys(name for m in models for name in paper[m]))
     lines = ["## The claims at the paper's scale, both models", "",
              "Each cell: our value, its 95 % interval and the verdict (the rule and the allowed ranges are those "
-             "of the per-model reports).", ""]
+             "of the per-model reports). Where the paper scene did not run a cell or its runs stop short of the "
+             "strain a claim needs, the cell says what running it would cost and gives the largest smaller "
+             "scene's value where that scene measured it.", ""]
     if names:
         def cell(m, name):
-            if name in paper[m]:
-                return value_cell(paper[m][name])
-            log_rate = next(paper[x][name]["log_rate"] for x in models if name in paper[x])
-            return not_run_cell(data["not_run"].get(m, {}).get(str(log_rate)))
+            claim = paper[m].get(name)
+            if claim is None:
+                log_rate = next(paper[x][name]["log_rate"] for x in models if name in paper[x])
+                text = not_run_cell(data["not_run"].get(m, {}).get(str(log_rate)))
+            else:
+                text = short_cell(claim, data["speeds"].get(m, {}))
+                if not claim["verdict"].startswith(NOT_MEASURED):
+                    return text
+            smaller = smaller_scene_cell(data["claims"][m], name)
+            return f"{text}; {smaller}" if smaller else text
         rows = [[name, next(paper[m][name]["paper"] for m in models if name in paper[m])]
                 + [cell(m, name) for m in models] for name in names]
         lines += [table(["claim", "paper (allowed range)", *models], rows), ""]
