@@ -183,7 +183,7 @@ redraw-readings: ## the readings studies' reports from their committed results/ 
 	    $(PYTHON) -m postproc.studies.readings results/$$study --figures figures/$$study && \
 	    $(PYTHON) -m postproc.report results/$$study --figures figures/$$study || exit 1; fi; done
 
-ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow accuracy_dt_onset $(if $(PLUGIN_BUILT),accuracy_dt_dashpots)
+ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow accuracy_dt_onset $(if $(PLUGIN_BUILT),accuracy_dt_dashpots accuracy_dt_dashpots_lite)
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md
 	$(MAKE) --no-print-directory stability
 	@# a failed run is a result here (viscel overlaps at 10^-2.5): the charts count it, so go on
