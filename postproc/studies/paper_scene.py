@@ -177,11 +177,11 @@ def not_run_cell(cost):
 def short_cell(claim, speeds):
     """'not measured: 10^-3 runs end at gamma 2, ~4.1 more core-hours per run to gamma 5', or the plain cell.
 
-    For a claim read at a strain some of the paper-scene runs it needs do not reach: what extending
-    them would cost at their own measured speed.
+    For a claim not measured because it is read at a strain some of the paper-scene runs it needs do
+    not reach: what extending them would cost at their own measured speed.
     """
     strain = claim.get("strain")
-    if strain is None or not claim["verdict"].startswith(NOT_MEASURED):
+    if strain is None:
         return value_cell(claim)
     rates = [str(claim["log_rate"])] if claim["log_rate"] is not None else list(speeds)
     short = [(lr, speeds[lr]) for lr in rates if lr in speeds and speeds[lr]["gamma"] < strain]
@@ -219,10 +219,10 @@ def claims_section(data):
             if claim is None:
                 log_rate = next(paper[x][name]["log_rate"] for x in models if name in paper[x])
                 text = not_run_cell(data["not_run"].get(m, {}).get(str(log_rate)))
-            else:
+            elif claim["verdict"].startswith(NOT_MEASURED):
                 text = short_cell(claim, data["speeds"].get(m, {}))
-                if not claim["verdict"].startswith(NOT_MEASURED):
-                    return text
+            else:
+                return value_cell(claim)
             smaller = smaller_scene_cell(data["claims"][m], name)
             return f"{text}; {smaller}" if smaller else text
         rows = [[name, next(paper[m][name]["paper"] for m in models if name in paper[m])]
