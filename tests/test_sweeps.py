@@ -254,6 +254,51 @@ def test_plan_falls_back_to_the_nearest_measured_preset_and_says_so(tmp_path, ca
     assert "paper 1e+06 (from lite)" in out
 
 
+def dashpot_plan(tmp_path, presets, ratios, table_lines):
+    """make plan's core-hours and output for table_lines (preset, log_rate, variant) with the json's
+    run-loop numbers `presets` and, per preset, the in-round ratios `ratios` of bench-throughput."""
+    table = tmp_path / "t.table"
+    table.write_text("preset  log_rate  seed  gamma_max  variant\n"
+                     + "".join(f"{p} {r} 0 5 {v}\n" for p, r, v in table_lines))
+    path = throughput_file(tmp_path, presets)
+    data = json.loads(path.read_text())
+    for preset, mine in ratios.items():
+        data["presets"][preset]["ratios"] = mine
+    path.write_text(json.dumps(data))
+    hours, _ = sweeps.plan(table, path)
+    return hours, sweeps.parse_table(table)
+
+
+def test_plan_costs_a_dashpot_variant_by_its_measured_ratio_to_the_stock_run_loop(tmp_path, capsys):
+    """A compiled-dashpot line runs at the preset's rate times bench-throughput's in-round ratio of
+    the compiled dashpots' run loop to the trigger's (the Python engine's by its own ratio); a stock
+    line of the same table keeps the preset's rate: the plan sees a variant's own cost per step."""
+    hours, (stock, compiled, python) = dashpot_plan(
+        tmp_path, {"lite": 1.0e6},
+        {"lite": {"bond_dashpots_compiled_over_run_loop_plugin": 0.8, "bond_dashpots_over_run_loop": 0.05}},
+        [("lite", -2.5, "frictvisco"), ("lite", -2.5, "bond_dashpots_compiled"), ("lite", -2.5, "bond_dashpots")])
+    assert compiled.steps == python.steps and abs(compiled.steps - 2 * stock.steps) <= 1  # their variants' dt 0.05
+    disks = sweeps.disks_of("lite")
+    expected = (stock.steps / 1.0e6 + compiled.steps / 0.8e6 + python.steps / 0.05e6) * disks / 3600
+    assert abs(hours - expected) < 1e-12 * expected
+    out = capsys.readouterr().out
+    assert "variant bond_dashpots_compiled on lite: 0.8 x the stock run loop's rate" in out
+    assert "variant frictvisco" not in out
+
+
+def test_plan_takes_a_dashpot_ratio_from_the_nearest_preset_or_says_it_has_none(tmp_path, capsys):
+    hours, (line,) = dashpot_plan(tmp_path, {"demo": 2.0e6, "lite": 1.0e6},
+                                  {"demo": {"bond_dashpots_compiled_over_run_loop_plugin": 0.5}},
+                                  [("lite", -2.5, "bond_dashpots_compiled")])
+    expected = line.steps * sweeps.disks_of("lite") / (0.5 * 1.0e6) / 3600
+    assert abs(hours - expected) < 1e-12 * expected
+    assert "demo's in-round ratio, lite not measured" in capsys.readouterr().out
+    hours, (line,) = dashpot_plan(tmp_path, {"lite": 1.0e6}, {}, [("lite", -2.5, "bond_dashpots_compiled")])
+    expected = line.steps * sweeps.disks_of("lite") / 1.0e6 / 3600
+    assert abs(hours - expected) < 1e-12 * expected
+    assert "not measured (make bench-throughput times it where the plugin is built)" in capsys.readouterr().out
+
+
 def test_plan_with_a_number_or_an_unusable_file(tmp_path, capsys):
     table = tmp_path / "t.table"
     table.write_text(HEADER + "demo -2.5 0 5\n")

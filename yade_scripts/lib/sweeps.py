@@ -346,6 +346,11 @@ THROUGHPUT_KEYS = ("run_loop_plugin_disk_steps_per_s", "run_loop_disk_steps_per_
 # per core: the run loop after a sync reload, where a run's steps past its first sync_steps are;
 # compacted where the benchmark found the plugin's SceneCompactor, as the runs of that machine do
 RELOADED_KEYS = ("reloaded_compacted_disk_steps_per_s", "reloaded_disk_steps_per_s")
+# a dashpot variant's run loop over the stock one's, in-round (make bench-throughput), by how the
+# variant adds its dashpots: the plugin's compiled laws (with its trigger, against the trigger's run
+# loop) or the Python engine; both at the variant's own dt, as its lines run
+VARIANT_RATIO_KEYS = {"compiled": "bond_dashpots_compiled_over_run_loop_plugin",
+                      "python": "bond_dashpots_over_run_loop"}
 
 
 class ThroughputError(ValueError):
@@ -353,11 +358,12 @@ class ThroughputError(ValueError):
 
 
 def read_throughput(source):
-    """{preset: (disks, disk-steps/s, what, disk-steps/s after a reload or None)} from
+    """{preset: (disks, disk-steps/s, what, disk-steps/s after a reload or None, {dashpot kind: its
+    run loop over the stock one (VARIANT_RATIO_KEYS)})} from
     results/throughput.json (its "presets", each with its run-loop numbers per core), or from a
     number (every preset alike, before and after reloads)."""
     if isinstance(source, (int, float)):
-        return {None: (None, float(source), "given on the command line", None)}
+        return {None: (None, float(source), "given on the command line", None, {})}
     try:
         data = json.loads(Path(source).read_text())
     except (OSError, ValueError) as error:
@@ -376,11 +382,13 @@ def read_throughput(source):
                     + (f", load {load:.1f}" if load is not None else "")
                     + (f"; after a reload {float(reloaded):.3g}" if reloaded else "")
                     + (" (compacted: the plugin)" if key == RELOADED_KEYS[0] else ""))
+            ratios = entry.get("ratios") or {}
+            factors = {kind: float(ratios[key]) for kind, key in VARIANT_RATIO_KEYS.items() if ratios.get(key)}
             measured[preset] = (entry.get("disks") or disks_of(preset), float(rate), what,
-                                float(reloaded) if reloaded else None)
+                                float(reloaded) if reloaded else None, factors)
     if not measured and data.get("disk_steps_per_s"):  # the file's old form: one bare-loop number
         measured["demo"] = (data.get("disks") or disks_of("demo"), float(data["disk_steps_per_s"]),
-                            "the old single number (demo's bare loop): run make bench-throughput", None)
+                            "the old single number (demo's bare loop): run make bench-throughput", None, {})
     if not measured:
         raise ThroughputError(f"{source} holds no run-loop throughput (make bench-throughput writes it)")
     return measured
@@ -399,6 +407,25 @@ def throughput_for(preset, measured):
     return (measured[nearest][1], nearest,
             f"{preset} not measured: {nearest}'s number ({measured[nearest][0]} disks, against {disks}); "
             f"make bench-throughput PRESETS={preset} measures it", measured[nearest][3] or measured[nearest][1])
+
+
+def dashpot_kind(variant):
+    """"compiled" or "python" for a variant that adds the paper's dashpots (by how), else None."""
+    info = params.load_variant(variant)
+    return "compiled" if info.uses_compiled_laws else "python" if info.has_dashpot_engine else None
+
+
+def variant_factor(kind, preset, measured):
+    """(a dashpot variant's run loop over the stock one, note): the preset's own in-round ratio, else
+    that of the measured preset nearest in disk count, said so; 1 when no preset has one."""
+    if None in measured:
+        return 1.0, "a number given on the command line: the same for every variant"
+    having = [p for p in measured if kind in measured[p][4]]
+    if not having:
+        return 1.0, (f"not measured (make bench-throughput times it{' where the plugin is built' if kind == 'compiled' else ''}): "
+                     "costed as a stock step")
+    source = preset if preset in having else min(having, key=lambda p: (abs(math.log(measured[p][0] / disks_of(preset))), p))
+    return measured[source][4][kind], f"{source}'s in-round ratio" + ("" if source == preset else f", {preset} not measured")
 
 
 def planned_seconds(steps, disks, fresh, reloaded, sync_steps):
@@ -447,6 +474,14 @@ def plan(table, throughput):
         used[preset] = throughput_for(preset, measured)
         rate, source, note, _ = used[preset]
         print(f"throughput for {preset}: {rate:.3g} disk-steps/s ({note})")
+    factors = {}
+    for preset, variant in dict.fromkeys((line.preset, line.variant) for line in lines):
+        kind = dashpot_kind(variant)
+        factors[preset, variant] = variant_factor(kind, preset, measured) if kind else (1.0, None)
+        if kind:
+            factor, note = factors[preset, variant]
+            print(f"variant {variant} on {preset}: {factor:.3g} x the stock run loop's rate per disk-step at its "
+                  f"own dt ({kind} dashpots; {note})")
     timed = {line: measured_run(line) for line in lines}
     cell_rates = {}
     for line, run in timed.items():
@@ -458,7 +493,8 @@ def plan(table, throughput):
           f" {'measured':>9s} {'left':>8s}")
     for line in lines:
         disks = disks_of(line.preset)
-        fresh, reloaded = used[line.preset][0], used[line.preset][3]
+        factor = factors[line.preset, line.variant][0]
+        fresh, reloaded = used[line.preset][0] * factor, used[line.preset][3] * factor
         hours = planned_seconds(line.steps, disks, fresh, reloaded, defaults["sync_steps"]) / 3600
         rate = line.steps * disks / (hours * 3600)  # the line's mean
         snapshots = sum(1 for g in defaults["snapshot_strains"] if g <= line.gamma_max)

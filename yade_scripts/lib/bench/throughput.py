@@ -25,6 +25,10 @@ fastest rate of the studies, where rows are densest (--log-rate for another, wri
   (a run's steps before its first reload where the plugin is loaded), timed only there;
 - bond_dashpots: the same loop with the bond_dashpots variant (the Python dashpot engine,
   yade_scripts/lib/dashpots.py), on fewer steps (it is 15-20x dearer per step);
+  bond_dashpots_compiled: the same with the plugin's compiled dashpot laws (and its trigger, as
+  those runs have), timed where they are loaded, on every preset; both at their variant's dt
+  (0.05), so a disk-step covers half the strain of a stock one. make plan costs the dashpot
+  variants' lines by their in-round ratio to the run loop;
 - lammps: the exported scene in LAMMPS (lammps_peer.py) for the bare block's steps, in
   its own process in a throw-away venv; the time is LAMMPS's own loop time.
 Setup (building the scene in YADE, reading the data file in LAMMPS) is outside every
@@ -59,10 +63,11 @@ RATE = benchmarks.BENCH_RATE
 BLOCK_STEPS = {"demo": 2016, "lite": 441, "paper": 189}
 DASHPOT_STEPS = {"demo": 189, "lite": 63}  # paper: not timed unless asked (--dashpots-everywhere)
 DASHPOT_VARIANT = "bond_dashpots"
+COMPILED_DASHPOT_VARIANT = "bond_dashpots_compiled"
 ROUNDS = 3
 DEFAULT_VENV = paths.RESULTS / "lammps_venv"
 LOOPS = ("bare", "run_loop", "reloaded", "reloaded_unsorted", "run_loop_plugin", "reloaded_compacted", "bond_dashpots",
-         "lammps")
+         "bond_dashpots_compiled", "lammps")
 STOCK = {"sort_trigger": "absolute"}  # YADE's own collider trigger: the loops of a machine without the plugin
 JSON_NAME = "throughput.json"
 
@@ -169,7 +174,8 @@ def summarise(blocks, disks):
     for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("reloaded", "lammps"),
                      ("reloaded", "run_loop"), ("reloaded", "reloaded_unsorted"), ("reloaded_compacted", "reloaded"),
                      ("reloaded_compacted", "lammps"), ("run_loop_plugin", "run_loop"), ("run_loop_plugin", "lammps"),
-                     ("bond_dashpots", "run_loop")):
+                     ("bond_dashpots", "run_loop"), ("bond_dashpots_compiled", "run_loop_plugin"),
+                     ("bond_dashpots_compiled", "lammps")):
         for kind, key in (("", "cpu_s"), ("_wall", "wall_s")):
             paired = []
             for round_ in sorted({b["round"] for b in blocks}):
@@ -203,6 +209,9 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
     if dashpot_steps:
         plan.append(("bond_dashpots", lambda: yade_block(run_loop_block, scene, dashpot_steps, rate,
                                                          variant=DASHPOT_VARIANT)))
+    if contact_law.compiled_laws_loaded():
+        plan.append(("bond_dashpots_compiled", lambda: yade_block(run_loop_block, scene, steps, rate,
+                                                                  variant=COMPILED_DASHPOT_VARIANT)))
     if lammps.peer is not None:
         plan.append(("lammps", lambda: lammps.block(steps)))
     blocks, load_start = [], os.getloadavg()
@@ -232,12 +241,15 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
         shutil.rmtree(workdir, ignore_errors=True)
     result = {"scene": str(paths.display(scene)), "disks": disks,
               "bonds": bonds, "rounds": rounds, "block_steps": steps, "dashpot_block_steps": dashpot_steps or None,
-              "dashpot_variant": DASHPOT_VARIANT, "lammps_skin": lammps_skin, **summarise(blocks, disks),
+              "dashpot_variant": DASHPOT_VARIANT, "compiled_dashpot_variant": COMPILED_DASHPOT_VARIANT,
+              "lammps_skin": lammps_skin, **summarise(blocks, disks),
               "load": [list(load_start), list(os.getloadavg())], "blocks": blocks}
     if not contact_law.compactor_loaded():
         result["reloaded_compacted_skipped"] = contact_law.why_plugin_missing(contact_law.COMPACTOR)
     if not contact_law.sort_trigger_loaded():
         result["run_loop_plugin_skipped"] = contact_law.why_plugin_missing(contact_law.SORT_TRIGGER)
+    if not contact_law.compiled_laws_loaded():
+        result["bond_dashpots_compiled_skipped"] = contact_law.why_compiled_laws_missing()
     if not dashpot_steps:
         result["bond_dashpots_skipped"] = "not timed on this preset (15-20x dearer per step; --dashpots-everywhere)"
     if skipped or lammps.peer is None:
@@ -336,10 +348,12 @@ def report_line(preset, p):
             f"reloaded {fmt(p['reloaded_disk_steps_per_s'])} (unsorted {fmt(p['reloaded_unsorted_disk_steps_per_s'])}, "
             f"compacted {fmt(p['reloaded_compacted_disk_steps_per_s'])}), "
             f"run loop with the plugin's trigger {fmt(p['run_loop_plugin_disk_steps_per_s'])}, "
-            f"bond_dashpots {fmt(p['bond_dashpots_disk_steps_per_s'])}, LAMMPS {fmt(p['lammps_disk_steps_per_s'])} "
+            f"bond_dashpots {fmt(p['bond_dashpots_disk_steps_per_s'])} (compiled "
+            f"{fmt(p.get('bond_dashpots_compiled_disk_steps_per_s'))}), LAMMPS {fmt(p['lammps_disk_steps_per_s'])} "
             f"disk-steps/s; run loop / LAMMPS {fmt(r['run_loop_over_lammps'])}, reloaded / LAMMPS "
             f"{fmt(r['reloaded_over_lammps'])}, compacted / LAMMPS {fmt(r['reloaded_compacted_over_lammps'])}, "
-            f"plugin's trigger / LAMMPS {fmt(r['run_loop_plugin_over_lammps'])}, run loop / bare "
+            f"plugin's trigger / LAMMPS {fmt(r['run_loop_plugin_over_lammps'])}, compiled dashpots / the "
+            f"trigger's run loop {fmt(r.get('bond_dashpots_compiled_over_run_loop_plugin'))}, run loop / bare "
             f"{fmt(r['run_loop_over_bare'])}; load {_load(p['load'][0])} -> {_load(p['load'][1])}"
             + (f"; LAMMPS skipped: {p['lammps_skipped']}" if p.get("lammps_skipped") else ""))
 
