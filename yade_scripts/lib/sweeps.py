@@ -394,6 +394,12 @@ def read_throughput(source):
     return measured
 
 
+def nearest_measured(preset, measured, candidates=None):
+    """Of the measured presets (or those of them in candidates), the one nearest to preset in disk count."""
+    disks = disks_of(preset)
+    return min(candidates or measured, key=lambda p: (abs(math.log(measured[p][0] / disks)), p))
+
+
 def throughput_for(preset, measured):
     """(disk-steps/s, the preset it comes from, note, disk-steps/s after a reload): the preset's
     own numbers, else those of the measured preset nearest in disk count (a disk's cost grows
@@ -403,7 +409,7 @@ def throughput_for(preset, measured):
     if preset in measured:
         return measured[preset][1], preset, measured[preset][2], measured[preset][3] or measured[preset][1]
     disks = disks_of(preset)
-    nearest = min(measured, key=lambda p: (abs(math.log(measured[p][0] / disks)), p))
+    nearest = nearest_measured(preset, measured)
     return (measured[nearest][1], nearest,
             f"{preset} not measured: {nearest}'s number ({measured[nearest][0]} disks, against {disks}); "
             f"make bench-throughput PRESETS={preset} measures it", measured[nearest][3] or measured[nearest][1])
@@ -424,7 +430,7 @@ def variant_factor(kind, preset, measured):
     if not having:
         return 1.0, (f"not measured (make bench-throughput times it{' where the plugin is built' if kind == 'compiled' else ''}): "
                      "costed as a stock step")
-    source = preset if preset in having else min(having, key=lambda p: (abs(math.log(measured[p][0] / disks_of(preset))), p))
+    source = preset if preset in having else nearest_measured(preset, measured, having)
     return measured[source][4][kind], f"{source}'s in-round ratio" + ("" if source == preset else f", {preset} not measured")
 
 
