@@ -41,6 +41,7 @@ partial run would be started again from gamma = 0 by the sweep.
 import argparse
 import gzip
 import io
+import math
 import shutil
 import sys
 import zipfile
@@ -196,6 +197,12 @@ def folder_bytes(folder):
     return sum(p.stat().st_size for p in Path(folder).rglob("*") if p.is_file())
 
 
+def reached(folder):
+    """The last strain an archived (or any) run folder recorded; -inf if it cannot be read."""
+    run = read_run(folder)
+    return -math.inf if isinstance(run, SkippedFolder) else run.gamma_end
+
+
 def archived_runs(archive_dir):
     """The run folders of an archive (sub-folders holding a run.json), by name."""
     archive_dir = Path(archive_dir)
@@ -220,7 +227,9 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
 
     Raises ArchiveError, having written nothing, when the archive would exceed max_mb.
     Archived runs whose folder is in the study but no longer usable (failed) are
-    removed; archived runs absent from the study are kept and listed. With only (a set
+    removed; archived runs absent from the study are kept and listed, and so is an archived run
+    that reached further than its folder's run under way (a line run again from gamma 0, e.g. to a
+    raised gamma_max on a machine without its checkpoint), until that run passes it. With only (a set
     of run names: the study's table lines), a run not named is neither packed nor kept:
     a table line whose parameters changed names a new run, and its old run must not
     stand in the archive beside it.
@@ -238,12 +247,15 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
     used = usable_runs(runs)
     if not used:
         raise ArchiveError(f"{study_dir}: no usable run to pack (of {len(runs)} read)")
+    behind = sorted(r.name for r in used if not r.finished and r.name in existing
+                    and reached(existing[r.name]) > r.gamma_end)
+    used = [r for r in used if r.name not in behind]
     carriers = field_carriers(used)
     source_names = {p.name for p in study_dir.iterdir() if p.is_dir()} - not_listed
     used_names = {r.name for r in used}
-    dropped = sorted(n for n in existing if n in source_names and n not in used_names)
+    dropped = sorted(n for n in existing if n in source_names and n not in used_names and n not in behind)
     unlisted = sorted(n for n in existing if n in not_listed)
-    absent = sorted(n for n in existing if n not in source_names and n not in not_listed)
+    absent = sorted(n for n in existing if (n not in source_names or n in behind) and n not in not_listed)
     planned, sizes, snapshot_sizes, with_fields = {}, {}, {True: [], False: []}, set()
     for run in used:
         target = archive_dir / run.name
@@ -274,7 +286,7 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
         shutil.rmtree(existing[name])
     return dict(runs=len(used), with_fields=len(with_fields), repacked=sorted(planned),
                 files_written=written, dropped=dropped, absent=absent, total_bytes=total,
-                unlisted=unlisted, left_out=sorted(not_listed - set(existing)),
+                unlisted=unlisted, left_out=sorted(not_listed - set(existing)), behind=behind,
                 run_bytes=sizes, snapshot_bytes=snapshot_sizes, skipped=len(runs) - len(used))
 
 
@@ -298,9 +310,13 @@ def describe_pack(archive_dir, result, max_mb):
     if result.get("left_out"):
         lines.append(f"  left out {len(result['left_out'])} run folder(s) no line of the table names: "
                      f"{', '.join(result['left_out'])}")
-    if result["absent"]:
-        lines.append(f"  kept {len(result['absent'])} archived run(s) absent from the study folder: "
-                     f"{', '.join(result['absent'])}")
+    behind = set(result.get("behind", ()))
+    if behind:
+        lines.append(f"  kept {len(behind)} archived run(s) that reached further than their run under way: "
+                     f"{', '.join(sorted(behind))}")
+    elsewhere = [n for n in result["absent"] if n not in behind]
+    if elsewhere:
+        lines.append(f"  kept {len(elsewhere)} archived run(s) absent from the study folder: {', '.join(elsewhere)}")
     lines.append(f"archive total: {result['total_bytes'] / MB:.2f} MB (budget {max_mb:g} MB)")
     return "\n".join(lines)
 

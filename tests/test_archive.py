@@ -272,6 +272,28 @@ def test_with_a_table_only_its_runs_are_packed_and_kept(study_dir, tmp_path):
     assert {p.name for p in target.iterdir() if p.is_dir()} == listed - {failed}
 
 
+def test_a_run_under_way_behind_its_archived_copy_leaves_that_copy_in_place(study_dir, tmp_path):
+    """A line run again from gamma 0 (a raised gamma_max on a machine without its checkpoint)
+    must not replace the archived run that reached further until it passes it: packing while
+    it runs would otherwise lose the recorded strain."""
+    source = tmp_path / "runs" / "study"
+    shutil.copytree(study_dir, source)
+    target = tmp_path / "results" / "study"
+    archive.pack(source, target)
+    name = "synthetic_rate-3_seed02"  # running (partial) in the fixture
+    before = files_of(target / name)
+    series = RunFolder(source / name).timeseries
+    rows = series.read_text().splitlines(keepends=True)
+    series.write_text("".join(rows[:len(rows) // 2]))  # the run again, halfway to where it was
+    result = archive.pack(source, target)
+    assert result["behind"] == [name] and name in result["absent"] and name not in result["dropped"]
+    assert files_of(target / name) == before
+    assert "reached further than their run under way: " + name in archive.describe_pack(target, result, 50)
+    series.write_text("".join(rows))  # as far as the archived copy again: packed as usual
+    result = archive.pack(source, target)
+    assert result["behind"] == [] and name not in result["absent"]
+
+
 @pytest.fixture
 def sweep_table(tmp_path):
     """A table of two tiny lines whose study folder (runs/<stem>) is removed afterwards."""
