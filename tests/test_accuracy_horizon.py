@@ -1,5 +1,5 @@
-"""postproc.accuracy on runs of unequal length: a comparison reads every run up to the strain
-all of them reached (synthetic runs of tests/synthetic_study.py, known answers)."""
+"""postproc.accuracy on runs of unequal length: a comparison reads each dt's runs and the reference's
+up to the strain both reached (synthetic runs of tests/synthetic_study.py, known answers)."""
 import json
 import os
 import shutil
@@ -40,7 +40,36 @@ def test_a_longer_run_is_read_up_to_the_strain_all_runs_of_the_comparison_reache
     for key in accuracy.OBSERVABLES:
         assert rows[0.2][key]["error"] == pytest.approx(0.0, abs=1e-12), key
     assert rows[0.2]["adequate"]
-    assert rows[0.05]["bond_onset"]["value"] == pytest.approx(0.5, abs=1e-9)
+    assert rows[0.2]["bond_onset"]["reference"] == pytest.approx(0.5, abs=1e-9)  # the reference, read to 0.5
+    assert rows[0.05]["bond_onset"]["value"] > 0.52  # the reference's own row, read to its end
     long_runs = [r for r in study.used if r.config["dt"] == 0.05]
     assert accuracy.bond_onset(long_runs[0]) > 0.52
     assert accuracy.observables(long_runs)["ln_k"][0] < accuracy.observables(long_runs, 0.5)["ln_k"][0]
+
+
+def test_each_dt_is_read_as_far_as_it_and_the_reference_both_reached(tmp_path):
+    """dt 0.1 copies of the dt 0.05 runs go to gamma 1 as those do, the dt 0.2 ones stop at 0.5:
+    the dt 0.1 row is read to 1 (not cut to 0.5 by the dt 0.2 runs), against the reference read
+    to 1 too (every error 0); the dt 0.2 row to 0.5; the cell's horizon stays the strain all reached."""
+    for folder in write_synthetic_study(tmp_path / "dt", log_rates=(-3.0,), seeds=range(3), n_disks=2000,
+                                        n_clusters=4, n_rows=201, gamma_max=1.0, snapshot_strains=(0.0, 0.5, 1.0)):
+        for dt, gamma_to in ((0.1, None), (0.2, 0.5)):
+            copy = folder.with_name(f"{folder.name}_dt{dt}")
+            shutil.copytree(folder, copy)
+            files = RunFolder(copy)
+            info = json.loads(files.run_json.read_text())
+            info["config"]["dt"] = dt
+            files.run_json.write_text(json.dumps(info))
+            if gamma_to is not None:
+                rows = pd.read_csv(files.timeseries)
+                rows[rows["gamma"] <= gamma_to + 1e-9].to_csv(files.timeseries, index=False)
+                files.snapshot(1.0).unlink()
+    (comparison,) = accuracy_dt.measure(open_study(tmp_path / "dt")).values()
+    rows = {r["dt"]: r for r in comparison["rows"]}
+    assert rows[0.05]["horizon"] == pytest.approx(1.0) and rows[0.1]["horizon"] == pytest.approx(1.0)
+    assert rows[0.2]["horizon"] == pytest.approx(0.5) and comparison["horizon"] == pytest.approx(0.5)
+    assert rows[0.1]["bond_onset"]["value"] > 0.52  # read past 0.5: the long runs' own onset
+    for key in accuracy.OBSERVABLES:
+        assert rows[0.1][key]["error"] == pytest.approx(0.0, abs=1e-12), key
+        assert rows[0.2][key]["error"] == pytest.approx(0.0, abs=1e-12), key
+    assert comparison["largest_adequate_dt"] == 0.2

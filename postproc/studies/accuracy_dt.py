@@ -25,14 +25,24 @@ def result_file(figures_dir):
     return cli.result_file(STEM, figures_dir)
 
 
-def compare(by_config, main_variant):
+def reference_key(configs, main_variant):
+    """(dt, variant) of the comparison's reference: the smallest dt of the main variant."""
+    return min(dt for dt, variant in configs if variant == main_variant), main_variant
+
+
+def compare(by_config, main_variant, references=None):
     """Errors against the smallest dt of the main variant, with their uncertainties, and the
-    largest adequate dt (of the main variant). by_config: {(dt, variant): observables}."""
+    largest adequate dt (of the main variant). by_config: {(dt, variant): observables};
+    references: {(dt, variant): the reference's observables read as far as that row's}
+    (by default the reference's own for every row)."""
     mains = sorted(dt for dt, variant in by_config if variant == main_variant)
-    reference = by_config[(mains[0], main_variant)]
+    reference = reference_key(by_config, main_variant)
+    references = references or {key: by_config[reference] for key in by_config}
     rows = []
     for dt, variant in sorted(by_config, key=lambda k: (k[1] != main_variant, k)):
-        row = dict(dt=dt, **compare_row(by_config[(dt, variant)], reference, (dt, variant) == (mains[0], main_variant)))
+        obs = by_config[(dt, variant)]
+        row = dict(dt=dt, horizon=obs["horizon"],
+                   **compare_row(obs, references[(dt, variant)], (dt, variant) == reference))
         if variant != main_variant:
             row["variant"] = variant
         rows.append(row)
@@ -54,16 +64,20 @@ def cell_text(cell, comparison):
 def measure(study):
     """{cell: the comparison of its dts}, a cell per rate (per preset and rate when the study has
     several presets). A run of another variant than the study's most common one (an ablation at
-    some dt) is a row of its own, compared with the same reference."""
+    some dt) is a row of its own, compared with the same reference. Each row and the reference are
+    read up to the strain both reached (its "horizon"): a dt whose runs go further is not cut
+    short by another dt's shorter runs; the cell's horizon is the strain all its runs reached."""
     finished = [r for r in study.used if not r.partial]  # a run still going would cut every run's horizon
     main_variant = max(group_by(finished, lambda r: r.config["variant"]).items(), key=lambda kv: len(kv[1]))[0]
     presets = {r.preset for r in finished}
     result = {}
     for (preset, log_rate), runs in sorted(group_by(finished, lambda r: (r.preset, r.log_rate)).items()):
-        horizon = horizon_of(runs)
         configs = group_by(runs, lambda r: (r.config["dt"], r.config["variant"]))
-        comparison = compare({key: observables(rs, horizon) for key, rs in configs.items()}, main_variant)
-        comparison.update(log_rate=log_rate, preset=preset, horizon=horizon)
+        reference = configs[reference_key(configs, main_variant)]
+        horizons = {key: min(horizon_of(rs), horizon_of(reference)) for key, rs in configs.items()}
+        comparison = compare({key: observables(rs, horizons[key]) for key, rs in configs.items()}, main_variant,
+                             {key: observables(reference, horizons[key]) for key in configs})
+        comparison.update(log_rate=log_rate, preset=preset, horizon=horizon_of(runs))
         result[cell_name(preset, log_rate, len(presets) > 1)] = comparison
     return result
 
@@ -102,16 +116,18 @@ def dt_study_lines(accuracy, output):
     for cell, comparison in data.items():
         for r in comparison["rows"]:
             dt = fmt(r["dt"]) + (f" ({r['variant']})" if "variant" in r else "")
-            rows.append([cell_text(cell, comparison), dt, r["runs"], fmt(r["wall_s_per_strain"]),
+            rows.append([cell_text(cell, comparison), dt, fmt(r.get("horizon", comparison.get("horizon")), 2), r["runs"],
+                         fmt(r["wall_s_per_strain"]),
                          *(f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
                            for k in OBSERVABLES),
                          "yes" if r["adequate"] else "no"])
     chosen = ", ".join(f"{cell_text(k, v)}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
     png = accuracy.with_suffix(".png")
     return [f"Time step against accuracy ({paths.display(accuracy)}): errors against the smallest "
-            f"dt of each rate, with twice the combined seed-to-seed standard error; largest dt whose "
+            f"dt of each rate, each dt and the reference read up to the strain both reached (to gamma), "
+            f"with twice the combined seed-to-seed standard error; largest dt whose "
             f"errors all stay within it (and all smaller dts too): {chosen}.", "",
-            table(["gamma_dot*", "dt", "runs", "wall s per unit strain",
+            table(["gamma_dot*", "dt", "to gamma", "runs", "wall s per unit strain",
                    *(f"error of {TEXT_LABELS[k]}" for k in OBSERVABLES), "adequate"], rows), "",
             f"![speed against accuracy]({link(png, output)})", ""]
 
