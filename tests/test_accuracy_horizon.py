@@ -73,3 +73,5 @@ def test_each_dt_is_read_as_far_as_it_and_the_reference_both_reached(tmp_path):
         assert rows[0.1][key]["error"] == pytest.approx(0.0, abs=1e-12), key
         assert rows[0.2][key]["error"] == pytest.approx(0.0, abs=1e-12), key
     assert comparison["largest_adequate_dt"] == 0.2
+    (longer,) = accuracy_dt.measure(open_study(tmp_path / "dt"), min_gamma=1.0).values()
+    assert sorted(r["dt"] for r in longer["rows"]) == [0.05, 0.1] and longer["horizon"] == pytest.approx(1.0)

@@ -11,6 +11,7 @@ turns it, with the critical time steps of results/stability.json (make
 stability), into the Markdown of reports/<study>.md.
 """
 import json
+import sys
 
 from postproc import cli, paths
 from postproc.accuracy import OBSERVABLES, TEXT_LABELS, compare_row, horizon_of, observables
@@ -61,13 +62,15 @@ def cell_text(cell, comparison):
     return rate if " " not in cell else f"{comparison['preset']} {rate}"
 
 
-def measure(study):
+def measure(study, min_gamma=None):
     """{cell: the comparison of its dts}, a cell per rate (per preset and rate when the study has
     several presets). A run of another variant than the study's most common one (an ablation at
     some dt) is a row of its own, compared with the same reference. Each row and the reference are
     read up to the strain both reached (its "horizon"): a dt whose runs go further is not cut
     short by another dt's shorter runs; the cell's horizon is the strain all its runs reached."""
     finished = [r for r in study.used if not r.partial]  # a run still going would cut every run's horizon
+    if min_gamma is not None:  # a study in progress: only the runs that reached min_gamma
+        finished = [r for r in finished if r.gamma_end >= min_gamma - 1e-6]
     main_variant = max(group_by(finished, lambda r: r.config["variant"]).items(), key=lambda kv: len(kv[1]))[0]
     presets = {r.preset for r in finished}
     result = {}
@@ -83,8 +86,15 @@ def measure(study):
 
 
 def main(argv=None):
-    args, study = cli.start(argv, __doc__.splitlines()[0])
-    result = measure(study)
+    def add_arguments(parser):
+        parser.add_argument("--min-gamma", type=float,
+                            help="leave out the runs that did not reach this strain (a study in progress: "
+                                 "its longer runs compared where they can be); written where --figures says")
+    args, study = cli.start(argv, __doc__.splitlines()[0], add_arguments)
+    if args.min_gamma is not None and args.figures is None:
+        print("--min-gamma needs --figures: the study's own json holds every run", file=sys.stderr)
+        return 2
+    result = measure(study, args.min_gamma)
     cli.write_result(result_file(cli.figures_dir(study.path, args.figures)), result)
     for cell, comparison in result.items():
         print(f"{cell_text(cell, comparison)}: reference dt {comparison['reference_dt']:g}, "
