@@ -78,8 +78,10 @@ def measure(study, min_gamma=None):
         configs = group_by(runs, lambda r: (r.config["dt"], r.config["variant"]))
         reference = configs[reference_key(configs, main_variant)]
         horizons = {key: min(horizon_of(rs), horizon_of(reference)) for key, rs in configs.items()}
-        comparison = compare({key: observables(rs, horizons[key]) for key, rs in configs.items()}, main_variant,
-                             {key: observables(reference, horizons[key]) for key in configs})
+        reference_at = {h: observables(reference, h) for h in set(horizons.values())}  # once per strain read to
+        comparison = compare({key: reference_at[horizons[key]] if rs is reference else observables(rs, horizons[key])
+                              for key, rs in configs.items()}, main_variant,
+                             {key: reference_at[horizons[key]] for key in configs})
         comparison.update(log_rate=log_rate, preset=preset, horizon=horizon_of(runs))
         result[cell_name(preset, log_rate, len(presets) > 1)] = comparison
     return result
