@@ -31,14 +31,12 @@ def reference_key(configs, main_variant):
     return min(dt for dt, variant in configs if variant == main_variant), main_variant
 
 
-def compare(by_config, main_variant, references=None):
+def compare(by_config, main_variant, references):
     """Errors against the smallest dt of the main variant, with their uncertainties, and the
     largest adequate dt (of the main variant). by_config: {(dt, variant): observables};
-    references: {(dt, variant): the reference's observables read as far as that row's}
-    (by default the reference's own for every row)."""
+    references: {(dt, variant): the reference's observables read as far as that row's}."""
     mains = sorted(dt for dt, variant in by_config if variant == main_variant)
     reference = reference_key(by_config, main_variant)
-    references = references or {key: by_config[reference] for key in by_config}
     rows = []
     for dt, variant in sorted(by_config, key=lambda k: (k[1] != main_variant, k)):
         obs = by_config[(dt, variant)]
