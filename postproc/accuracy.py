@@ -18,11 +18,15 @@ import numpy as np
 
 from postproc import estimates
 from postproc.powerlaw import bootstrap_exponent
+from postproc.text import fmt
 
 GAMMA_FROM = 0.5
 ADEQUATE_SIGMAS = 2.0
 OBSERVABLES = ("ln_k", "shear_stress", "alpha", "bond_onset")
 TEXT_LABELS = {"ln_k": "ln<k>", "shear_stress": "-Pxy", "alpha": "alpha", "bond_onset": "bond onset"}
+# An error below this fraction of the values compared is round-off: the same record row's
+# strain, step * dt * rate, differs in its last digits between time steps.
+ROUND_OFF = 1e-9
 
 
 def transient_mean(run, values, gamma_from=GAMMA_FROM, gamma_to=math.inf):
@@ -80,3 +84,12 @@ def compare_row(obs, ref, is_reference=False):
             ok = False
     row["adequate"] = ok
     return row
+
+
+def error_text(entry):
+    """'error (2 SE u)' of one observable of a compared row, for the reports; an error within
+    round-off of the values compared reads 0."""
+    error = entry["error"]
+    if error <= ROUND_OFF * max(abs(entry["reference"]), entry["uncertainty"]):
+        error = 0.0
+    return f"{fmt(error, 2)} (2 SE {fmt(2 * entry['uncertainty'], 2)})"

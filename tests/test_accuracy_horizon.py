@@ -75,3 +75,16 @@ def test_each_dt_is_read_as_far_as_it_and_the_reference_both_reached(tmp_path):
     assert comparison["largest_adequate_dt"] == 0.2
     (longer,) = accuracy_dt.measure(open_study(tmp_path / "dt"), min_gamma=1.0).values()
     assert sorted(r["dt"] for r in longer["rows"]) == [0.05, 0.1] and longer["horizon"] == pytest.approx(1.0)
+
+
+def test_a_round_off_error_reads_zero_in_the_reports_and_a_real_one_is_kept():
+    """An onset read on the same record row at two dts differs by ~1e-14 (the row's strain is
+    step * dt * rate): the report says 0. An error of 1e-6 on an onset of 0.1 with its SE of 0.01
+    is a difference of the data, far above round-off (1e-9 of the values), and is printed."""
+    same_row = {"error": 1.5e-14, "reference": 0.0999, "uncertainty": 0.014}
+    assert accuracy.error_text(same_row) == "0 (2 SE 0.028)"
+    small = {"error": 1e-6, "reference": 0.1, "uncertainty": 0.01}
+    assert accuracy.error_text(small).startswith("1e-06")
+    # a stress error of 6e-8 against 3.6e-5 is real: round-off is relative to the values compared
+    stress = {"error": 6.3e-8, "reference": 3.57e-5, "uncertainty": 1.6e-6}
+    assert accuracy.error_text(stress).startswith("6.3e-08")

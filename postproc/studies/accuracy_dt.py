@@ -14,7 +14,7 @@ import json
 import sys
 
 from postproc import cli, paths
-from postproc.accuracy import OBSERVABLES, TEXT_LABELS, compare_row, horizon_of, observables
+from postproc.accuracy import OBSERVABLES, TEXT_LABELS, compare_row, error_text, horizon_of, observables
 from postproc.runs import group_by
 from postproc.text import fmt, link, table
 
@@ -128,7 +128,7 @@ def dt_study_lines(accuracy, output):
             dt = fmt(r["dt"]) + (f" ({r['variant']})" if "variant" in r else "")
             rows.append([cell_text(cell, comparison), dt, fmt(r.get("horizon", comparison.get("horizon")), 2), r["runs"],
                          fmt(r["wall_s_per_strain"]),
-                         *(f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
+                         *(error_text(r[k])
                            for k in OBSERVABLES),
                          "yes" if r["adequate"] else "no"])
     chosen = ", ".join(f"{cell_text(k, v)}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())

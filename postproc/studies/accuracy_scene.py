@@ -40,7 +40,7 @@ import math
 import numpy as np
 
 from postproc import cli, estimates, paths
-from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, observables, transient_mean
+from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, error_text, observables, transient_mean
 from postproc.runs import group_by
 from postproc.studies import onset
 from postproc.text import fmt, fmt_estimate, link, rate_text, table
@@ -173,7 +173,7 @@ def report_rows(data):
         for r in comparison["rows"]:
             is_reference = r["preset"] == comparison["reference_preset"]
             errors = ["reference" if is_reference else
-                      f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})"
+                      error_text(r[k])
                       for k in ("ln_k", NORMALISED, "shear_stress", "alpha", "bond_onset")]
             rows.append([f"10^{float(log_rate):g}", r["preset"], r["disks"], r["runs"],
                          fmt(r["wall_s_per_strain"]), fmt(r["ln_k"]["value"]), fmt(r["shear_stress"]["value"]),

@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from postproc import cli, paths
-from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, TEXT_LABELS, compare_row, observables
+from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, TEXT_LABELS, compare_row, error_text, observables
 from postproc.runs import group_by
 from postproc.studies import onset
 from postproc.text import fmt, link, rate_text, table
@@ -191,7 +191,7 @@ def report_section(output, source=None):
             rows.append([f"10^{float(log_rate):g}", r["variant"] + (" (reference)" if reference else "")
                          + (" (default)" if r["variant"] == data["default"] else ""), r["runs"],
                          f"{fmt(r['wall_s_per_strain'])} +- {fmt(r['wall_s_per_strain_se'], 2)}",
-                         *(("-" if reference else f"{fmt(r[k]['error'], 2)} (2 SE {fmt(2 * r[k]['uncertainty'], 2)})")
+                         *(("-" if reference else error_text(r[k]))
                            for k in OBSERVABLES),
                          "-" if reference else ("yes" if r["adequate"] else "no"),
                          "-" if not r.get("onset") else f"{fmt(r['onset'][0])} +- {fmt(r['onset'][1], 2)}"])
