@@ -47,6 +47,13 @@ def horizon_of(runs):
     return min(r.gamma_end for r in runs)
 
 
+# The observables that are a mean over runs of one number per run (alpha is a fit to them all),
+# each read up to a horizon: a paired comparison differences them run by run.
+PER_RUN = {"ln_k": lambda r, h: transient_mean(r, np.log(estimates.mean_fragment_size(r)), gamma_to=h),
+           "shear_stress": lambda r, h: transient_mean(r, estimates.shear_stress(r), gamma_to=h),
+           "bond_onset": bond_onset}
+
+
 def alpha_at_last_snapshot(runs, horizon=math.inf):
     strain = min(max(g for g in r.snapshot_strains() if g <= horizon + 1e-9) for r in runs)
     sizes = [estimates.snapshot_fragment_sizes(run, strain) for run in runs]
@@ -59,11 +66,8 @@ def observables(runs, horizon=None):
     the strain all of them reached; a comparison passes the one of all its configurations);
     its wall time per strain."""
     horizon = horizon_of(runs) if horizon is None else horizon
-    log_k = estimates.estimate_over_runs([transient_mean(r, np.log(estimates.mean_fragment_size(r)), gamma_to=horizon)
-                                          for r in runs])
-    stress = estimates.estimate_over_runs([transient_mean(r, estimates.shear_stress(r), gamma_to=horizon)
-                                           for r in runs])
-    onset = estimates.estimate_over_runs([bond_onset(r, horizon) for r in runs])
+    log_k, stress, onset = (estimates.estimate_over_runs([fn(r, horizon) for r in runs])
+                            for fn in PER_RUN.values())
     alpha, alpha_se, strain = alpha_at_last_snapshot(runs, horizon)
     wall = float(np.mean([r.wall_time_s / r.gamma_reached for r in runs]))
     return {"ln_k": (log_k.value, log_k.stderr), "shear_stress": (stress.value, stress.stderr),

@@ -88,3 +88,33 @@ def test_a_round_off_error_reads_zero_in_the_reports_and_a_real_one_is_kept():
     # a stress error of 6e-8 against 3.6e-5 is real: round-off is relative to the values compared
     stress = {"error": 6.3e-8, "reference": 3.57e-5, "uncertainty": 1.6e-6}
     assert accuracy.error_text(stress).startswith("6.3e-08")
+
+
+def test_paired_differences_follow_a_shift_per_scene_and_snap_round_off(tmp_path):
+    """dt 0.2 copies of the dt 0.05 runs whose -Pxy is raised by 1.0, 1.1, 1.2 (x 1e-6) on seeds
+    0, 1, 2: paired by scene, the -Pxy difference is their mean, 1.1e-6, with the t interval of
+    those three numbers (half-width t(0.975, 2) * 0.1e-6 / sqrt(3) = 0.248e-6), and excludes 0;
+    ln<k> and the onset, unchanged, pair to exactly 0. The report prints a table of them."""
+    shifts = {0: 1.0e-6, 1: 1.1e-6, 2: 1.2e-6}
+    for folder in write_synthetic_study(tmp_path / "dt", log_rates=(-3.0,), seeds=range(3), n_disks=2000,
+                                        n_clusters=4, n_rows=201, gamma_max=1.0, snapshot_strains=(0.0, 0.5, 1.0)):
+        copy = folder.with_name(f"{folder.name}_dt0.2")
+        shutil.copytree(folder, copy)
+        files = RunFolder(copy)
+        info = json.loads(files.run_json.read_text())
+        info["config"]["dt"] = 0.2
+        files.run_json.write_text(json.dumps(info))
+        rows = pd.read_csv(files.timeseries)
+        rows["Pxy"] -= shifts[info["config"]["seed"]]
+        rows.to_csv(files.timeseries, index=False)
+    (comparison,) = accuracy_dt.measure(open_study(tmp_path / "dt")).values()
+    rows = {r["dt"]: r for r in comparison["rows"]}
+    assert "paired" not in rows[0.05]
+    diff, low, high, pairs = rows[0.2]["paired"]["shear_stress"]
+    assert pairs == 3 and diff == pytest.approx(1.1e-6, rel=1e-6)
+    assert high - diff == pytest.approx(diff - low) and high - diff == pytest.approx(0.248e-6, rel=2e-3)
+    assert rows[0.2]["shear_stress"]["error"] == pytest.approx(1.1e-6, rel=1e-6)  # unpaired: the same mean
+    for key in ("ln_k", "bond_onset"):
+        assert rows[0.2]["paired"][key] == [0.0, 0.0, 0.0, 3], key
+    text = "\n".join(accuracy_dt.paired_lines({"-3": comparison}))
+    assert "| 10^-3 | 0.2 | 3 | 0 [0, 0] | 1.1e-06 [8.5e-07, 1.3e-06] | 0 [0, 0] |" in text

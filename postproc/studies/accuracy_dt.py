@@ -11,12 +11,14 @@ turns it, with the critical time steps of results/stability.json (make
 stability), into the Markdown of reports/<study>.md.
 """
 import json
+import math
 import sys
 
 from postproc import cli, paths
-from postproc.accuracy import OBSERVABLES, TEXT_LABELS, compare_row, error_text, horizon_of, observables
+from postproc.accuracy import OBSERVABLES, PER_RUN, ROUND_OFF, TEXT_LABELS, compare_row, error_text, horizon_of, observables
 from postproc.runs import group_by
-from postproc.text import fmt, link, table
+from postproc.studies import readings
+from postproc.text import fmt, fmt_interval, link, table
 
 STEM = "speed_accuracy_dt"
 
@@ -50,6 +52,24 @@ def compare(by_config, main_variant, references):
     return {"reference_dt": mains[0], "rows": rows, "largest_adequate_dt": chosen}
 
 
+def paired_differences(runs, reference, horizon):
+    """Per observable of PER_RUN, read to the horizon: [mean of a run minus the reference's run on
+    the same scene, 95 % low, high, pairs] (readings.paired; nan where a run has no such partner).
+    Signed, and without the scene-to-scene spread the two ensembles share. A run within round-off
+    of its partner (the onset on the same record row) counts as equal to it: round-off of one sign
+    in every pair would make an interval that excludes 0."""
+    result = {}
+    for key, fn in PER_RUN.items():
+        values, ref = (readings.keyed_values(rs, lambda r: fn(r, horizon)) for rs in (runs, reference))
+        if values is None or ref is None:
+            result[key] = [math.nan] * 3 + [0]
+            continue
+        values = {k: ref[k] if k in ref and abs(v - ref[k]) <= ROUND_OFF * abs(ref[k]) else v
+                  for k, v in values.items()}
+        result[key] = readings.paired(values, ref)
+    return result
+
+
 def cell_name(preset, log_rate, several_presets):
     return f"{preset} {log_rate:g}" if several_presets else f"{log_rate:g}"
 
@@ -80,6 +100,10 @@ def measure(study, min_gamma=None):
         comparison = compare({key: reference_at[horizons[key]] if rs is reference else observables(rs, horizons[key])
                               for key, rs in configs.items()}, main_variant,
                              {key: reference_at[horizons[key]] for key in configs})
+        for row in comparison["rows"]:
+            key = (row["dt"], row.get("variant", main_variant))
+            if configs[key] is not reference:
+                row["paired"] = paired_differences(configs[key], reference, horizons[key])
         comparison.update(log_rate=log_rate, preset=preset, horizon=horizon_of(runs))
         result[cell_name(preset, log_rate, len(presets) > 1)] = comparison
     return result
@@ -139,7 +163,31 @@ def dt_study_lines(accuracy, output):
             f"errors all stay within it (and all smaller dts too): {chosen}.", "",
             table(["gamma_dot*", "dt", "to gamma", "runs", "wall s per unit strain",
                    *(f"error of {TEXT_LABELS[k]}" for k in OBSERVABLES), "adequate"], rows), "",
+            *paired_lines(data),
             f"![speed against accuracy]({link(png, output)})", ""]
+
+
+def paired_text(entry):
+    """'mean [low, high]'; a mean within round-off of the interval's ends (pairs of +-0.01 and
+    round-off) reads 0."""
+    diff, low, high, pairs = entry
+    if pairs < 2:
+        return "n/a"
+    diff = 0.0 if abs(diff) <= ROUND_OFF * max(abs(low), abs(high)) else diff
+    return f"{fmt(diff, 2)} {fmt_interval((low, high), 2)}"
+
+
+def paired_lines(data):
+    """The same comparisons paired by scene: each run minus the reference's run of the same seed."""
+    rows = [[cell_text(cell, comparison), fmt(r["dt"]) + (f" ({r['variant']})" if "variant" in r else ""),
+             r["paired"]["ln_k"][3], *(paired_text(r["paired"][k]) for k in PER_RUN)]
+            for cell, comparison in data.items() for r in comparison["rows"] if "paired" in r]
+    if not rows:
+        return []
+    return ["Paired by scene (each run minus the reference's run on the same scene, read to the same "
+            "strain; mean and 95 % interval, Student's t; n/a where runs do not pair): an interval that "
+            "excludes 0 is an effect of dt, however small against the seed noise above.", "",
+            table(["gamma_dot*", "dt", "pairs", *(f"{TEXT_LABELS[k]} difference" for k in PER_RUN)], rows), ""]
 
 
 def report_section(output, source, stability=None):
