@@ -141,6 +141,11 @@ def stability_lines(source=None):
             table(["case", "measured dt_c / t0", "theory", "relative difference", "criterion"], rows), ""]
 
 
+def dt_text(row):
+    """'0.2', or '0.2 (frictvisco_check1)' for a row of another variant."""
+    return fmt(row["dt"]) + (f" ({row['variant']})" if "variant" in row else "")
+
+
 def dt_study_lines(accuracy, output):
     """One time-step study's table from its speed_accuracy_dt.json."""
     if not accuracy.exists():
@@ -149,11 +154,8 @@ def dt_study_lines(accuracy, output):
     rows = []
     for cell, comparison in data.items():
         for r in comparison["rows"]:
-            dt = fmt(r["dt"]) + (f" ({r['variant']})" if "variant" in r else "")
-            rows.append([cell_text(cell, comparison), dt, fmt(r.get("horizon", comparison.get("horizon")), 2), r["runs"],
-                         fmt(r["wall_s_per_strain"]),
-                         *(error_text(r[k])
-                           for k in OBSERVABLES),
+            rows.append([cell_text(cell, comparison), dt_text(r), fmt(r.get("horizon", comparison.get("horizon")), 2),
+                         r["runs"], fmt(r["wall_s_per_strain"]), *(error_text(r[k]) for k in OBSERVABLES),
                          "yes" if r["adequate"] else "no"])
     chosen = ", ".join(f"{cell_text(k, v)}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
     png = accuracy.with_suffix(".png")
@@ -179,8 +181,7 @@ def paired_text(entry):
 
 def paired_lines(data):
     """The same comparisons paired by scene: each run minus the reference's run of the same seed."""
-    rows = [[cell_text(cell, comparison), fmt(r["dt"]) + (f" ({r['variant']})" if "variant" in r else ""),
-             r["paired"]["ln_k"][3], *(paired_text(r["paired"][k]) for k in PER_RUN)]
+    rows = [[cell_text(cell, comparison), dt_text(r), r["paired"]["ln_k"][3], *(paired_text(r["paired"][k]) for k in PER_RUN)]
             for cell, comparison in data.items() for r in comparison["rows"] if "paired" in r]
     if not rows:
         return []
