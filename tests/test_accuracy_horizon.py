@@ -18,19 +18,30 @@ from postproc.runs import open_study  # noqa: E402
 from postproc.studies import accuracy_dt  # noqa: E402
 
 
+def synthetic_dt_study(root):
+    """Three seeds of a synthetic study at dt 0.05, to gamma 1 (201 rows, snapshots 0, 0.5, 1)."""
+    return write_synthetic_study(root, log_rates=(-3.0,), seeds=range(3), n_disks=2000, n_clusters=4,
+                                 n_rows=201, gamma_max=1.0, snapshot_strains=(0.0, 0.5, 1.0))
+
+
+def copy_at_dt(folder, dt):
+    """A copy of a run folder that says it ran at dt: (its RunFolder, its seed)."""
+    copy = folder.with_name(f"{folder.name}_dt{dt}")
+    shutil.copytree(folder, copy)
+    files = RunFolder(copy)
+    info = json.loads(files.run_json.read_text())
+    info["config"]["dt"] = dt
+    files.run_json.write_text(json.dumps(info))
+    return files, info["config"]["seed"]
+
+
 def test_a_longer_run_is_read_up_to_the_strain_all_runs_of_the_comparison_reached(tmp_path):
     """dt 0.05 runs go to gamma 1 (as a run shared with a longer study), their dt 0.2 copies stop at
     0.5 (the copies hold the same rows up to there). Read to 0.5 both are the same data: every
     error is 0. Read to their own ends, ln<k> (which falls after 0.5) and the onset (0.526 on
     the long runs, past 0.5) would differ."""
-    for folder in write_synthetic_study(tmp_path / "dt", log_rates=(-3.0,), seeds=range(3), n_disks=2000,
-                                        n_clusters=4, n_rows=201, gamma_max=1.0, snapshot_strains=(0.0, 0.5, 1.0)):
-        short = folder.with_name(folder.name + "_dt0.2")
-        shutil.copytree(folder, short)
-        files = RunFolder(short)
-        info = json.loads(files.run_json.read_text())
-        info["config"]["dt"] = 0.2
-        files.run_json.write_text(json.dumps(info))
+    for folder in synthetic_dt_study(tmp_path / "dt"):
+        files, _ = copy_at_dt(folder, 0.2)
         rows = pd.read_csv(files.timeseries)
         rows[rows["gamma"] <= 0.5 + 1e-9].to_csv(files.timeseries, index=False)
         files.snapshot(1.0).unlink()
@@ -51,15 +62,9 @@ def test_each_dt_is_read_as_far_as_it_and_the_reference_both_reached(tmp_path):
     """dt 0.1 copies of the dt 0.05 runs go to gamma 1 as those do, the dt 0.2 ones stop at 0.5:
     the dt 0.1 row is read to 1 (not cut to 0.5 by the dt 0.2 runs), against the reference read
     to 1 too (every error 0); the dt 0.2 row to 0.5; the cell's horizon stays the strain all reached."""
-    for folder in write_synthetic_study(tmp_path / "dt", log_rates=(-3.0,), seeds=range(3), n_disks=2000,
-                                        n_clusters=4, n_rows=201, gamma_max=1.0, snapshot_strains=(0.0, 0.5, 1.0)):
+    for folder in synthetic_dt_study(tmp_path / "dt"):
         for dt, gamma_to in ((0.1, None), (0.2, 0.5)):
-            copy = folder.with_name(f"{folder.name}_dt{dt}")
-            shutil.copytree(folder, copy)
-            files = RunFolder(copy)
-            info = json.loads(files.run_json.read_text())
-            info["config"]["dt"] = dt
-            files.run_json.write_text(json.dumps(info))
+            files, _ = copy_at_dt(folder, dt)
             if gamma_to is not None:
                 rows = pd.read_csv(files.timeseries)
                 rows[rows["gamma"] <= gamma_to + 1e-9].to_csv(files.timeseries, index=False)
@@ -96,16 +101,10 @@ def test_paired_differences_follow_a_shift_per_scene_and_snap_round_off(tmp_path
     those three numbers (half-width t(0.975, 2) * 0.1e-6 / sqrt(3) = 0.248e-6), and excludes 0;
     ln<k> and the onset, unchanged, pair to exactly 0. The report prints a table of them."""
     shifts = {0: 1.0e-6, 1: 1.1e-6, 2: 1.2e-6}
-    for folder in write_synthetic_study(tmp_path / "dt", log_rates=(-3.0,), seeds=range(3), n_disks=2000,
-                                        n_clusters=4, n_rows=201, gamma_max=1.0, snapshot_strains=(0.0, 0.5, 1.0)):
-        copy = folder.with_name(f"{folder.name}_dt0.2")
-        shutil.copytree(folder, copy)
-        files = RunFolder(copy)
-        info = json.loads(files.run_json.read_text())
-        info["config"]["dt"] = 0.2
-        files.run_json.write_text(json.dumps(info))
+    for folder in synthetic_dt_study(tmp_path / "dt"):
+        files, seed = copy_at_dt(folder, 0.2)
         rows = pd.read_csv(files.timeseries)
-        rows["Pxy"] -= shifts[info["config"]["seed"]]
+        rows["Pxy"] -= shifts[seed]
         rows.to_csv(files.timeseries, index=False)
     (comparison,) = accuracy_dt.measure(open_study(tmp_path / "dt")).values()
     rows = {r["dt"]: r for r in comparison["rows"]}
