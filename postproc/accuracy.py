@@ -24,8 +24,8 @@ GAMMA_FROM = 0.5
 ADEQUATE_SIGMAS = 2.0
 OBSERVABLES = ("ln_k", "shear_stress", "alpha", "bond_onset")
 TEXT_LABELS = {"ln_k": "ln<k>", "shear_stress": "-Pxy", "alpha": "alpha", "bond_onset": "bond onset"}
-# An error below this fraction of the values compared is round-off: the same record row's
-# strain, step * dt * rate, differs in its last digits between time steps.
+# A difference below this fraction of the values compared is round-off, and counts as none: the
+# same record row's strain, step * dt * rate, differs in its last digits between time steps.
 ROUND_OFF = 1e-9
 
 
@@ -81,7 +81,7 @@ def compare_row(obs, ref, is_reference=False):
     ok = True
     for key in OBSERVABLES:
         (value, se), (ref_value, ref_se) = obs[key], ref[key]
-        error = abs(value - ref_value)
+        error = 0.0 if same_to_round_off(value, ref_value) else abs(value - ref_value)
         sigma = math.hypot(se, ref_se)
         row[key] = {"value": value, "reference": ref_value, "error": error, "uncertainty": sigma}
         if not is_reference and not error <= ADEQUATE_SIGMAS * sigma:
@@ -90,10 +90,10 @@ def compare_row(obs, ref, is_reference=False):
     return row
 
 
+def same_to_round_off(value, reference):
+    return abs(value - reference) <= ROUND_OFF * abs(reference)
+
+
 def error_text(entry):
-    """'error (2 SE u)' of one observable of a compared row, for the reports; an error within
-    round-off of the values compared reads 0."""
-    error = entry["error"]
-    if error <= ROUND_OFF * max(abs(entry["reference"]), entry["uncertainty"]):
-        error = 0.0
-    return f"{fmt(error, 2)} (2 SE {fmt(2 * entry['uncertainty'], 2)})"
+    """'error (2 SE u)' of one observable of a compared row, for the reports."""
+    return f"{fmt(entry['error'], 2)} (2 SE {fmt(2 * entry['uncertainty'], 2)})"

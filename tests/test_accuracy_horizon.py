@@ -82,17 +82,19 @@ def test_each_dt_is_read_as_far_as_it_and_the_reference_both_reached(tmp_path):
     assert sorted(r["dt"] for r in longer["rows"]) == [0.05, 0.1] and longer["horizon"] == pytest.approx(1.0)
 
 
-def test_a_round_off_error_reads_zero_in_the_reports_and_a_real_one_is_kept():
+def test_a_round_off_error_is_none_and_a_real_one_is_kept():
     """An onset read on the same record row at two dts differs by ~1e-14 (the row's strain is
-    step * dt * rate): the report says 0. An error of 1e-6 on an onset of 0.1 with its SE of 0.01
-    is a difference of the data, far above round-off (1e-9 of the values), and is printed."""
-    same_row = {"error": 1.5e-14, "reference": 0.0999, "uncertainty": 0.014}
-    assert accuracy.error_text(same_row) == "0 (2 SE 0.028)"
-    small = {"error": 1e-6, "reference": 0.1, "uncertainty": 0.01}
-    assert accuracy.error_text(small).startswith("1e-06")
-    # a stress error of 6e-8 against 3.6e-5 is real: round-off is relative to the values compared
-    stress = {"error": 6.3e-8, "reference": 3.57e-5, "uncertainty": 1.6e-6}
-    assert accuracy.error_text(stress).startswith("6.3e-08")
+    step * dt * rate): its error is 0, and the report says so. An error of 1e-6 on an onset of 0.1
+    is a difference of the data, far above round-off (1e-9 of the values), and is kept; so is a
+    stress error of 6e-8 against 3.6e-5 (round-off is relative to the values compared)."""
+    def row(value, reference, se):
+        obs = {k: (value, se) for k in accuracy.OBSERVABLES} | {"wall_s_per_strain": 1.0, "runs": 5}
+        ref = {k: (reference, se) for k in accuracy.OBSERVABLES}
+        return accuracy.compare_row(obs, ref)["bond_onset"]
+    same_row = row(0.0999 + 1.5e-14, 0.0999, 0.014 / 2 ** 0.5)
+    assert same_row["error"] == 0.0 and accuracy.error_text(same_row) == "0 (2 SE 0.028)"
+    assert row(0.1 + 1e-6, 0.1, 0.01)["error"] == pytest.approx(1e-6, rel=1e-6)
+    assert accuracy.error_text(row(3.57e-5 + 6.3e-8, 3.57e-5, 1.1e-6)).startswith("6.3e-08")
 
 
 def test_paired_differences_follow_a_shift_per_scene_and_snap_round_off(tmp_path):

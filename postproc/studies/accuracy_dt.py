@@ -15,7 +15,8 @@ import math
 import sys
 
 from postproc import cli, paths
-from postproc.accuracy import OBSERVABLES, PER_RUN, ROUND_OFF, TEXT_LABELS, compare_row, error_text, horizon_of, observables
+from postproc.accuracy import (OBSERVABLES, PER_RUN, ROUND_OFF, TEXT_LABELS, compare_row, error_text, horizon_of,
+                               observables, same_to_round_off)
 from postproc.runs import group_by
 from postproc.studies import readings
 from postproc.text import fmt, fmt_interval, link, table
@@ -64,8 +65,7 @@ def paired_differences(runs, reference, horizon):
         if values is None or ref is None:
             result[key] = [math.nan] * 3 + [0]
             continue
-        values = {k: ref[k] if k in ref and abs(v - ref[k]) <= ROUND_OFF * abs(ref[k]) else v
-                  for k, v in values.items()}
+        values = {k: ref[k] if k in ref and same_to_round_off(v, ref[k]) else v for k, v in values.items()}
         result[key] = readings.paired(values, ref)
     return result
 
