@@ -19,7 +19,7 @@ import pytest  # noqa: E402
 
 from synthetic_study import write_synthetic_study  # noqa: E402
 
-from postproc import report  # noqa: E402
+from postproc import pairing, report  # noqa: E402
 from postproc.runfolder import RunFolder  # noqa: E402
 from postproc.runs import open_study  # noqa: E402
 from postproc.studies import readings  # noqa: E402
@@ -102,8 +102,8 @@ def test_paired_intervals_are_the_known_ones(study):
 
 
 def test_a_paired_interval_needs_every_run_paired():
-    assert np.isnan(readings.paired({"a": 1.0, "b": 2.0}, {"a": 0.0})[0]), "b has no reference run"
-    assert readings.paired({"a": 1.0, "b": 3.0}, {"a": 0.0, "b": 1.0, "c": 9.0})[:2] == [1.5, pytest.approx(
+    assert np.isnan(pairing.paired({"a": 1.0, "b": 2.0}, {"a": 0.0})[0]), "b has no reference run"
+    assert pairing.paired({"a": 1.0, "b": 3.0}, {"a": 0.0, "b": 1.0, "c": 9.0})[:2] == [1.5, pytest.approx(
         1.5 - 12.706204736 * 0.5, rel=1e-9)], "two pairs: t(1) = 12.706"
 
 

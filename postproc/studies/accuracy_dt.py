@@ -11,14 +11,11 @@ turns it, with the critical time steps of results/stability.json (make
 stability), into the Markdown of reports/<study>.md.
 """
 import json
-import math
 import sys
 
-from postproc import cli, paths
-from postproc.accuracy import (OBSERVABLES, PER_RUN, ROUND_OFF, TEXT_LABELS, compare_row, error_text, horizon_of,
-                               observables, same_to_round_off)
+from postproc import cli, pairing, paths
+from postproc.accuracy import OBSERVABLES, PER_RUN, ROUND_OFF, TEXT_LABELS, compare_row, error_text, horizon_of, observables
 from postproc.runs import group_by
-from postproc.studies import readings
 from postproc.text import fmt, fmt_interval, link, table
 
 STEM = "speed_accuracy_dt"
@@ -55,19 +52,10 @@ def compare(by_config, main_variant, references):
 
 def paired_differences(runs, reference, horizon):
     """Per observable of PER_RUN, read to the horizon: [mean of a run minus the reference's run on
-    the same scene, 95 % low, high, pairs] (readings.paired; nan where a run has no such partner).
-    Signed, and without the scene-to-scene spread the two ensembles share. A run within round-off
-    of its partner (the onset on the same record row) counts as equal to it: round-off of one sign
-    in every pair would make an interval that excludes 0."""
-    result = {}
-    for key, fn in PER_RUN.items():
-        values, ref = (readings.keyed_values(rs, lambda r: fn(r, horizon)) for rs in (runs, reference))
-        if values is None or ref is None:
-            result[key] = [math.nan] * 3 + [0]
-            continue
-        values = {k: ref[k] if k in ref and same_to_round_off(v, ref[k]) else v for k, v in values.items()}
-        result[key] = readings.paired(values, ref)
-    return result
+    the same scene, 95 % low, high, pairs] (pairing.paired_by_scene). Signed, and without the
+    scene-to-scene spread the two ensembles share."""
+    read_to_horizon = {k: (lambda r, fn=fn: fn(r, horizon)) for k, fn in PER_RUN.items()}
+    return pairing.paired_by_scene(runs, reference, read_to_horizon)
 
 
 def cell_name(preset, log_rate, several_presets):

@@ -27,7 +27,7 @@ import math
 import numpy as np
 from scipy import stats
 
-from postproc import cli, estimates, paths
+from postproc import cli, estimates, pairing, paths
 from postproc.accuracy import bond_onset as onset, horizon_of
 from postproc.runs import group_by
 from postproc.text import fmt, table
@@ -94,32 +94,6 @@ def welch(values, reference, level=estimates.LEVEL):
     return [diff, diff - half, diff + half]
 
 
-def pair_key(run):
-    """Two runs pair when they start from the same scene: its file and the parameters that made it."""
-    return run.scene, json.dumps(run.info.get("physics", {}).get("scene"), sort_keys=True)
-
-
-def paired(values, reference, level=estimates.LEVEL):
-    """(mean difference, low, high, pairs) of values minus reference, both {pair key: value}, over the keys
-    of values (Student's t on the differences); nan unless every key of values has its reference and two
-    pairs are finite."""
-    if not values or set(values) - set(reference):
-        return [float("nan")] * 3 + [0]
-    d = np.array([values[k] - reference[k] for k in values], dtype=float)
-    d = d[np.isfinite(d)]
-    if d.size < 2:
-        return [float("nan")] * 3 + [int(d.size)]
-    diff, se = float(d.mean()), float(d.std(ddof=1) / math.sqrt(d.size))
-    half = float(stats.t.ppf(0.5 + level / 2, d.size - 1)) * se
-    return [diff, diff - half, diff + half, int(d.size)]
-
-
-def keyed_values(runs, fn):
-    """{pair key: fn(run)}, or None when two runs share a key (no unique pairing)."""
-    keys = [pair_key(r) for r in runs]
-    return dict(zip(keys, (fn(r) for r in runs))) if len(set(keys)) == len(keys) else None
-
-
 def summary(values):
     """[mean, SE, n] over the runs (nan entries left out)."""
     e = estimates.estimate_over_runs(values)
@@ -169,17 +143,9 @@ def measure(study):
 
 
 def paired_effects(by_arm, per_run):
-    """{arm: {name: paired(...)}} for the arms whose runs all pair with the baseline's (see paired)."""
-    out = {}
-    for arm, runs in by_arm.items():
-        if arm == BASELINE:
-            continue
-        cell = {}
-        for name, fn in per_run.items():
-            v, ref = keyed_values(runs, fn), keyed_values(by_arm[BASELINE], fn)
-            cell[name] = paired(v, ref) if v is not None and ref is not None else [float("nan")] * 3 + [0]
-        out[arm] = cell
-    return out
+    """{arm: {name: pairing.paired(...)}} of each arm against the baseline (nan where it does not pair)."""
+    return {arm: pairing.paired_by_scene(runs, by_arm[BASELINE], per_run)
+            for arm, runs in by_arm.items() if arm != BASELINE}
 
 
 def result_file(figures_dir=None):
