@@ -21,8 +21,9 @@ from postproc.runfolder import RunFolder
 REFERENCE = Path(__file__).resolve().parent / "reference"
 TIMESERIES = REFERENCE / "lattice_shear_timeseries.csv"
 # dt stated: the stored reference was made at 0.05, and it tests the engine, not the default dt
+# exact_resume with sync_steps 40: the stored reference was made with a reload every 40 steps
 RUN_KEYS = {"shear_rate": 0.03, "gamma_max": 0.3, "dt": 0.05, "start": "affine", "snapshot_strains": [0.0, 0.3],
-            "sync_steps": 40}
+            "exact_resume": True, "sync_steps": 40}
 LATTICE = {"clusters_per_side": 2, "cluster_radius": 6.0, "spacing": 14.0}
 
 

@@ -30,7 +30,8 @@ def runs(tmp_path_factory, material):
     folders = {}
     for name in allocator.ALLOCATORS:
         keys = {"scene": str(scene), "output": str(tmp / name), "shear_rate": 0.01, "gamma_max": 0.6,
-                "start": "affine", "snapshot_strains": [0.0, 0.6], "sync_steps": 200}
+                "start": "affine", "snapshot_strains": [0.0, 0.6], "exact_resume": True,
+                "sync_steps": 200}
         run_file = tmp / f"{name}.toml"
         run_file.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in keys.items()))
         done = subprocess.run(["yade", "-n", "-x", str(paths.YADE_SCRIPTS / "shear.py"), str(run_file)],

@@ -166,11 +166,11 @@ def test_contacts_across_the_boundary_see_its_velocity(tmp_path, material, start
     # dashpots bring the lattice network's limit to 0.082 t0, so the run accepts dt <= 0.041.
     ("paper_dashpots", 0.6, 0.04), ("bond_dashpots_total", 0.6, 0.04)])
 def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, scenes, variant, gamma_max, dt):
-    """A run killed with SIGKILL after some checkpoints and started again ends with a
+    """exact_resume: a run killed with SIGKILL after some checkpoints and started again ends with a
     timeseries.csv byte-identical to an uninterrupted run (one thread), even when the
     run file's sync_steps changed in between (a new default): the folder's are kept."""
     keys = dict(shear_rate=0.01, gamma_max=gamma_max, start="affine", snapshot_strains=[0.0, 0.5], sync_steps=200,
-                checkpoint_interval_s=1e-6, variant=variant, dt=dt)
+                checkpoint_interval_s=1e-6, variant=variant, dt=dt, exact_resume=True)
     reference = write_run(tmp_path, "reference", scenes["lattice9"][0], **keys)
     done = yade_run(reference)
     _, err = done.communicate(timeout=300)
@@ -187,6 +187,48 @@ def test_kill_9_and_resume_gives_the_uninterrupted_timeseries_exactly(tmp_path, 
     again = yade_run(killed)
     _, err = again.communicate(timeout=120)
     assert again.returncode == 0 and "already finished" in err
+
+
+# The default run's resume: its rows after the checkpoint follow another summation order. Measured on
+# this run (frictvisco, gamma 1.5): the float columns differ by at most 2e-16 of their largest value,
+# the counts (bonds, fragments, steps) not at all. 1e-9 leaves room for chaotic growth on another
+# machine and still fails on a lost, repeated or shifted step, which moves a column by ~1e-3.
+RESUME_ROUND_OFF = 1e-9
+
+
+@pytest.mark.parametrize("variant, gamma_max, dt", [("frictvisco", 1.5, 0.05), ("paper_dashpots", 0.6, 0.04)])
+def test_kill_9_and_resume_of_a_default_run_loses_and_repeats_nothing(tmp_path, scenes, variant, gamma_max, dt):
+    """The default run (a checkpoint is a save; the scene stays in memory), killed with SIGKILL after a
+    checkpoint at every record and started again: the same run folder and identity, every row's step
+    once and in order, the rows up to the checkpoint byte-identical to an uninterrupted run that saved
+    nothing (a save leaves the scene as it was), and the rest within round-off of it."""
+    keys = dict(shear_rate=0.01, gamma_max=gamma_max, start="affine", snapshot_strains=[0.0, 0.5], variant=variant,
+                dt=dt)
+    reference = yade_run(write_run(tmp_path, "reference", scenes["lattice9"][0], checkpoint_interval_s=1e9, **keys))
+    _, err = reference.communicate(timeout=300)
+    assert reference.returncode == 0, err
+    path = write_run(tmp_path, "killed", scenes["lattice9"][0], checkpoint_interval_s=1e-6, **keys)
+    out = tmp_path / "killed"
+    rows_at_kill = kill_after_a_checkpoint(yade_run(path), out)
+    assert rows_at_kill < 2 + round(gamma_max / 0.01), "the run must be killed before it ends"
+    identity = json.loads((out / "run.json").read_text())["identity"]
+    resumed = yade_run(path)
+    _, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0 and "resuming at gamma" in err, err
+    record = json.loads((out / "run.json").read_text())
+    assert record["identity"] == identity and record["status"] == "finished" and len(record["resumes"]) == 1
+    assert record["config"]["exact_resume"] is False
+    kept_rows = record["resumes"][0]["step"] // record["steps_per_record"] + 1
+    want_lines = (tmp_path / "reference" / "timeseries.csv").read_text().splitlines()
+    have_lines = (out / "timeseries.csv").read_text().splitlines()
+    assert have_lines[:1 + kept_rows] == want_lines[:1 + kept_rows]
+    want, have = timeseries(tmp_path / "reference"), timeseries(out)
+    assert np.array_equal(want["step"].to_numpy(), have["step"].to_numpy())
+    assert want["intact_bonds"].iloc[-1] < want["intact_bonds"].iloc[0], "the run must break bonds"
+    for column in want.columns:
+        scale = max(float(np.max(np.abs(want[column]))), 1e-300)
+        worst = float(np.max(np.abs(have[column] - want[column]))) / scale
+        assert worst <= RESUME_ROUND_OFF, (column, worst)
 
 
 @pytest.mark.parametrize("key, value, message", [

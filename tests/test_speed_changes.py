@@ -25,7 +25,8 @@ from yade_scripts.lib import hand_built_scenes, run_config
 
 from shear_processes import SHEAR, kill_after_a_checkpoint, yade_run
 
-KEYS = {"shear_rate": 0.01, "start": "affine", "sync_steps": 200}
+# exact_resume: these changes are about reloaded scenes, which only the exact mode makes between checkpoints
+KEYS = {"shear_rate": 0.01, "start": "affine", "exact_resume": True, "sync_steps": 200}
 # One thread sums the same forces in a different order: the differences measured on this run
 # are below 2e-17 of each column's largest value; 1e-12 leaves room for a longer chaotic growth
 # and still fails on any change of physics (a bond broken one row apart moves a column by 1e-3).
@@ -88,10 +89,10 @@ def test_sorted_reloads_change_round_off_only(tmp_path, scene):
 
 
 def test_a_folder_from_before_the_key_resumes_with_its_own_reloads(tmp_path, scene):
-    """Killed, its run.json stripped of sorted_reloads and sort_trigger (as a folder made before the
-    keys), and started again under the new defaults (sorted; the plugin's trigger where it is
-    loaded): byte-identical to an uninterrupted unsorted run with YADE's trigger."""
-    new_keys = ("sorted_reloads", "sort_trigger")
+    """Killed, its run.json stripped of sorted_reloads, sort_trigger and exact_resume (as a folder made
+    before the keys), and started again under the new defaults (sorted; the plugin's trigger where it
+    is loaded; no reloads): byte-identical to an uninterrupted unsorted exact run with YADE's trigger."""
+    new_keys = ("sorted_reloads", "sort_trigger", "exact_resume")
     keys = dict(gamma_max=1.0, snapshot_strains=[0.0], checkpoint_interval_s=1e-6, sorted_reloads=False,
                 sort_trigger="absolute")
     reference = yade_run(write_run(tmp_path, "reference", scene, **keys))
@@ -104,9 +105,11 @@ def test_a_folder_from_before_the_key_resumes_with_its_own_reloads(tmp_path, sce
     for key in new_keys:
         del record["config"][key]
     (out / "run.json").write_text(json.dumps(record))
-    resumed = yade_run(write_run(tmp_path, "old", scene, **{k: v for k, v in keys.items() if k not in new_keys}))
+    # the run file now asks for the new defaults (exact_resume false in so many words)
+    resumed = yade_run(write_run(tmp_path, "old", scene, exact_resume=False,
+                                 **{k: v for k, v in keys.items() if k not in new_keys}))
     _, err = resumed.communicate(timeout=300)
     assert resumed.returncode == 0 and "resuming at gamma" in err, err
     config = json.loads((out / "run.json").read_text())["config"]
-    assert config["sorted_reloads"] is False and config["sort_trigger"] == "absolute"
+    assert config["sorted_reloads"] is False and config["sort_trigger"] == "absolute" and config["exact_resume"]
     assert (out / "timeseries.csv").read_bytes() == (tmp_path / "reference" / "timeseries.csv").read_bytes()

@@ -27,18 +27,18 @@ REQUIRED = ("scene", "shear_rate", "gamma_max", "output")
 DEFAULTS_FILE = paths.RUN_DEFAULTS
 # Keys that change the trajectory (record_interval too: each record makes the bond list exact).
 IDENTITY_KEYS = ("shear_rate", "dt", "start", "record_interval", "seed")
-# Keys that change neither the physics nor what a run records (sync_steps moves
-# the reloads and sorted_reloads orders them, which reorders force sums: round-off
+# Keys that change neither the physics nor what a run records (exact_resume and sync_steps
+# move the reloads and sorted_reloads orders them, which reorders force sums: round-off
 # only; sort_trigger moves the collider's re-sorts, not the contacts it finds: round-off
 # only too; the limits only stop a
 # failing run). A folder recorded with other values holds the same run, and a
 # resumed run keeps the folder's values, so that it still repeats its
 # uninterrupted self exactly.
-BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "sync_steps", "sorted_reloads", "sort_trigger",
-                    "max_overlap",
-                    "max_kinetic_energy_per_disk", "max_energy_gain", "energy_check_steps", "stability_fraction")
+BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "exact_resume", "sync_steps", "sorted_reloads",
+                    "sort_trigger", "max_overlap", "max_kinetic_energy_per_disk", "max_energy_gain",
+                    "energy_check_steps", "stability_fraction")
 # The values of bookkeeping keys added later, for the folders recorded before them.
-BEFORE_THE_KEY = {"sorted_reloads": False, "sort_trigger": "absolute"}
+BEFORE_THE_KEY = {"sorted_reloads": False, "sort_trigger": "absolute", "exact_resume": True}
 # The collider's re-sort trigger (contact_law.resolve_sort_trigger): auto, YADE's own
 # (absolute), or the plugin's ShearFrameSortTrigger (unsheared).
 SORT_TRIGGERS = ("auto", "absolute", "unsheared")
@@ -111,6 +111,7 @@ class RunConfig:
     record_interval: float
     snapshot_strains: tuple
     checkpoint_interval_s: float
+    exact_resume: bool
     sync_steps: int
     sorted_reloads: bool
     sort_trigger: str
@@ -247,7 +248,7 @@ def load_run_config(path):
         _fail(path, "start", merged["start"], f"must be one of {', '.join(STARTS)}")
     if merged["sort_trigger"] not in SORT_TRIGGERS:
         _fail(path, "sort_trigger", merged["sort_trigger"], f"must be one of {', '.join(SORT_TRIGGERS)}")
-    for key in ("vtk", "sorted_reloads"):
+    for key in ("vtk", "sorted_reloads", "exact_resume"):
         if not isinstance(merged[key], bool):
             _fail(path, key, merged[key], "must be true or false")
     strains = merged["snapshot_strains"]

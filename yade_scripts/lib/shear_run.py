@@ -5,7 +5,8 @@ velGrad = [[0, gamma_dot, 0], 0, 0], Cell.homoDeform = 2 (boundary velocities
 are seen by contacts across the cell), flipFlippable keeps the cell close to
 rectangular. gamma is gamma_dot times the time since the start.
 All events (records, broken-bond checks, end) are counted in steps from the
-start, so that a resumed run repeats exactly what an uninterrupted one does.
+start, so that a resumed run takes its rows where an uninterrupted one does, and
+in the exact_resume mode repeats it to the byte (see sync).
 """
 import dataclasses
 import json
@@ -71,8 +72,8 @@ class ShearRun:
         self.steps_total = int(round(config.gamma_max / (config.shear_rate * config.dt)))
         self.steps_per_record = max(1, int(round(config.record_interval / (config.shear_rate * config.dt))))
         self.check_steps = self.variant.broken_bond_check_steps
-        # Sync points: records where the scene is reloaded from its own serialization
-        # (see sync), the only steps where a checkpoint may be taken.
+        # exact_resume: sync points are the records where the scene is reloaded from its own
+        # serialization (see sync), the only steps where a checkpoint may be taken.
         self.sync_steps = self.sync_points_every(config.sync_steps)
         self.wall_time = lambda: 0.0  # seconds of wall time of the run so far; set by execute
         self.registry = None
@@ -214,12 +215,13 @@ class ShearRun:
 
     # -- checkpoints ------------------------------------------------------------
     def sync(self, checkpoint):
-        """Reload the scene from its serialization, writing a checkpoint first if asked.
+        """exact_resume: reload the scene from its serialization, writing a checkpoint first if asked.
 
         A loaded scene orders its interactions (and so sums contact forces)
         differently from the one that was saved; a run resumed from a checkpoint
         would drift from an uninterrupted one at round-off level. Reloading at
-        every sync point, checkpoint or not, makes both follow the same sequence.
+        every sync point, checkpoint or not, makes both follow the same sequence,
+        at the price of stepping a loaded scene, slower on stock YADE (see run_defaults.toml).
         """
         if checkpoint:
             self.save_checkpoint()
@@ -230,15 +232,18 @@ class ShearRun:
             compact_scene()
 
     def save_checkpoint(self):
-        """Write checkpoint_<iter>.yade.gz, then reload the scene from it (see sync)."""
+        """Write checkpoint_<iter>.yade.gz; exact_resume: then reload the scene from it (see sync).
+        A save leaves the scene in memory as it was (tests/test_shear_run.py: a run that saves at
+        every record writes the timeseries of one that never saves)."""
         target = self.folder.checkpoint(O.iter)
         name = target.name
         tmp = self.out / (name + ".tmp.yade.gz")
         O.interactions.serializeSorted = self.config.sorted_reloads
         O.save(str(tmp))
         os.replace(tmp, target)
-        O.load(str(target))
-        compact_scene()
+        if self.config.exact_resume:
+            O.load(str(target))
+            compact_scene()
         previous = json.loads(self.checkpoint_json.read_text())["file"] if self.checkpoint_json.exists() else None
         state = dict(self.state, file=name, iter=O.iter, cluster_id_file=self.folder.cluster_id.name)
         write_text_atomic(self.checkpoint_json, json.dumps(state, indent=1))  # the commit point
@@ -411,14 +416,18 @@ class ShearRun:
                 if record_due:
                     self.record(handle)
                     now_s = time.time()
-                    if done % self.sync_steps == 0 and done < self.steps_total:
-                        due = now_s - last_checkpoint >= self.config.checkpoint_interval_s
+                    at_sync = self.config.exact_resume and done % self.sync_steps == 0
+                    due = (done < self.steps_total and now_s - last_checkpoint >= self.config.checkpoint_interval_s
+                           and (at_sync or not self.config.exact_resume))
+                    if at_sync and done < self.steps_total:
                         self.sync(checkpoint=due)
-                        if due:
-                            # a killed run keeps its wall time, and shows when it last made progress
-                            self.write_run_json(wall_time_s=self.wall_time(), last_checkpoint=now(),
-                                                steps_done=self.steps_done(), gamma_reached=self.gamma())
-                            last_checkpoint = now_s
+                    elif due:
+                        self.save_checkpoint()
+                    if due:
+                        # a killed run keeps its wall time, and shows when it last made progress
+                        self.write_run_json(wall_time_s=self.wall_time(), last_checkpoint=now(),
+                                            steps_done=self.steps_done(), gamma_reached=self.gamma())
+                        last_checkpoint = now_s
                     if now_s - last_progress >= self.config.progress_interval_s:
                         self.progress(done, progress_steps, now_s - last_progress)
                         last_progress, progress_steps = now_s, done
