@@ -193,9 +193,56 @@ def test_plan_uses_each_presets_own_run_loop_number(tmp_path, capsys):
     assert abs(hours - expected) < 1e-12 * expected
 
 
-def test_plan_costs_the_steps_after_the_first_reload_at_the_reloaded_rate(tmp_path):
-    """A run's first sync_steps run on the built scene, the rest after a reload, slower (the json's
-    reloaded_disk_steps_per_s): a line of 10^-3.5 to gamma 5 has more steps than sync_steps."""
+def test_plan_costs_a_threaded_line_at_the_measured_core_efficiency(tmp_path, monkeypatch, capsys):
+    """A line of cpus = 2 runs on two threads at the json's core efficiency (make bench-threads): its
+    core-hours are the one-thread ones over it; the paper line, not measured, takes lite's, said so."""
+    threads = tmp_path / "threads.json"
+    threads.write_text(json.dumps({"presets": {"lite": {"threads": {"1": {"efficiency": 1.0},
+                                                                     "2": {"efficiency": 0.8}}}}}))
+    assert sweeps.read_thread_efficiency(threads) == {"lite": {1: 1.0, 2: 0.8}}
+    monkeypatch.setattr(sweeps, "read_thread_efficiency", lambda: {"lite": {1: 1.0, 2: 0.8}})
+    table = tmp_path / "t.table"
+    table.write_text("preset  log_rate  seed  gamma_max  cpus\nlite -2.5 0 1 2\nlite -2.5 1 1 1\npaper -2.5 0 1 4\n")
+    path = throughput_file(tmp_path, {"lite": 1.0e6, "paper": 5.0e5})
+    hours, _ = sweeps.plan(table, path)
+    two, one, paper = sweeps.parse_table(table)
+    single = (two.steps * sweeps.disks_of("lite") / 1.0e6, paper.steps * sweeps.disks_of("paper") / 5.0e5)
+    expected = (single[0] / 0.8 + single[0] + single[1] / 0.8) / 3600
+    assert abs(hours - expected) < 1e-12 * expected
+    out = capsys.readouterr().out
+    assert "threads for lite at cpus = 2: core efficiency 0.8 (lite's measured efficiency at 2 threads)" in out
+    assert "at 2 threads, paper not measured (none measured at 4))" in out
+    assert sweeps.thread_efficiency("lite", 2, {}) == (1.0, "2 threads: efficiency not measured (make bench-threads), "
+                                                           "costed as 1")
+
+
+@pytest.fixture
+def exact_resume(monkeypatch):
+    """Run defaults with exact_resume true: runs reload their scene at every sync point."""
+    defaults = dict(sweeps.run_defaults(), exact_resume=True)
+    monkeypatch.setattr(sweeps, "run_defaults", lambda: dict(defaults))
+
+
+def test_plan_costs_a_default_run_at_the_built_scenes_rate_throughout(tmp_path):
+    """A default run keeps its scene between checkpoints: every step at the run loop's rate, though
+    the json has a slower rate after a reload and the line has more steps than sync_steps."""
+    assert sweeps.run_defaults()["exact_resume"] is False
+    table = tmp_path / "t.table"
+    table.write_text(HEADER + "lite -3.5 0 5\n")
+    path = throughput_file(tmp_path, {"lite": 1.0e6})
+    data = json.loads(path.read_text())
+    data["presets"]["lite"]["reloaded_disk_steps_per_s"] = 0.5e6
+    path.write_text(json.dumps(data))
+    hours, _ = sweeps.plan(table, path)
+    (line,) = sweeps.parse_table(table)
+    assert line.steps > 2 * sweeps.run_defaults()["sync_steps"]
+    expected = line.steps / 1.0e6 * sweeps.disks_of("lite") / 3600
+    assert abs(hours - expected) < 1e-12 * expected
+
+
+def test_plan_costs_the_steps_after_the_first_reload_at_the_reloaded_rate(tmp_path, exact_resume):
+    """exact_resume: a run's first sync_steps run on the built scene, the rest after a reload, slower
+    (the json's reloaded_disk_steps_per_s): a line of 10^-3.5 to gamma 5 has more steps than sync_steps."""
     table = tmp_path / "t.table"
     table.write_text(HEADER + "lite -3.5 0 5\n")
     path = throughput_file(tmp_path, {"lite": 1.0e6})
@@ -226,7 +273,7 @@ def lite_slow_plan(tmp_path, built, reloaded, **rates):
     return hours, (sync / built + (line.steps - sync) / reloaded) * sweeps.disks_of("lite") / 3600
 
 
-def test_plan_takes_the_compacted_reload_rate_where_the_benchmark_timed_it(tmp_path, capsys):
+def test_plan_takes_the_compacted_reload_rate_where_the_benchmark_timed_it(tmp_path, capsys, exact_resume):
     """Where the plugin's SceneCompactor was loaded, bench-throughput times reloaded_compacted too, and
     that machine's runs compact after every reload: the plan costs their steps at that rate."""
     hours, expected = lite_slow_plan(tmp_path, 1.0e6, 0.8e6, reloaded_disk_steps_per_s=0.5e6,
@@ -235,7 +282,8 @@ def test_plan_takes_the_compacted_reload_rate_where_the_benchmark_timed_it(tmp_p
     assert "after a reload 8e+05 (compacted: the plugin)" in capsys.readouterr().out
 
 
-def test_plan_takes_the_plugins_trigger_rate_for_the_built_scene_where_the_benchmark_timed_it(tmp_path, capsys):
+def test_plan_takes_the_plugins_trigger_rate_for_the_built_scene_where_the_benchmark_timed_it(tmp_path, capsys,
+                                                                                             exact_resume):
     """Where the plugin's ShearFrameSortTrigger was loaded, bench-throughput times run_loop_plugin too,
     and that machine's runs use the trigger: the plan costs the steps before the first reload at it."""
     hours, expected = lite_slow_plan(tmp_path, 1.25e6, 0.8e6, run_loop_plugin_disk_steps_per_s=1.25e6,

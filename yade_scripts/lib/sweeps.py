@@ -436,8 +436,9 @@ def variant_factor(kind, preset, measured):
 
 def planned_seconds(steps, disks, fresh, reloaded, sync_steps):
     """Core seconds of a run of `steps` steps: its first sync_steps at the run loop's rate on the
-    built scene, the rest at its rate after a reload (every sync point reloads the scene)."""
-    first = min(steps, sync_steps)
+    built scene, the rest at its rate after a reload (an exact_resume run reloads the scene at every
+    sync point); sync_steps None: every step on the built scene (a default run keeps its scene)."""
+    first = steps if sync_steps is None else min(steps, sync_steps)
     return (first / fresh + (steps - first) / reloaded) * disks
 
 
@@ -462,11 +463,47 @@ def cell_of(line):
     return line.preset, line.log_rate, line.variant, line.dt, line.start
 
 
+THREADS_JSON = "threads.json"  # make bench-threads
+
+
+def read_thread_efficiency(path=None):
+    """{preset: {threads: core efficiency}} from results/threads.json (make bench-threads), or {}."""
+    try:
+        data = json.loads(Path(path or paths.RESULTS / THREADS_JSON).read_text())
+    except (OSError, ValueError):
+        return {}
+    return {preset: {int(n): float(row["efficiency"]) for n, row in entry.get("threads", {}).items()
+                     if row.get("efficiency")} for preset, entry in data.get("presets", {}).items()}
+
+
+def thread_efficiency(preset, threads, efficiencies):
+    """(core efficiency of a run on `threads` threads, note): 1 for one thread; else the preset's
+    measured value (or the nearest measured preset's), at the largest measured count <= threads,
+    said so; 1 and "not measured" when nothing is measured."""
+    if threads == 1:
+        return 1.0, None
+    having = {p: e for p, e in efficiencies.items() if any(1 < n <= threads for n in e)}
+    if not having:
+        return 1.0, f"{threads} threads: efficiency not measured (make bench-threads), costed as 1"
+    source = preset if preset in having else min(having, key=lambda p: (abs(math.log(disks_of(p) / disks_of(preset))), p))
+    count = max(n for n in having[source] if 1 < n <= threads)
+    note = f"{source}'s measured efficiency at {count} threads" + ("" if source == preset else f", {preset} not measured")
+    return having[source][count], note + ("" if count == threads else f" (none measured at {threads})")
+
+
+def reload_every(defaults):
+    """The steps between reloads of a run with these run defaults: sync_steps where exact_resume
+    reloads at every sync point, None where the run keeps its scene (run_defaults.toml)."""
+    return defaults["sync_steps"] if defaults.get("exact_resume", True) else None
+
+
 def plan(table, throughput):
     """Print runs, steps, core-hours and disk of a table; throughput: the results/throughput.json
     path, or its read_throughput dict, or one number in disk-steps/s for every preset. Each line
     uses its own preset's run-loop numbers (or the nearest measured preset's, said so): on the
-    built scene for its first sync_steps, after a reload for the rest (planned_seconds).
+    built scene, and with exact_resume after a reload past its first sync_steps (planned_seconds).
+    A line of cpus = N runs on N threads: its core-hours are the one-thread ones over the measured
+    core efficiency at N threads (results/threads.json, make bench-threads).
 
     Lines whose runs exist (runs/ or the study's archive in results/) show their measured
     core-hours; what is left is costed at the measured rate of its cell (same preset, rate,
@@ -475,6 +512,7 @@ def plan(table, throughput):
     measured = throughput if isinstance(throughput, dict) else read_throughput(throughput)
     lines = parse_table(table)
     defaults = run_defaults()
+    sync = reload_every(defaults)
     used = {}
     for preset in dict.fromkeys(line.preset for line in lines):
         used[preset] = throughput_for(preset, measured)
@@ -488,6 +526,13 @@ def plan(table, throughput):
             factor, note = factors[preset, variant]
             print(f"variant {variant} on {preset}: {factor:.3g} x the stock run loop's rate per disk-step at its "
                   f"own dt ({kind} dashpots; {note})")
+    efficiencies = read_thread_efficiency()
+    threads = {}
+    for preset, cpus in dict.fromkeys((line.preset, line.cpus) for line in lines):
+        threads[preset, cpus] = thread_efficiency(preset, cpus, efficiencies)
+        if cpus > 1:
+            print(f"threads for {preset} at cpus = {cpus}: core efficiency {threads[preset, cpus][0]:.3g} "
+                  f"({threads[preset, cpus][1]})")
     timed = {line: measured_run(line) for line in lines}
     cell_rates = {}
     for line, run in timed.items():
@@ -501,7 +546,8 @@ def plan(table, throughput):
         disks = disks_of(line.preset)
         factor = factors[line.preset, line.variant][0]
         fresh, reloaded = used[line.preset][0] * factor, used[line.preset][3] * factor
-        hours = planned_seconds(line.steps, disks, fresh, reloaded, defaults["sync_steps"]) / 3600
+        efficiency = threads[line.preset, line.cpus][0]
+        hours = planned_seconds(line.steps, disks, fresh, reloaded, sync) / 3600 / efficiency
         rate = line.steps * disks / (hours * 3600)  # the line's mean
         snapshots = sum(1 for g in defaults["snapshot_strains"] if g <= line.gamma_max)
         rows = line.gamma_max / defaults["record_interval"]
@@ -515,13 +561,12 @@ def plan(table, throughput):
         line_left = steps_left * disks / cell_rates.get(cell_of(line), rate) / 3600
         if run is not None:
             spent += core_s / 3600
-            planned_spent += planned_seconds(min(steps_done, line.steps), disks, fresh, reloaded,
-                                             defaults["sync_steps"]) / 3600
+            planned_spent += planned_seconds(min(steps_done, line.steps), disks, fresh, reloaded, sync) / 3600 / efficiency
         left += line_left if line.local else 0.0
         print(f"{line.name:40s} {disks:6d} {line.steps:10d} {rate:12.3g} {hours:8.2f} {size / 1e6:8.1f}"
               f" {(f'{core_s / 3600:.2f}' if run else '-'):>9s} {line_left:8.2f}"
               + ("" if line.local else "  (cluster)"))
-    rates = ", ".join(f"{p} {r:.3g}" + (f" ({a:.3g} after a reload)" if a != r else "")
+    rates = ", ".join(f"{p} {r:.3g}" + (f" ({a:.3g} after a reload)" if a != r and sync is not None else "")
                       + (f" (from {s})" if s not in (p, None) else "") for p, (r, s, _, a) in used.items())
     print(f"{Path(table).name}: {len(lines)} runs, {total_hours:.1f} core-hours at {rates} disk-steps/s, "
           f"{total_bytes / 1e9:.2f} GB")

@@ -124,7 +124,8 @@ def amortized_overhead(seconds_per_step, events, defaults, rate):
     return {
         "startup_energy_check": events["startup_energy_check"] / (steps_per_run * seconds_per_step),
         "snapshot": events["snapshot"] * len(snapshot_strains) / (steps_per_run * seconds_per_step),
-        "sync": events["sync"] / (defaults["sync_steps"] * seconds_per_step),
+        # a default run keeps its scene: only exact_resume reloads at every sync point
+        "sync": events["sync"] / (defaults["sync_steps"] * seconds_per_step) if defaults["exact_resume"] else 0.0,
         "checkpoint": events["checkpoint"] / defaults["checkpoint_interval_s"],
     }
 
@@ -188,7 +189,8 @@ def study_overhead(lines, measured, defaults):
         steps_per_row = max(1, round(defaults["record_interval"] / (line.shear_rate * defaults["dt"])))
         steps = line.gamma_max / (line.shear_rate * defaults["dt"])
         snapshots = sum(1 for g in defaults["snapshot_strains"] if g <= line.gamma_max)
-        share = (row_cost / (steps_per_row * step_s) + events["sync"] / (defaults["sync_steps"] * step_s)
+        syncs = events["sync"] / (defaults["sync_steps"] * step_s) if defaults["exact_resume"] else 0.0
+        share = (row_cost / (steps_per_row * step_s) + syncs
                  + (snapshots * events["snapshot"] + events["startup_energy_check"]) / (steps * step_s)
                  + events["checkpoint"] / defaults["checkpoint_interval_s"])
         total_steps += steps
