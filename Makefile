@@ -230,9 +230,12 @@ verify-contact: have-yade ## pair-level checks of the contact law against the pa
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/verify_contact.py $(VARIANTS)
 
 ##@ Benchmarks (timings: never part of make test)
-.PHONY: bench-throughput bench-run bench-sweep bench-figures bench-pack bench-fragments bench-dashpots bench-step bench-alloc bench-layout
+.PHONY: bench-throughput bench-threads bench-run bench-sweep bench-figures bench-pack bench-fragments bench-dashpots bench-step bench-alloc bench-layout
 bench-throughput: have-yade ## per preset (PRESETS=demo lite paper): bare loop, run loop, bond dashpots, LAMMPS peer -> results/throughput.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/measure_throughput.py $(PRESETS) $(THROUGHPUT_ARGS)
+
+bench-threads: have-yade ## yade -j 1 against -j 2: wall speed-up, core efficiency, reproducibility (PRESETS=lite paper) -> results/threads.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_threads.py $(PRESETS) $(THREADS_ARGS)
 
 bench-alloc: have-yade deps ## glibc's malloc against jemalloc, run-loop blocks in processes of each (PRESETS=demo lite paper) -> results/allocator.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_alloc.py $(PRESETS) $(ALLOC_ARGS)
