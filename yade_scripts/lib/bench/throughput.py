@@ -14,8 +14,11 @@ fastest rate of the studies, where rows are densest (--log-rate for another, wri
   the health checks between rows. Left out as once-per-run or scheduled costs (make
   bench-run charges them: about 1 % together): row 0, the start-up energy check, sync
   reloads (every 20 000 steps), snapshots and checkpoints;
-- reloaded: the same loop after one sync reload (ShearRun.sync, as at every sync_steps and
-  resume), which is where most of a long run's steps are: a loaded scene lays out its bodies
+- default_run: the same loop after two checkpoints taken as a default run takes them
+  (exact_resume false: a save, the scene kept in memory), which is where most of a default
+  run's steps are; the issue's "after >= 2 sync points";
+- reloaded: the same loop after one sync reload (ShearRun.sync, as at every sync_steps of an
+  exact_resume run, and at every resume), where most of such a run's steps are: a loaded scene lays out its bodies
   and interactions in memory otherwise than a built one (YADE loads each body's interactions
   between the bodies); without the plugin's compaction, as on a machine without the plugin;
   reloaded_unsorted: the same with sorted_reloads = false, the interactions in their saved
@@ -30,7 +33,10 @@ fastest rate of the studies, where rows are densest (--log-rate for another, wri
   (0.05), so a disk-step covers half the strain of a stock one. make plan costs the dashpot
   variants' lines by their in-round ratio to the run loop;
 - lammps: the exported scene in LAMMPS (lammps_peer.py) for the bare block's steps, in
-  its own process in a throw-away venv; the time is LAMMPS's own loop time.
+  its own process in a throw-away venv; the time is LAMMPS's own loop time. Timed at the
+  neighbour skin matched to our collider's (0.1 d: "lammps") and at each skin of a scan
+  ("lammps_skin<S>", 0.1-0.5 d by default): a user would run LAMMPS at its fastest skin, so
+  the summary names the fastest ("lammps_best") and gives our loops against it too.
 Setup (building the scene in YADE, reading the data file in LAMMPS) is outside every
 block. Each block records its wall seconds, the CPU seconds of its process and the load
 average when it starts. Rates are disk-steps per second: "per core" from CPU seconds
@@ -66,8 +72,11 @@ DASHPOT_VARIANT = "bond_dashpots"
 COMPILED_DASHPOT_VARIANT = "bond_dashpots_compiled"
 ROUNDS = 3
 DEFAULT_VENV = paths.RESULTS / "lammps_venv"
-LOOPS = ("bare", "run_loop", "reloaded", "reloaded_unsorted", "run_loop_plugin", "reloaded_compacted", "bond_dashpots",
-         "bond_dashpots_compiled", "lammps")
+LOOPS = ("bare", "run_loop", "default_run", "reloaded", "reloaded_unsorted", "run_loop_plugin", "reloaded_compacted",
+         "bond_dashpots", "bond_dashpots_compiled", "lammps")
+# LAMMPS's neighbour skins timed beside the matched one (lammps_peer.SKIN), in d
+SKIN_SCAN = (0.2, 0.3, 0.4, 0.5)
+CHECKPOINTS_BEFORE = 2  # a default run's loop is timed after this many checkpoints
 STOCK = {"sort_trigger": "absolute"}  # YADE's own collider trigger: the loops of a machine without the plugin
 JSON_NAME = "throughput.json"
 
@@ -93,12 +102,16 @@ def bare_block(config):
     return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "intact_bonds": len(run.registry.bonds)}
 
 
-def run_loop_block(config, reload=False):
+def run_loop_block(config, reload=False, checkpoints=0):
+    """The run loop on the built scene; after one sync reload (reload), or after `checkpoints`
+    checkpoints taken as the run's mode takes them (a save, or a save and a reload)."""
     run = benchmarks.TimedShearRun(config)
     run.out.mkdir(parents=True, exist_ok=True)
     run.build()
     if reload:
         run.sync(checkpoint=False)
+    for _ in range(checkpoints):
+        run.save_checkpoint()
     with open(run.timeseries, "a") as handle:  # row 0: once per run, not per step
         run.record(handle)
     run.inside["seconds_in_rows"] = 0.0
@@ -128,13 +141,19 @@ def yade_block(function, scene, steps, rate=RATE, **keys):
         shutil.rmtree(folder, ignore_errors=True)
 
 
+def lammps_loop(skin):
+    """The loop name of LAMMPS at this skin: "lammps" at the matched one."""
+    return "lammps" if math.isclose(skin, lammps_peer.SKIN) else f"lammps_skin{skin:g}"
+
+
 class LammpsSide:
-    """The LAMMPS peer of one preset, or the reason it is skipped."""
+    """The LAMMPS peer of one preset at one neighbour skin, or the reason it is skipped."""
 
     def __init__(self, python, scene, workdir, material, dt, skin=lammps_peer.SKIN, rate=RATE):
         self.peer, self.skipped = None, None
         if python is None:
             return
+        Path(workdir).mkdir(parents=True, exist_ok=True)
         data = lammps_peer.write_data(scene_builder.load_scene(scene), Path(workdir) / "scene.data", rate)
         script = lammps_peer.write_input(Path(workdir) / "in.peer", data, rate, dt, material, skin=skin)
         self.peer = lammps_peer.Peer(python, script, workdir)
@@ -161,43 +180,69 @@ def median(values):
     return statistics.median(values) if values else None
 
 
+def in_round_ratio(blocks, num, den, disks, key):
+    """The median over rounds of loop num's rate over loop den's in the same round."""
+    paired = []
+    for round_ in sorted({b["round"] for b in blocks}):
+        a = [b for b in blocks if b["loop"] == num and b["round"] == round_]
+        c = [b for b in blocks if b["loop"] == den and b["round"] == round_]
+        if a and c and a[0].get(key) and c[0].get(key):
+            paired.append(rate_of(a[0], disks, key) / rate_of(c[0], disks, key))
+    return median(paired)
+
+
+def fastest_lammps(out):
+    """The LAMMPS loop with the highest median per-core rate in a summary, or None."""
+    timed = {loop: out[f"{loop}_disk_steps_per_s"] for loop in out.get("lammps_loops", [])
+             if out.get(f"{loop}_disk_steps_per_s")}
+    return max(timed, key=timed.get) if timed else None
+
+
 def summarise(blocks, disks):
-    """Median rates per loop (per core and wall) and median in-round ratios."""
-    by_loop = {loop: [b for b in blocks if b["loop"] == loop] for loop in LOOPS}
-    out = {}
+    """Median rates per loop (per core and wall) and median in-round ratios; the fastest LAMMPS
+    skin as "lammps_best", with our loops against it."""
+    lammps_loops = list(dict.fromkeys(b["loop"] for b in blocks if b["loop"].startswith("lammps")))
+    loops = list(LOOPS) + [loop for loop in lammps_loops if loop not in LOOPS]
+    by_loop = {loop: [b for b in blocks if b["loop"] == loop] for loop in loops}
+    out = {"lammps_loops": lammps_loops}
     for loop, mine in by_loop.items():
         out[f"{loop}_disk_steps_per_s"] = median(rate_of(b, disks, "cpu_s") for b in mine)
         out[f"{loop}_disk_steps_per_s_wall"] = median(rate_of(b, disks, "wall_s") for b in mine)
         per_core = [rate_of(b, disks, "cpu_s") for b in mine if b.get("cpu_s")]
         out[f"{loop}_disk_steps_per_s_range"] = [min(per_core), max(per_core)] if per_core else None
+    best = fastest_lammps(out)
+    out["lammps_best_loop"] = best
+    out["lammps_best_skin"] = next((b["skin"] for b in blocks if b["loop"] == best), None) if best else None
+    out["lammps_best_disk_steps_per_s"] = out[f"{best}_disk_steps_per_s"] if best else None
     ratios = {}
-    for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("reloaded", "lammps"),
+    for num in ("run_loop", "default_run", "run_loop_plugin"):
+        for kind, key in (("", "cpu_s"), ("_wall", "wall_s")):
+            ratios[f"{num}_over_lammps_best{kind}"] = in_round_ratio(blocks, num, best, disks, key) if best else None
+    for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("default_run", "run_loop"),
+                     ("default_run", "lammps"), ("reloaded", "lammps"),
                      ("reloaded", "run_loop"), ("reloaded", "reloaded_unsorted"), ("reloaded_compacted", "reloaded"),
                      ("reloaded_compacted", "lammps"), ("run_loop_plugin", "run_loop"), ("run_loop_plugin", "lammps"),
                      ("bond_dashpots", "run_loop"), ("bond_dashpots_compiled", "run_loop_plugin"),
                      ("bond_dashpots_compiled", "lammps")):
         for kind, key in (("", "cpu_s"), ("_wall", "wall_s")):
-            paired = []
-            for round_ in sorted({b["round"] for b in blocks}):
-                a = [b for b in by_loop[num] if b["round"] == round_]
-                c = [b for b in by_loop[den] if b["round"] == round_]
-                if a and c and a[0].get(key) and c[0].get(key):
-                    paired.append(rate_of(a[0], disks, key) / rate_of(c[0], disks, key))
-            ratios[f"{num}_over_{den}{kind}"] = median(paired)
+            ratios[f"{num}_over_{den}{kind}"] = in_round_ratio(blocks, num, den, disks, key)
     out["ratios"] = ratios
     return out
 
 
 def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_reason, material, dt, log,
-                   lammps_skin=lammps_peer.SKIN, rate=RATE):
+                   lammps_skins=(lammps_peer.SKIN, *SKIN_SCAN), rate=RATE):
     scene = scene_builder.ensure_scene(preset, 0)
     data = scene_builder.load_scene(scene)
     disks, bonds = len(data.radii), len(data.bonds)
     workdir = Path(tempfile.mkdtemp(prefix=f"lammps_{preset}_"))
-    lammps = LammpsSide(lammps_python, scene, workdir, material, dt, lammps_skin, rate)
+    peers = {lammps_loop(skin): (skin, LammpsSide(lammps_python, scene, workdir / lammps_loop(skin), material, dt,
+                                                  skin, rate)) for skin in lammps_skins}
     skipped = lammps_reason
     plan = [("bare", lambda: yade_block(bare_block, scene, steps, rate, **STOCK)),
             ("run_loop", lambda: yade_block(run_loop_block, scene, steps, rate, **STOCK)),
+            ("default_run", lambda: yade_block(lambda c: run_loop_block(c, checkpoints=CHECKPOINTS_BEFORE), scene,
+                                               steps, rate, **STOCK)),
             ("reloaded", lambda: yade_block(reloaded_block, scene, steps, rate, **STOCK)),
             ("reloaded_unsorted", lambda: yade_block(reloaded_block, scene, steps, rate, sorted_reloads=False,
                                                      **STOCK))]
@@ -212,8 +257,9 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
     if contact_law.compiled_laws_loaded():
         plan.append(("bond_dashpots_compiled", lambda: yade_block(run_loop_block, scene, steps, rate,
                                                                   variant=COMPILED_DASHPOT_VARIANT)))
-    if lammps.peer is not None:
-        plan.append(("lammps", lambda: lammps.block(steps)))
+    for loop, (skin, side) in peers.items():
+        if side.peer is not None:
+            plan.append((loop, lambda side=side, skin=skin: dict(side.block(steps), skin=skin)))
     blocks, load_start = [], os.getloadavg()
     print(f"{preset}: {disks} disks, {bonds} bonds; {rounds} rounds of {', '.join(k for k, _ in plan)} "
           f"({steps} steps{f', dashpots {dashpot_steps}' if dashpot_steps else ''}); load {_load(load_start)}",
@@ -225,11 +271,11 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
                 try:
                     block = action()
                 except RuntimeError as error:
-                    if loop != "lammps":
+                    if not loop.startswith("lammps"):
                         raise
-                    skipped = f"LAMMPS failed on the scene: {error}"
-                    print(f"  lammps: {skipped}", file=log, flush=True)
-                    plan = [p for p in plan if p[0] != "lammps"]
+                    skipped = f"LAMMPS failed on the scene ({loop}): {error}"
+                    print(f"  {loop}: {skipped}", file=log, flush=True)
+                    plan = [p for p in plan if p[0] != loop]
                     continue
                 block.update(loop=loop, round=round_, load=list(load))
                 blocks.append(block)
@@ -237,12 +283,13 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
                       f"{block['cpu_s']:7.2f} s cpu: {rate_of(block, disks, 'cpu_s'):.3g} disk-steps/s per core, "
                       f"{rate_of(block, disks, 'wall_s'):.3g} wall; load {_load(load)}", file=log, flush=True)
     finally:
-        lammps.close()
+        for _, side in peers.values():
+            side.close()
         shutil.rmtree(workdir, ignore_errors=True)
     result = {"scene": str(paths.display(scene)), "disks": disks,
               "bonds": bonds, "rounds": rounds, "block_steps": steps, "dashpot_block_steps": dashpot_steps or None,
               "dashpot_variant": DASHPOT_VARIANT, "compiled_dashpot_variant": COMPILED_DASHPOT_VARIANT,
-              "lammps_skin": lammps_skin, **summarise(blocks, disks),
+              "lammps_skin": lammps_peer.SKIN, "lammps_skins": list(lammps_skins), **summarise(blocks, disks),
               "load": [list(load_start), list(os.getloadavg())], "blocks": blocks}
     if not contact_law.compactor_loaded():
         result["reloaded_compacted_skipped"] = contact_law.why_plugin_missing(contact_law.COMPACTOR)
@@ -252,7 +299,7 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
         result["bond_dashpots_compiled_skipped"] = contact_law.why_compiled_laws_missing()
     if not dashpot_steps:
         result["bond_dashpots_skipped"] = "not timed on this preset (15-20x dearer per step; --dashpots-everywhere)"
-    if skipped or lammps.peer is None:
+    if skipped or all(side.peer is None for _, side in peers.values()):
         result["lammps_disk_steps_per_s"] = None
         result["lammps_skipped"] = skipped or "not asked (--no-lammps)"
     return result
@@ -305,7 +352,7 @@ def json_name(rate):
 
 
 def run(presets, rounds=ROUNDS, steps=None, quick=False, lammps=True, venv=DEFAULT_VENV,
-        dashpots_everywhere=False, lammps_skin=lammps_peer.SKIN, log=None, rate=RATE):
+        dashpots_everywhere=False, lammps_skins=(lammps_peer.SKIN, *SKIN_SCAN), log=None, rate=RATE):
     """Measure each preset and merge it into results/throughput.json, or the rate's own file
     (other presets kept)."""
     import sys
@@ -328,7 +375,7 @@ def run(presets, rounds=ROUNDS, steps=None, quick=False, lammps=True, venv=DEFAU
         if steps:
             d = max(20, steps // 10) if (d or dashpots_everywhere) else 0
         data["presets"][preset] = dict(
-            measure_preset(preset, rounds, n, d, python, reason, material, dt, log, lammps_skin, rate),
+            measure_preset(preset, rounds, n, d, python, reason, material, dt, log, lammps_skins, rate),
             measured=time.strftime("%Y-%m-%d %H:%M:%S"), rate=rate, dt=dt)
         data.update(machine=machine(), yade_version=yade_version(), project_commit=project_commit(),
                     lammps=dict(info or {}, venv=str(venv), wheel=lammps_peer.WHEEL,
@@ -345,6 +392,8 @@ def report_line(preset, p):
         return "-" if x is None else f"{x:.3g}"
     r = p["ratios"]
     return (f"{preset}: per core bare {fmt(p['bare_disk_steps_per_s'])}, run loop {fmt(p['run_loop_disk_steps_per_s'])}, "
+            f"default run after {CHECKPOINTS_BEFORE} checkpoints {fmt(p.get('default_run_disk_steps_per_s'))} "
+            f"({fmt(r.get('default_run_over_run_loop'))} of the run loop), "
             f"reloaded {fmt(p['reloaded_disk_steps_per_s'])} (unsorted {fmt(p['reloaded_unsorted_disk_steps_per_s'])}, "
             f"compacted {fmt(p['reloaded_compacted_disk_steps_per_s'])}), "
             f"run loop with the plugin's trigger {fmt(p['run_loop_plugin_disk_steps_per_s'])}, "
@@ -354,8 +403,23 @@ def report_line(preset, p):
             f"{fmt(r['reloaded_over_lammps'])}, compacted / LAMMPS {fmt(r['reloaded_compacted_over_lammps'])}, "
             f"plugin's trigger / LAMMPS {fmt(r['run_loop_plugin_over_lammps'])}, compiled dashpots / the "
             f"trigger's run loop {fmt(r.get('bond_dashpots_compiled_over_run_loop_plugin'))}, run loop / bare "
-            f"{fmt(r['run_loop_over_bare'])}; load {_load(p['load'][0])} -> {_load(p['load'][1])}"
+            f"{fmt(r['run_loop_over_bare'])}; LAMMPS at its fastest skin ({fmt(p.get('lammps_best_skin'))} d) "
+            f"{fmt(p.get('lammps_best_disk_steps_per_s'))}: run loop / it {fmt(r.get('run_loop_over_lammps_best'))}, "
+            f"default run / it {fmt(r.get('default_run_over_lammps_best'))}; load {_load(p['load'][0])} -> "
+            f"{_load(p['load'][1])}"
             + (f"; LAMMPS skipped: {p['lammps_skipped']}" if p.get("lammps_skipped") else ""))
+
+
+def _skins(text):
+    """--lammps-skins: positive skins in d, the matched one first (always timed)."""
+    import argparse
+    try:
+        skins = [float(word) for word in text.split(",") if word.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: give skins in d separated by commas, e.g. 0.1,0.3") from None
+    if not skins or any(not (math.isfinite(s) and s > 0) for s in skins):
+        raise argparse.ArgumentTypeError(f"{text!r}: every skin must be a positive number of d")
+    return tuple(dict.fromkeys([lammps_peer.SKIN] + skins))
 
 
 def main(argv):
@@ -373,8 +437,9 @@ def main(argv):
     parser.add_argument("--log-rate", type=float, default=math.log10(RATE),
                         help="log10 of gamma_dot* (default -2.5, the fastest rate, what make plan reads; "
                              "another rate writes results/throughput_rate<LOG>.json)")
-    parser.add_argument("--lammps-skin", type=float, default=lammps_peer.SKIN,
-                        help="LAMMPS's neighbour skin in d (default 0.1, our collider's; see lammps_peer.input_script)")
+    parser.add_argument("--lammps-skins", type=_skins, default=(lammps_peer.SKIN, *SKIN_SCAN),
+                        help="LAMMPS's neighbour skins in d, comma-separated (default 0.1,0.2,0.3,0.4,0.5: 0.1 is "
+                             "our collider's, always timed; see lammps_peer.input_script)")
     args = parser.parse_args(argv)
     unknown = [p for p in args.presets if p not in params.read_toml(paths.SCENE_PRESETS)]
     if unknown:
@@ -383,6 +448,6 @@ def main(argv):
         parser.error(f"--log-rate {args.log_rate}: give log10 of a shear rate below 1, e.g. -3.5")
     rounds = args.rounds or (2 if args.quick else ROUNDS)
     run(args.presets, rounds=rounds, steps=args.steps, quick=args.quick, lammps=not args.no_lammps,
-        venv=Path(args.venv), dashpots_everywhere=args.dashpots_everywhere, lammps_skin=args.lammps_skin,
+        venv=Path(args.venv), dashpots_everywhere=args.dashpots_everywhere, lammps_skins=args.lammps_skins,
         rate=RATE if math.isclose(args.log_rate, math.log10(RATE)) else 10 ** args.log_rate)
     return 0
