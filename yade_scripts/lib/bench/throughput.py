@@ -14,9 +14,14 @@ fastest rate of the studies, where rows are densest (--log-rate for another, wri
   the health checks between rows. Left out as once-per-run or scheduled costs (make
   bench-run charges them: about 1 % together): row 0, the start-up energy check, sync
   reloads (every 20 000 steps), snapshots and checkpoints;
-- default_run: the same loop after two checkpoints taken as a default run takes them
-  (exact_resume false: a save, the scene kept in memory), which is where most of a default
-  run's steps are; the issue's "after >= 2 sync points";
+- default_run and its comparator run_loop_process: the run loop as a real run has it, one
+  scene in a fresh YADE process of its own (the in-process blocks build each scene on the
+  heap the block before freed: their speed varies 20 % with that, and a block after saves
+  came out 0.76-0.96 of one without on lite, which processes of their own do not repeat);
+  default_run takes two checkpoints as a default run takes them (exact_resume false: a save,
+  the scene kept in memory) at a third and two thirds of its steps, run_loop_process none;
+  both over PROCESS_BLOCKS times the block's steps, the checkpoints' own seconds left out
+  (a run pays them once per checkpoint_interval_s: make bench-run);
 - reloaded: the same loop after one sync reload (ShearRun.sync, as at every sync_steps of an
   exact_resume run, and at every resume), where most of such a run's steps are: a loaded scene lays out its bodies
   and interactions in memory otherwise than a built one (YADE loads each body's interactions
@@ -46,6 +51,7 @@ of a core the process got), "wall" from wall seconds; each is the median over ro
 (interleaved pairs). On this shared 2-core VM the CPU seconds of the same block still
 varied up to 2x with the load (contention, steal), LAMMPS's least: compare in-round ratios.
 """
+import json
 import math
 import os
 import platform
@@ -72,11 +78,13 @@ DASHPOT_VARIANT = "bond_dashpots"
 COMPILED_DASHPOT_VARIANT = "bond_dashpots_compiled"
 ROUNDS = 3
 DEFAULT_VENV = paths.RESULTS / "lammps_venv"
-LOOPS = ("bare", "run_loop", "default_run", "reloaded", "reloaded_unsorted", "run_loop_plugin", "reloaded_compacted",
+LOOPS = ("bare", "run_loop", "run_loop_process", "default_run", "reloaded", "reloaded_unsorted", "run_loop_plugin", "reloaded_compacted",
          "bond_dashpots", "bond_dashpots_compiled", "lammps")
 # LAMMPS's neighbour skins timed beside the matched one (lammps_peer.SKIN), in d
 SKIN_SCAN = (0.2, 0.3, 0.4, 0.5)
-CHECKPOINTS_BEFORE = 2  # a default run's loop is timed after this many checkpoints
+CHECKPOINTS = 2  # taken inside a default run's block, at equal shares of its steps
+PROCESS_BLOCKS = 3  # a process block's steps, in blocks: the scene is built once per process
+ENTRY = paths.YADE_SCRIPTS / "measure_throughput.py"
 STOCK = {"sort_trigger": "absolute"}  # YADE's own collider trigger: the loops of a machine without the plugin
 JSON_NAME = "throughput.json"
 
@@ -102,22 +110,57 @@ def bare_block(config):
     return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "intact_bonds": len(run.registry.bonds)}
 
 
-def run_loop_block(config, reload=False, checkpoints=0):
-    """The run loop on the built scene; after one sync reload (reload), or after `checkpoints`
-    checkpoints taken as the run's mode takes them (a save, or a save and a reload)."""
+def run_loop_block(config, reload=False):
     run = benchmarks.TimedShearRun(config)
     run.out.mkdir(parents=True, exist_ok=True)
     run.build()
     if reload:
         run.sync(checkpoint=False)
-    for _ in range(checkpoints):
-        run.save_checkpoint()
     with open(run.timeseries, "a") as handle:  # row 0: once per run, not per step
         run.record(handle)
     run.inside["seconds_in_rows"] = 0.0
     wall, cpu = _timed(run.loop)
     return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "rows": run.state["rows"] - 1,
             "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds)}
+
+
+def checkpointed_block(config, checkpoints):
+    """The run loop to the block's end with `checkpoints` checkpoints at equal shares of its steps,
+    taken as the run's mode takes them; the seconds inside them are left out of the times."""
+    run = benchmarks.TimedShearRun(config)
+    run.out.mkdir(parents=True, exist_ok=True)
+    run.build()
+    with open(run.timeseries, "a") as handle:
+        run.record(handle)
+    run.inside["seconds_in_rows"] = 0.0
+    total, wall, cpu = run.steps_total, 0.0, 0.0
+    for part in range(1, checkpoints + 2):
+        run.steps_total = total * part // (checkpoints + 1)
+        seconds = _timed(run.loop)
+        wall, cpu = wall + seconds[0], cpu + seconds[1]
+        if part <= checkpoints:
+            run.save_checkpoint()
+    return {"steps": total, "wall_s": wall, "cpu_s": cpu, "rows": run.state["rows"] - 1,
+            "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds),
+            "checkpoints": checkpoints}
+
+
+def child(preset, steps, log_rate, checkpoints):
+    """In a fresh YADE process: one checkpointed block of the default run; one JSON line on stdout."""
+    scene = scene_builder.ensure_scene(preset, 0)
+    block = yade_block(lambda c: checkpointed_block(c, checkpoints), scene, steps, 10 ** log_rate, **STOCK)
+    print("THROUGHPUT_BLOCK " + json.dumps(block), flush=True)
+
+
+def process_block(preset, steps, rate, checkpoints):
+    """checkpointed_block in a YADE process of its own (child), one thread."""
+    done = subprocess.run(["yade", "-n", "-x", str(ENTRY), "--child", preset, str(steps), repr(math.log10(rate)),
+                           str(checkpoints)], cwd=paths.ROOT, capture_output=True, text=True,
+                          env=dict(os.environ, OMP_NUM_THREADS="1"))
+    lines = [line for line in done.stdout.splitlines() if line.startswith("THROUGHPUT_BLOCK ")]
+    if done.returncode != 0 or not lines:
+        raise RuntimeError(f"bench-throughput: the process block of {preset} failed:\n{done.stderr[-2000:]}")
+    return json.loads(lines[-1].split(" ", 1)[1])
 
 
 def reloaded_block(config, compacted=False):
@@ -215,11 +258,11 @@ def summarise(blocks, disks):
     out["lammps_best_skin"] = next((b["skin"] for b in blocks if b["loop"] == best), None) if best else None
     out["lammps_best_disk_steps_per_s"] = out[f"{best}_disk_steps_per_s"] if best else None
     ratios = {}
-    for num in ("run_loop", "default_run", "run_loop_plugin"):
+    for num in ("run_loop", "default_run", "run_loop_process", "run_loop_plugin"):
         for kind, key in (("", "cpu_s"), ("_wall", "wall_s")):
             ratios[f"{num}_over_lammps_best{kind}"] = in_round_ratio(blocks, num, best, disks, key) if best else None
-    for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("default_run", "run_loop"),
-                     ("default_run", "lammps"), ("reloaded", "lammps"),
+    for num, den in (("run_loop", "bare"), ("bare", "lammps"), ("run_loop", "lammps"), ("default_run", "run_loop_process"),
+                     ("default_run", "lammps"), ("run_loop_process", "run_loop"), ("reloaded", "lammps"),
                      ("reloaded", "run_loop"), ("reloaded", "reloaded_unsorted"), ("reloaded_compacted", "reloaded"),
                      ("reloaded_compacted", "lammps"), ("run_loop_plugin", "run_loop"), ("run_loop_plugin", "lammps"),
                      ("bond_dashpots", "run_loop"), ("bond_dashpots_compiled", "run_loop_plugin"),
@@ -241,8 +284,8 @@ def measure_preset(preset, rounds, steps, dashpot_steps, lammps_python, lammps_r
     skipped = lammps_reason
     plan = [("bare", lambda: yade_block(bare_block, scene, steps, rate, **STOCK)),
             ("run_loop", lambda: yade_block(run_loop_block, scene, steps, rate, **STOCK)),
-            ("default_run", lambda: yade_block(lambda c: run_loop_block(c, checkpoints=CHECKPOINTS_BEFORE), scene,
-                                               steps, rate, **STOCK)),
+            ("run_loop_process", lambda: process_block(preset, PROCESS_BLOCKS * steps, rate, 0)),
+            ("default_run", lambda: process_block(preset, PROCESS_BLOCKS * steps, rate, CHECKPOINTS)),
             ("reloaded", lambda: yade_block(reloaded_block, scene, steps, rate, **STOCK)),
             ("reloaded_unsorted", lambda: yade_block(reloaded_block, scene, steps, rate, sorted_reloads=False,
                                                      **STOCK))]
@@ -337,7 +380,6 @@ def machine():
 
 
 def read_json(path):
-    import json
     try:
         return json.loads(Path(path).read_text())
     except (OSError, ValueError):
@@ -392,8 +434,9 @@ def report_line(preset, p):
         return "-" if x is None else f"{x:.3g}"
     r = p["ratios"]
     return (f"{preset}: per core bare {fmt(p['bare_disk_steps_per_s'])}, run loop {fmt(p['run_loop_disk_steps_per_s'])}, "
-            f"default run after {CHECKPOINTS_BEFORE} checkpoints {fmt(p.get('default_run_disk_steps_per_s'))} "
-            f"({fmt(r.get('default_run_over_run_loop'))} of the run loop), "
+            f"in a process of its own {fmt(p.get('run_loop_process_disk_steps_per_s'))}, with {CHECKPOINTS} "
+            f"checkpoints (the default run) {fmt(p.get('default_run_disk_steps_per_s'))} "
+            f"({fmt(r.get('default_run_over_run_loop_process'))} of it), "
             f"reloaded {fmt(p['reloaded_disk_steps_per_s'])} (unsorted {fmt(p['reloaded_unsorted_disk_steps_per_s'])}, "
             f"compacted {fmt(p['reloaded_compacted_disk_steps_per_s'])}), "
             f"run loop with the plugin's trigger {fmt(p['run_loop_plugin_disk_steps_per_s'])}, "
@@ -424,6 +467,9 @@ def _skins(text):
 
 def main(argv):
     import argparse
+    if argv[:1] == ["--child"]:
+        child(argv[1], int(argv[2]), float(argv[3]), int(argv[4]))
+        return 0
     parser = argparse.ArgumentParser(prog="measure_throughput.py", description=__doc__.split("\n\n")[0])
     parser.add_argument("presets", nargs="*", default=["demo", "lite", "paper"])
     parser.add_argument("--steps", type=int, help="steps per block for every preset (dashpot blocks: a tenth)")
