@@ -37,11 +37,18 @@ def fragment_labels(n_disks, bonds):
     n_fragments - 1.
     """
     bonds = _as_bond_array(bonds, n_disks)
-    # A sparse adjacency matrix: duplicate bonds only add up their (ignored)
-    # weights, and directed=False makes (i, j) and (j, i) the same edge.
-    # float weights: connected_components would convert any other type
+    # A sparse adjacency matrix: duplicate bonds are only more (ignored) weights, and
+    # directed=False makes (i, j) and (j, i) the same edge. float weights: connected_components
+    # would convert any other type.
     weights = np.ones(len(bonds))
-    adjacency = csr_matrix((weights, (bonds[:, 0], bonds[:, 1])), shape=(n_disks, n_disks))
+    if len(bonds) and np.all(bonds[1:, 0] >= bonds[:-1, 0]):
+        # rows in order (a running scene's bond list is sorted): the CSR arrays directly, half
+        # the time of the conversion from (row, column) pairs; the same graph, so the same labels
+        indptr = np.zeros(n_disks + 1, dtype=np.int64)
+        np.cumsum(np.bincount(bonds[:, 0], minlength=n_disks), out=indptr[1:])
+        adjacency = csr_matrix((weights, bonds[:, 1], indptr), shape=(n_disks, n_disks))
+    else:
+        adjacency = csr_matrix((weights, (bonds[:, 0], bonds[:, 1])), shape=(n_disks, n_disks))
     _, labels = connected_components(adjacency, directed=False)
     return labels.astype(np.int64)
 

@@ -70,3 +70,14 @@ def test_malformed_bonds_are_refused(bad):
     with pytest.raises(ValueError):
         fragment_labels(10, bad)
 
+
+
+def test_sorted_and_shuffled_bond_lists_give_the_same_labels():
+    """A list sorted by its first column takes the direct CSR path, any other order the
+    conversion from pairs: the same graph, so the same labels, number for number."""
+    rng = np.random.default_rng(3)
+    bonds = np.sort(rng.integers(0, 400, size=(600, 2)), axis=1)
+    ordered = bonds[np.lexsort((bonds[:, 1], bonds[:, 0]))]
+    shuffled = ordered[rng.permutation(len(ordered))]
+    assert not np.all(shuffled[1:, 0] >= shuffled[:-1, 0])
+    assert np.array_equal(fragment_labels(400, ordered), fragment_labels(400, shuffled))
