@@ -144,7 +144,7 @@ plugin-clean: ## remove build/plugin/
 	$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin clean
 
 ##@ Studies (long; resumable: run them again to continue)
-.PHONY: ensemble lite paper study-onset study-accuracy study-readings redraw-readings study-paper redraw-paper stability verify-contact
+.PHONY: ensemble lite paper study-onset study-accuracy study-dt-switch study-readings redraw-readings study-paper redraw-paper stability verify-contact
 ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~20 min on 2 cores) -> reports/ensemble.md
 	@# its committed archive (results/ensemble/) is unpacked first: only what it lacks runs
 	$(call UNPACK_IF_ARCHIVED,ensemble)
@@ -184,6 +184,9 @@ redraw-readings: ## the readings studies' reports from their committed results/ 
 	    $(PYTHON) -m postproc.report results/$$study --figures figures/$$study || exit 1; fi; done
 
 ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow accuracy_dt_onset $(if $(PLUGIN_BUILT),accuracy_dt_dashpots accuracy_dt_dashpots_lite)
+study-dt-switch: have-yade ## a run started at a small dt and switched to a larger one: bonds and <k> per record (materials/dt_switch.toml) -> results/dt_switch.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/dt_switch.py
+
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md
 	$(MAKE) --no-print-directory stability
 	@# a failed run is a result here (viscel overlaps at 10^-2.5): the charts count it, so go on
