@@ -184,8 +184,9 @@ redraw-readings: ## the readings studies' reports from their committed results/ 
 	    $(PYTHON) -m postproc.report results/$$study --figures figures/$$study || exit 1; fi; done
 
 ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow accuracy_dt_onset $(if $(PLUGIN_BUILT),accuracy_dt_dashpots accuracy_dt_dashpots_lite)
-study-dt-switch: have-yade ## a run started at a small dt and switched to a larger one: bonds and <k> per record (materials/dt_switch.toml) -> results/dt_switch.json
-	cd $(ROOT) && $(YADE) -n -x yade_scripts/dt_switch.py
+DT_SWITCH ?= materials/dt_switch.toml
+study-dt-switch: have-yade ## a run started at a small dt and switched to a larger one: bonds and <k> per record (DT_SWITCH=materials/dt_switch.toml) -> results/<its name>.json
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/dt_switch.py $(DT_SWITCH)
 
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md
 	$(MAKE) --no-print-directory stability

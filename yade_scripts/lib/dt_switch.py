@@ -7,7 +7,7 @@ rigid_clusters start, the switch-on step) stepped in blocks of the variant's bro
 switch_gamma and at dt after it; at every record_interval in gamma the registry is made exact
 (as a record does) and the broken fraction (against the bonds at the first record, as a
 timeseries' row 0) and <k> of the intact bonds are taken. The cases of materials/dt_switch.toml
-run one after another in this process -> results/dt_switch.json and a table on stdout.
+run one after another in this process -> results/<spec's name>.json and a table on stdout.
 """
 import io
 import json
@@ -27,7 +27,6 @@ from yade_scripts.lib.shear_run import ShearRun
 
 O = Omega()
 SPEC = paths.MATERIALS / "dt_switch.toml"
-JSON_NAME = "dt_switch.json"
 
 
 def load_spec(path=SPEC):
@@ -84,8 +83,9 @@ def label(dt_start, switch, dt):
 
 
 def main(argv):
+    source = Path(argv[0]) if argv else SPEC
     try:
-        spec, cases = load_spec(Path(argv[0]) if argv else SPEC)
+        spec, cases = load_spec(source)
         scene = scene_builder.ensure_scene(spec["preset"], spec["seed"])
     except params.ParameterError as error:
         print(f"dt_switch: {error}", file=sys.stderr)
@@ -99,7 +99,7 @@ def main(argv):
         print(f"{label(dt_start, switch, dt):36s} " + "  ".join(f"{g:.3f}: {f:.3%} <k> {k:.0f}" for g, f, k in rows),
               flush=True)
     paths.RESULTS.mkdir(exist_ok=True)
-    target = paths.RESULTS / JSON_NAME
+    target = paths.RESULTS / f"{source.stem}.json"
     target.write_text(json.dumps({"spec": spec, "cases": results, "measured": time.strftime("%Y-%m-%d %H:%M:%S"),
                                   "project_commit": provenance.project_commit()}, indent=1))
     print(f"wrote {target}", file=sys.stderr)
