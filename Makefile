@@ -144,7 +144,7 @@ plugin-clean: ## remove build/plugin/
 	$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin clean
 
 ##@ Studies (long; resumable: run them again to continue)
-.PHONY: ensemble lite paper study-onset study-accuracy study-dt-switch study-readings redraw-readings study-paper redraw-paper stability verify-contact
+.PHONY: ensemble lite paper study-onset study-accuracy study-dt-switch study-impact redraw-impact study-readings redraw-readings study-paper redraw-paper stability verify-contact
 ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~20 min on 2 cores) -> reports/ensemble.md
 	@# its committed archive (results/ensemble/) is unpacked first: only what it lacks runs
 	$(call UNPACK_IF_ARCHIVED,ensemble)
@@ -184,6 +184,14 @@ redraw-readings: ## the readings studies' reports from their committed results/ 
 	    $(PYTHON) -m postproc.report results/$$study --figures figures/$$study || exit 1; fi; done
 
 ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow accuracy_dt_onset $(if $(PLUGIN_BUILT),accuracy_dt_dashpots accuracy_dt_dashpots_lite)
+study-impact: have-yade ## two clusters thrown at each other (both models) and the approach speeds of the sheared scenes' first contacts -> results/impact/, reports/impact.md
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/impact.py
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/approach.py
+	cd $(ROOT) && $(PYTHON) -m postproc.studies.impact
+
+redraw-impact: ## the impact study's report from its committed results/impact/ only (no YADE) -> reports/impact.md
+	cd $(ROOT) && $(PYTHON) -m postproc.studies.impact
+
 DT_SWITCH ?= materials/dt_switch.toml
 study-dt-switch: have-yade ## a run started at a small dt and switched to a larger one: bonds and <k> per record (DT_SWITCH=materials/dt_switch.toml) -> results/<its name>.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/dt_switch.py $(DT_SWITCH)

@@ -1,0 +1,176 @@
+"""The impact study's report: what one collision of two clusters breaks against its speed, the
+speed below which it breaks nothing, and the rate at which the sheared scenes' first contacts cross it.
+
+    python3 -m postproc.studies.impact [ARCHIVE]     (make study-impact, make redraw STUDY=impact)
+
+reads ARCHIVE/impact.json (yade_scripts/lib/impact.py) and ARCHIVE/approach.json
+(yade_scripts/lib/approach.py), default results/impact/, and writes reports/impact.md and
+figures/impact/bonds_against_speed.png. YADE-free.
+"""
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from postproc import paths
+
+ARCHIVE = paths.RESULTS / "impact"
+REPORT = paths.report_file("impact")
+FIGURES = paths.FIGURES / "impact"
+# The scaling estimate the study tests (issue text): the speed that breaks one bond is of order
+# Fn0 / sqrt(m kn); its constants are the material's.
+ESTIMATE = "Fn0 / sqrt(m kn)"
+
+
+def threshold(rows):
+    """(the largest speed below which no case breaks more bonds than its floor, the smallest speed
+    from which every case does); None where the measured speeds do not bracket it."""
+    speeds = sorted({r["speed"] for r in rows if r["speed"] > 0})
+    above = {v: [r["bonds_broken"] - r["floor"] for r in rows if r["speed"] == v] for v in speeds}
+    quiet = [v for v in speeds if max(above[v]) <= 0]
+    below = None
+    for v in speeds:
+        if v not in quiet:
+            break
+        below = v
+    breaking = [v for v in speeds if min(above[v]) > 0]
+    return below, min(breaking, default=None)
+
+
+def crossover_speed(below, breaking):
+    """The threshold speed, as the geometric mean of the bracket; None if either side is missing."""
+    if below is None or breaking is None:
+        return None
+    return math.sqrt(below * breaking)
+
+
+def table_rows(rows, model, impact_parameter):
+    """Per speed: bonds broken above the floor and fragments made (mean, min, max over seeds)."""
+    mine = [r for r in rows if r["model"] == model and r["impact_parameter"] == impact_parameter]
+    out = []
+    for speed in sorted({r["speed"] for r in mine}):
+        these = [r for r in mine if r["speed"] == speed]
+        broken = np.array([r["bonds_broken"] - (r["floor"] if speed > 0 else 0) for r in these], dtype=float)
+        share = np.array([r["bonds_broken"] / r["bonds"] for r in these])
+        made = np.array([r["fragments_made"] for r in these], dtype=float)
+        largest = np.array([r["largest_fragment"] / r["disks"] for r in these])
+        out.append((speed, broken, share, made, largest, len(these)))
+    return out
+
+
+def approach_summary(approach):
+    """Per rate: first contacts, and the median and quartiles of their approach speed in d gamma_dot."""
+    out = {}
+    for log_rate in sorted({r["log_rate"] for r in approach["rows"]}):
+        units = np.array([r["speed_over_d_rate"] for r in approach["rows"] if r["log_rate"] == log_rate])
+        out[log_rate] = {"contacts": len(units), "median": float(np.median(units)),
+                         "quartiles": [float(np.percentile(units, 25)), float(np.percentile(units, 75))],
+                         "closing": float(np.mean(units > 0))}
+    return out
+
+
+def figure(rows, models, target):
+    from postproc.plotting import plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for model in models:
+        for b in sorted({r["impact_parameter"] for r in rows if r["model"] == model}):
+            data = [(s, share.mean()) for s, _, share, _, _, _ in table_rows(rows, model, b) if s > 0]
+            if data:
+                x, y = zip(*data)
+                ax.plot(x, np.maximum(y, 1e-5), marker="o", label=f"{model}, impact parameter {b:g} R")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("relative impact speed V (d / t0)")
+    ax.set_ylabel("share of the bonds broken (floor 1e-5 = none)")
+    ax.legend(fontsize=7)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(target)
+    plt.close(fig)
+
+
+def fmt(x, digits=3):
+    return "-" if x is None else f"{x:.{digits}g}"
+
+
+def build(archive=ARCHIVE):
+    data = json.loads((archive / "impact.json").read_text())
+    approach_path = archive / "approach.json"
+    approach = json.loads(approach_path.read_text()) if approach_path.exists() else None
+    spec, rows = data["spec"], data["rows"]
+    models = list(spec["models"])
+    lines = ["# Impact study: what one collision of two clusters breaks", "",
+             "`make study-impact` (yade_scripts/lib/impact.py, yade_scripts/lib/approach.py; parameters in "
+             "materials/impact.toml); this report: `python3 -m postproc.studies.impact` from results/impact/. "
+             f"Two library clusters of {spec['cluster_disks']} disks, a closest gap of {spec['gap']:g} d, at rest "
+             f"{spec['settle_time']:g} t0, then thrown at each other at relative speed V and followed for "
+             f"gap / V + {spec['contact_time']:g} t0, dt {spec['dt']:g}; bonds broken and fragments made are "
+             "counted from the end of the rest, and the bonds broken at V = 0 over the longest window (the floor: "
+             "bonds that break without an impact) are taken off. Impact parameter 0 is head-on, 1 is half the sum "
+             "of the clusters' radii. Measured " + data.get("measured", "?") + ", commit "
+             + str(data.get("project_commit")) + ".", ""]
+    crossings = {}
+    for model in models:
+        variant = spec["models"][model]["variant"]
+        mine = [r for r in rows if r["model"] == model]
+        below, breaking = threshold(mine)
+        crossings[model] = crossover_speed(below, breaking)
+        seeds = sorted({r["seed"] for r in mine})
+        lines += [f"## {model} (variant {variant}; cluster seeds {', '.join(map(str, seeds))})", "",
+                  f"No impact breaks a bond below V = {fmt(below)} d/t0 (the largest measured speed up to which "
+                  f"none does); every impact breaks bonds from V = {fmt(breaking)}; threshold (geometric mean of "
+                  f"the two) {fmt(crossings[model])} d/t0.", ""]
+        for b in sorted({r["impact_parameter"] for r in mine}):
+            lines += [f"Impact parameter {b:g}:", "",
+                      "| V (d/t0) | runs | bonds broken above the floor: mean (min-max) | share of the bonds | "
+                      "fragments made: mean | largest fragment / disks |", "|---|---|---|---|---|---|"]
+            for speed, broken, share, made, largest, n in table_rows(rows, model, b):
+                label = "0 (floor)" if speed == 0 else f"{speed:.3g}"
+                lines.append(f"| {label} | {n} | {broken.mean():.1f} ({broken.min():.0f}-{broken.max():.0f}) | "
+                             f"{share.mean():.2%} | {made.mean():.1f} | {largest.mean():.2f} |")
+            lines.append("")
+    lines += ["![bonds against speed](../figures/impact/bonds_against_speed.png)", ""]
+    if approach:
+        summary = approach_summary(approach)
+        aspec = approach["spec"]
+        lines += ["## The first cluster contacts of the sheared scenes", "",
+                  f"{aspec['preset']} scene, seeds {', '.join(map(str, aspec['seeds']))}, default run to gamma "
+                  f"{aspec['gamma_max']:g}, scanned every {aspec['check_steps']} steps; the normal approach speed "
+                  "of the two clusters' centres at each pair's first contact, in units of d gamma_dot:", "",
+                  "| gamma_dot* | first contacts | median | quartiles | share closing |", "|---|---|---|---|---|"]
+        for log_rate, s in summary.items():
+            lines.append(f"| 10^{log_rate:g} | {s['contacts']} | {s['median']:.3g} | {s['quartiles'][0]:.3g}-"
+                         f"{s['quartiles'][1]:.3g} | {s['closing']:.0%} |")
+        median = float(np.median([r["speed_over_d_rate"] for r in approach["rows"]]))
+        lines += ["", f"Over all rates the median is {median:.3g} d gamma_dot. A first contact at the median "
+                  "speed crosses an impact's threshold V* at gamma_dot* = V* / (median x d):", ""]
+        for model in models:
+            v = crossings[model]
+            if v is None:
+                lines.append(f"- {model}: the measured speeds do not bracket the threshold.")
+                continue
+            rate = v / median
+            lines.append(f"- {model}: V* = {v:.3g} d/t0, so first contacts break bonds at rates above "
+                         f"gamma_dot* = {rate:.2g} (10^{math.log10(rate):.2f}) and mostly not below it.")
+        lines += ["", "The prediction is read against the onset-against-rate curve of the sheared scenes "
+                  "(docs/findings.md, \"Fragmentation starts early\"): the onset there moves later as the rate "
+                  "falls; a crossover rate inside the studied range says where first contacts stop chipping."]
+    figure(rows, models, FIGURES / "bonds_against_speed.png")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    archive = Path(argv[0]) if argv else ARCHIVE
+    if not (archive / "impact.json").exists():
+        print(f"impact: {archive}/impact.json is missing (make study-impact writes it)", file=sys.stderr)
+        return 2
+    REPORT.parent.mkdir(parents=True, exist_ok=True)
+    REPORT.write_text(build(archive))
+    print(f"wrote {REPORT}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
