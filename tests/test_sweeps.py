@@ -223,10 +223,9 @@ def exact_resume(monkeypatch):
     monkeypatch.setattr(sweeps, "run_defaults", lambda: dict(defaults))
 
 
-def test_plan_costs_a_default_run_at_the_built_scenes_rate_throughout(tmp_path):
-    """A default run keeps its scene between checkpoints: every step at the run loop's rate, though
-    the json has a slower rate after a reload and the line has more steps than sync_steps."""
-    assert sweeps.run_defaults()["exact_resume"] is False
+def plan_with_a_slower_reload(tmp_path):
+    """(make plan's core-hours, the line) for a lite line at 10^-3.5 to gamma 5 (more steps than
+    sync_steps) with the json's run loop at 1e6 disk-steps/s and 0.5e6 after a reload."""
     table = tmp_path / "t.table"
     table.write_text(HEADER + "lite -3.5 0 5\n")
     path = throughput_file(tmp_path, {"lite": 1.0e6})
@@ -236,23 +235,23 @@ def test_plan_costs_a_default_run_at_the_built_scenes_rate_throughout(tmp_path):
     hours, _ = sweeps.plan(table, path)
     (line,) = sweeps.parse_table(table)
     assert line.steps > 2 * sweeps.run_defaults()["sync_steps"]
+    return hours, line
+
+
+def test_plan_costs_a_default_run_at_the_built_scenes_rate_throughout(tmp_path):
+    """A default run keeps its scene between checkpoints: every step at the run loop's rate, though
+    the json has a slower rate after a reload and the line has more steps than sync_steps."""
+    assert sweeps.run_defaults()["exact_resume"] is False
+    hours, line = plan_with_a_slower_reload(tmp_path)
     expected = line.steps / 1.0e6 * sweeps.disks_of("lite") / 3600
     assert abs(hours - expected) < 1e-12 * expected
 
 
 def test_plan_costs_the_steps_after_the_first_reload_at_the_reloaded_rate(tmp_path, exact_resume):
     """exact_resume: a run's first sync_steps run on the built scene, the rest after a reload, slower
-    (the json's reloaded_disk_steps_per_s): a line of 10^-3.5 to gamma 5 has more steps than sync_steps."""
-    table = tmp_path / "t.table"
-    table.write_text(HEADER + "lite -3.5 0 5\n")
-    path = throughput_file(tmp_path, {"lite": 1.0e6})
-    data = json.loads(path.read_text())
-    data["presets"]["lite"]["reloaded_disk_steps_per_s"] = 0.5e6
-    path.write_text(json.dumps(data))
-    hours, _ = sweeps.plan(table, path)
-    (line,) = sweeps.parse_table(table)
+    (the json's reloaded_disk_steps_per_s)."""
+    hours, line = plan_with_a_slower_reload(tmp_path)
     sync = sweeps.run_defaults()["sync_steps"]
-    assert line.steps > 2 * sync
     expected = (sync / 1.0e6 + (line.steps - sync) / 0.5e6) * sweeps.disks_of("lite") / 3600
     assert abs(hours - expected) < 1e-12 * expected
 

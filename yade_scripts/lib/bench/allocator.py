@@ -19,6 +19,7 @@ import time
 
 from postproc import paths
 from yade_scripts.lib import provenance
+from yade_scripts.lib.bench import options
 
 ALLOCATORS = ("glibc", "jemalloc")
 ROUNDS = 3
@@ -81,18 +82,14 @@ def summarise(records):
 
 
 def main(argv):
-    import argparse
     if argv[:1] == ["--child"]:
         child(argv[1], float(argv[2]), int(argv[3]))
         return 0
-    parser = argparse.ArgumentParser(prog="bench_alloc.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("presets", nargs="*", default=["demo", "lite", "paper"])
-    parser.add_argument("--rounds", type=int, default=ROUNDS)
+    parser = options.preset_parser("bench_alloc.py", __doc__.split("\n\n")[0], ["demo", "lite", "paper"], ROUNDS)
     parser.add_argument("--log-rates", default=",".join(str(r) for r in LOG_RATES),
                         help="log10 of the shear rates, comma-separated (default -2.5,-3.5)")
     args = parser.parse_args(argv)
-    from materials import params
-    unknown = [p for p in args.presets if p not in params.read_toml(paths.SCENE_PRESETS)]
+    unknown = options.unknown_presets(args.presets)
     try:
         log_rates = [float(x) for x in args.log_rates.split(",") if x.strip()]
     except ValueError:

@@ -24,6 +24,7 @@ from pathlib import Path
 
 from postproc import paths
 from yade_scripts.lib import provenance
+from yade_scripts.lib.bench import options
 
 THREADS = (1, 2)
 ROUNDS = 3
@@ -101,18 +102,14 @@ def summarise(records):
 
 
 def main(argv):
-    import argparse
     if argv[:1] == ["--child"]:
         child(argv[1], int(argv[2]))
         return 0
-    parser = argparse.ArgumentParser(prog="bench_threads.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("presets", nargs="*", default=["lite", "paper"])
-    parser.add_argument("--rounds", type=int, default=ROUNDS)
+    parser = options.preset_parser("bench_threads.py", __doc__.split("\n\n")[0], ["lite", "paper"], ROUNDS)
     parser.add_argument("--threads", default=",".join(str(n) for n in THREADS),
                         help="thread counts, comma-separated (default 1,2; 1 is always timed: the speed-up's base)")
     args = parser.parse_args(argv)
-    from materials import params
-    unknown = [p for p in args.presets if p not in params.read_toml(paths.SCENE_PRESETS)]
+    unknown = options.unknown_presets(args.presets)
     try:
         counts = sorted({1} | {int(x) for x in args.threads.split(",") if x.strip()})
     except ValueError:
