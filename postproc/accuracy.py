@@ -23,7 +23,14 @@ from postproc.text import fmt
 GAMMA_FROM = 0.5
 ADEQUATE_SIGMAS = 2.0
 OBSERVABLES = ("ln_k", "shear_stress", "alpha", "bond_onset")
-TEXT_LABELS = {"ln_k": "ln<k>", "shear_stress": "-Pxy", "alpha": "alpha", "bond_onset": "bond onset"}
+# The time-step studies also judge the readings made of <k> early in a run (the claims' "<k> starts
+# to fall" and the strain where it halves), which the means from GAMMA_FROM and the bond onset do
+# not see: a larger dt chips disks off in the first records (make study-dt-switch).
+K_READINGS = ("k_onset", "k_half")
+TIME_STEP_OBSERVABLES = OBSERVABLES + K_READINGS
+TEXT_LABELS = {"ln_k": "ln<k>", "shear_stress": "-Pxy", "alpha": "alpha", "bond_onset": "bond onset",
+               "k_onset": "<k> below 90 %", "k_half": "<k> halved"}
+K_HALF_FRACTION = 0.5
 # A difference below this fraction of the values compared is round-off, and counts as none: the
 # same record row's strain, step * dt * rate, differs in its last digits between time steps.
 ROUND_OFF = 1e-9
@@ -42,6 +49,19 @@ def bond_onset(run, horizon=math.inf):
     return g if np.isfinite(g) and g <= horizon else horizon
 
 
+def k_crossing(run, fraction, horizon=math.inf):
+    """The strain where <k> first falls below fraction x <k>(0), censored at the horizon, as the
+    nominal strain of its record row (row k at k x record_interval: the rows of two time steps fall
+    a fraction of a step apart, 1 % of the first row's strain at 10^-2.5); a crossing at the first
+    record after row 0 reads as that row's strain (left-censored: "<= first row")."""
+    horizon = min(horizon, run.gamma_end)
+    g = estimates.onset_strain(run.column("gamma"), estimates.mean_fragment_size(run), fraction)
+    if not (np.isfinite(g) and g <= horizon):
+        return horizon
+    interval = run.record_interval
+    return round(g / interval) * interval
+
+
 def horizon_of(runs):
     """The strain every run reached: a run shared with a longer study reads as the others."""
     return min(r.gamma_end for r in runs)
@@ -52,6 +72,8 @@ def horizon_of(runs):
 PER_RUN = {"ln_k": lambda r, h: transient_mean(r, np.log(estimates.mean_fragment_size(r)), gamma_to=h),
            "shear_stress": lambda r, h: transient_mean(r, estimates.shear_stress(r), gamma_to=h),
            "bond_onset": bond_onset}
+K_PER_RUN = {"k_onset": lambda r, h: k_crossing(r, estimates.ONSET_FRACTION, h),
+             "k_half": lambda r, h: k_crossing(r, K_HALF_FRACTION, h)}
 
 
 def alpha_at_last_snapshot(runs, horizon=math.inf):
@@ -61,25 +83,30 @@ def alpha_at_last_snapshot(runs, horizon=math.inf):
     return fit.alpha, 0.5 * (fit.high - fit.low) / 1.96, strain
 
 
-def observables(runs, horizon=None):
+def observables(runs, horizon=None, k_readings=False):
     """Per observable: (mean, SE) over the runs of one configuration up to the horizon (by default
     the strain all of them reached; a comparison passes the one of all its configurations);
-    its wall time per strain."""
+    its wall time per strain; with k_readings also those of K_READINGS."""
     horizon = horizon_of(runs) if horizon is None else horizon
     log_k, stress, onset = (estimates.estimate_over_runs([fn(r, horizon) for r in runs])
                             for fn in PER_RUN.values())
     alpha, alpha_se, strain = alpha_at_last_snapshot(runs, horizon)
     wall = float(np.mean([r.wall_time_s / r.gamma_reached for r in runs]))
-    return {"ln_k": (log_k.value, log_k.stderr), "shear_stress": (stress.value, stress.stderr),
-            "alpha": (alpha, alpha_se), "bond_onset": (onset.value, onset.stderr), "wall_s_per_strain": wall,
-            "runs": len(runs), "alpha_strain": strain, "horizon": horizon}
+    out = {"ln_k": (log_k.value, log_k.stderr), "shear_stress": (stress.value, stress.stderr),
+           "alpha": (alpha, alpha_se), "bond_onset": (onset.value, onset.stderr), "wall_s_per_strain": wall,
+           "runs": len(runs), "alpha_strain": strain, "horizon": horizon}
+    if k_readings:
+        for key, fn in K_PER_RUN.items():
+            estimate = estimates.estimate_over_runs([fn(r, horizon) for r in runs])
+            out[key] = (estimate.value, estimate.stderr)
+    return out
 
 
-def compare_row(obs, ref, is_reference=False):
+def compare_row(obs, ref, is_reference=False, keys=OBSERVABLES):
     """One configuration's errors against the reference, with their uncertainties and verdict."""
     row = {"wall_s_per_strain": obs["wall_s_per_strain"], "runs": obs["runs"]}
     ok = True
-    for key in OBSERVABLES:
+    for key in keys:
         (value, se), (ref_value, ref_se) = obs[key], ref[key]
         error = 0.0 if same_to_round_off(value, ref_value) else abs(value - ref_value)
         sigma = math.hypot(se, ref_se)

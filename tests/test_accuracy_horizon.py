@@ -119,3 +119,26 @@ def test_paired_differences_follow_a_shift_per_scene_and_snap_round_off(tmp_path
         assert rows[0.2]["paired"][key] == [0.0, 0.0, 0.0, 3], key
     text = "\n".join(accuracy_dt.paired_lines({"-3": comparison}))
     assert "| 10^-3 | 0.2 | 3 | 0 [0, 0] | 1.1e-06 [8.5e-07, 1.3e-06] | 0 [0, 0] |" in text
+
+
+def test_a_dt_that_chips_clusters_at_the_first_rows_is_judged_on_the_k_readings(tmp_path):
+    """dt 0.2 copies whose <k> is cut to 60 % of <k>(0) at rows 1-4 (a few chipped disks, as a larger
+    dt gives at the first records: make study-dt-switch), the rest unchanged: the means from gamma
+    0.5 and the bond onset do not see it, "<k> below 90 %" does (row 1, left-censored, against the
+    reference's own strain), so the dt is not adequate; "<k> halved" is not moved (60 % > 50 %)."""
+    for folder in synthetic_dt_study(tmp_path / "dt"):
+        files, _ = copy_at_dt(folder, 0.2)
+        rows = pd.read_csv(files.timeseries)
+        early = rows.index[1:5]
+        rows.loc[early, "mean_fragment_size"] = 0.6 * rows["mean_fragment_size"].iloc[0]
+        rows.to_csv(files.timeseries, index=False)
+    study = open_study(tmp_path / "dt")
+    (comparison,) = accuracy_dt.measure(study).values()
+    rows = {r["dt"]: r for r in comparison["rows"]}
+    first_row = [r for r in study.used if r.config["dt"] == 0.2][0].record_interval
+    for key in accuracy.OBSERVABLES:
+        assert rows[0.2][key]["error"] == pytest.approx(0.0, abs=1e-12), key
+    assert rows[0.2]["k_onset"]["value"] == pytest.approx(first_row)
+    assert rows[0.2]["k_onset"]["reference"] > 2 * first_row
+    assert rows[0.2]["k_half"]["error"] == pytest.approx(0.0, abs=1e-12)
+    assert not rows[0.2]["adequate"] and comparison["largest_adequate_dt"] == 0.05

@@ -15,7 +15,8 @@ from postproc.studies import accuracy_dt
 from postproc.studies.accuracy_dt import STEM, result_file
 
 LABELS = {"ln_k": r"$\ln\langle k\rangle$", "shear_stress": r"$-P^*_{xy}$", "alpha": r"$\alpha$ of $P(k)$",
-          "bond_onset": r"bond onset $\gamma$"}
+          "bond_onset": r"bond onset $\gamma$", "k_onset": r"$\langle k\rangle$ below 90 %",
+          "k_half": r"$\langle k\rangle$ halved"}
 
 
 def add_arguments(p):

@@ -2,7 +2,8 @@
 
 Reads a study whose runs differ in dt (materials/sweeps/accuracy_dt.table,
 accuracy_dt_lite.table), and per rate compares each dt's ensemble with that
-of the smallest dt (the reference) on the observables of postproc/accuracy.py;
+of the smallest dt (the reference) on the observables of postproc/accuracy.py,
+the readings made of <k> early in a run included (TIME_STEP_OBSERVABLES);
 the largest adequate dt is the largest up to which every dt is adequate (its
 effect below seed-to-seed noise). The dt of each run is the one its run.json
 records. Writes figures/<study>/speed_accuracy_dt.json (the numbers; the
@@ -14,7 +15,8 @@ import json
 import sys
 
 from postproc import cli, pairing, paths
-from postproc.accuracy import OBSERVABLES, PER_RUN, ROUND_OFF, TEXT_LABELS, compare_row, error_text, horizon_of, observables
+from postproc.accuracy import (K_PER_RUN, PER_RUN, ROUND_OFF, TEXT_LABELS, TIME_STEP_OBSERVABLES, compare_row, error_text,
+                               horizon_of, observables)
 from postproc.runs import group_by
 from postproc.text import fmt, fmt_interval, link, table
 
@@ -41,7 +43,7 @@ def compare(by_config, main_variant, references):
     for dt, variant in sorted(by_config, key=lambda k: (k[1] != main_variant, k)):
         obs = by_config[(dt, variant)]
         row = dict(dt=dt, horizon=obs["horizon"],
-                   **compare_row(obs, references[(dt, variant)], (dt, variant) == reference))
+                   **compare_row(obs, references[(dt, variant)], (dt, variant) == reference, TIME_STEP_OBSERVABLES))
         if variant != main_variant:
             row["variant"] = variant
         rows.append(row)
@@ -54,7 +56,7 @@ def paired_differences(runs, reference, horizon):
     """Per observable of PER_RUN, read to the horizon: [mean of a run minus the reference's run on
     the same scene, 95 % low, high, pairs] (pairing.paired_by_scene). Signed, and without the
     scene-to-scene spread the two ensembles share."""
-    read_to_horizon = {k: (lambda r, fn=fn: fn(r, horizon)) for k, fn in PER_RUN.items()}
+    read_to_horizon = {k: (lambda r, fn=fn: fn(r, horizon)) for k, fn in {**PER_RUN, **K_PER_RUN}.items()}
     return pairing.paired_by_scene(runs, reference, read_to_horizon)
 
 
@@ -84,8 +86,9 @@ def measure(study, min_gamma=None):
         configs = group_by(runs, lambda r: (r.config["dt"], r.config["variant"]))
         reference = configs[reference_key(configs, main_variant)]
         horizons = {key: min(horizon_of(rs), horizon_of(reference)) for key, rs in configs.items()}
-        reference_at = {h: observables(reference, h) for h in set(horizons.values())}  # once per strain read to
-        comparison = compare({key: reference_at[horizons[key]] if rs is reference else observables(rs, horizons[key])
+        reference_at = {h: observables(reference, h, k_readings=True) for h in set(horizons.values())}  # once per strain
+        comparison = compare({key: reference_at[horizons[key]] if rs is reference
+                              else observables(rs, horizons[key], k_readings=True)
                               for key, rs in configs.items()}, main_variant,
                              {key: reference_at[horizons[key]] for key in configs})
         for row in comparison["rows"]:
@@ -139,11 +142,13 @@ def dt_study_lines(accuracy, output):
     if not accuracy.exists():
         return [f"Time step against accuracy ({accuracy.parent.name}): not measured yet (`make study-accuracy`).", ""]
     data = json.loads(accuracy.read_text())
+    # a json written before the <k> readings were compared has only the others
+    keys = [k for k in TIME_STEP_OBSERVABLES if all(k in r for c in data.values() for r in c["rows"])]
     rows = []
     for cell, comparison in data.items():
         for r in comparison["rows"]:
             rows.append([cell_text(cell, comparison), dt_text(r), fmt(r.get("horizon", comparison.get("horizon")), 2),
-                         r["runs"], fmt(r["wall_s_per_strain"]), *(error_text(r[k]) for k in OBSERVABLES),
+                         r["runs"], fmt(r["wall_s_per_strain"]), *(error_text(r[k]) for k in keys),
                          "yes" if r["adequate"] else "no"])
     chosen = ", ".join(f"{cell_text(k, v)}: {fmt(v['largest_adequate_dt'])}" for k, v in data.items())
     png = accuracy.with_suffix(".png")
@@ -152,7 +157,7 @@ def dt_study_lines(accuracy, output):
             f"with twice the combined seed-to-seed standard error; largest dt whose "
             f"errors all stay within it (and all smaller dts too): {chosen}.", "",
             table(["gamma_dot*", "dt", "to gamma", "runs", "wall s per unit strain",
-                   *(f"error of {TEXT_LABELS[k]}" for k in OBSERVABLES), "adequate"], rows), "",
+                   *(f"error of {TEXT_LABELS[k]}" for k in keys), "adequate"], rows), "",
             *paired_lines(data),
             f"![speed against accuracy]({link(png, output)})", ""]
 
@@ -169,14 +174,16 @@ def paired_text(entry):
 
 def paired_lines(data):
     """The same comparisons paired by scene: each run minus the reference's run of the same seed."""
-    rows = [[cell_text(cell, comparison), dt_text(r), r["paired"]["ln_k"][3], *(paired_text(r["paired"][k]) for k in PER_RUN)]
+    keys = [k for k in TIME_STEP_OBSERVABLES if k in PER_RUN or k in K_PER_RUN]
+    rows = [[cell_text(cell, comparison), dt_text(r), r["paired"]["ln_k"][3],
+             *(paired_text(r["paired"][k]) if k in r["paired"] else "n/a" for k in keys)]
             for cell, comparison in data.items() for r in comparison["rows"] if "paired" in r]
     if not rows:
         return []
     return ["Paired by scene (each run minus the reference's run on the same scene, read to the same "
             "strain; mean and 95 % interval, Student's t; n/a where runs do not pair): an interval that "
             "excludes 0 is an effect of dt, however small against the seed noise above.", "",
-            table(["gamma_dot*", "dt", "pairs", *(f"{TEXT_LABELS[k]} difference" for k in PER_RUN)], rows), ""]
+            table(["gamma_dot*", "dt", "pairs", *(f"{TEXT_LABELS[k]} difference" for k in keys)], rows), ""]
 
 
 def report_section(output, source, stability=None):
