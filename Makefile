@@ -38,7 +38,7 @@ STUDY_OF = $(basename $(notdir $(1)))
 UNPACK_IF_ARCHIVED = if [ -d $(ROOT)/results/$(1) ]; then $(MAKE) --no-print-directory unpack STUDY=$(1) || exit 1; fi
 TOML_VALUE = $(shell $(PYTHON) -c 'import tomllib; print(tomllib.load(open("$(ROOT)/$(1)", "rb"))["$(2)"])')
 
-.PHONY: help deps have-yade demo test scene run sweep summary figures report plan slurm reference
+.PHONY: help deps have-yade demo test test-fast scene run sweep summary figures report plan slurm reference
 
 help: ## this list
 	@awk 'BEGIN {FS = ":.*## "} /^##@ / {printf "\n%s\n", substr($$0, 5)} \
@@ -50,8 +50,11 @@ demo: deps ## the default study on all cores: 6 demo runs to gamma 5 -> figures/
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/demo.table
 	$(MAKE) --no-print-directory figures report STUDY=demo
 
-test: deps ## the test suite: real YADE runs, ~3 min on 2 cores
+test: deps ## the test suite: real YADE runs, ~8-11 min on 2 cores
 	cd $(ROOT) && $(PYTHON) -m pytest -q -p no:cacheprovider tests
+
+test-fast: ## the tests that need no YADE (YADE kept out of reach: a test that needs it fails), ~1 min
+	cd $(ROOT) && TEST_FAST=1 $(PYTHON) -m pytest -q -p no:cacheprovider -m "not yade" tests
 
 ##@ Runs, sweeps and their outputs
 deps: ## install the Debian packages the study needs (only what is missing)

@@ -18,8 +18,9 @@ from postproc import paths
 from yade_scripts.lib import hand_built_scenes
 from yade_scripts.lib.bench import allocator
 
-pytestmark = pytest.mark.skipif(not paths.JEMALLOC.exists(),
-                                reason=f"{paths.JEMALLOC} is missing (Debian libjemalloc2: make deps installs it)")
+pytestmark = [pytest.mark.yade,
+              pytest.mark.skipif(not paths.JEMALLOC.exists(),
+                                 reason=f"{paths.JEMALLOC} is missing (Debian libjemalloc2: make deps installs it)")]
 
 
 @pytest.fixture(scope="module")

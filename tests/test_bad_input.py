@@ -13,6 +13,8 @@ from postproc import paths
 from postproc.runfolder import RunFolder
 from yade_scripts.lib import hand_built_scenes
 
+pytestmark = [pytest.mark.yade]
+
 
 def shear(run_file):
     return subprocess.run(["yade", "-n", "-x", str(paths.YADE_SCRIPTS / "shear.py"), str(run_file)],

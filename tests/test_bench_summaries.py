@@ -6,6 +6,8 @@ import pytest
 from postproc.studies.impact import crossover_speed, threshold
 from yade_scripts.lib.bench import threads, throughput
 
+pytestmark = [pytest.mark.yade]
+
 DISKS = 1000
 
 

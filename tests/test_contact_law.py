@@ -10,6 +10,8 @@ import pytest
 from materials import params
 from yade_scripts.lib import pair_checks
 
+pytestmark = [pytest.mark.yade]
+
 
 @pytest.mark.parametrize("variant_name", params.variant_names(pair_checked=True))
 @pytest.mark.parametrize("check_name", list(pair_checks.ALL_CHECKS))

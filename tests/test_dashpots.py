@@ -8,6 +8,8 @@ from yade_scripts.lib import dashpot_pair_checks, dashpots, hand_built_scenes, s
 from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.shear_run import ShearRun
 
+pytestmark = [pytest.mark.yade]
+
 O = Omega()
 
 

@@ -7,7 +7,11 @@ more than 10 % at the fast speed and nothing above the floor at the slow one: a 
 did not happen (clusters not thrown, or thrown apart) breaks nothing, and one that breaks bonds
 below 2e-3 d/t0 would contradict the measured threshold by a factor of two in speed.
 """
+import pytest
+
 from yade_scripts.lib import impact
+
+pytestmark = [pytest.mark.yade]
 
 
 def test_a_fast_impact_shatters_and_a_slow_one_breaks_nothing():

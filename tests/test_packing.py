@@ -16,6 +16,8 @@ from postproc import paths
 from postproc.fragments import fragment_stats
 from yade_scripts.lib import cluster_packing
 
+pytestmark = [pytest.mark.yade]
+
 N_TEST = 250
 
 

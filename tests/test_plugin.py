@@ -40,6 +40,8 @@ from yade_scripts.lib.shear_run import ShearRun
 
 from shear_processes import SHEAR, yade_run
 
+pytestmark = [pytest.mark.yade]
+
 O = Omega()
 ROOT = Path(__file__).resolve().parent.parent
 WHY = contact_law.why_compiled_laws_missing()

@@ -16,6 +16,8 @@ from postproc.runfolder import SNAPSHOT_KEYS, TIMESERIES_COLUMNS
 
 import regression_reference  # tests/ (on sys.path under pytest; 'tests' would be YADE's own package)
 
+pytestmark = [pytest.mark.yade]
+
 EXACT = ("step", "intact_bonds", "fragments", "largest_fragment", "bonds_broken")
 RELATIVE = 1e-9
 

@@ -20,6 +20,8 @@ from yade_scripts.lib import scene_builder
 
 from shear_processes import kill_after_a_checkpoint, yade_run
 
+pytestmark = [pytest.mark.yade]
+
 RATE = 10 ** -2.5
 GAMMA = 2.0
 SEEDS = (0, 1, 2, 3)

@@ -20,6 +20,8 @@ from materials import params
 from postproc import paths
 from yade_scripts.lib import cluster_packing, scene_builder
 
+pytestmark = [pytest.mark.yade]
+
 SMALL_SCENE = dict(n_small=2, N_small=250, n_large=2, N_large=500)
 
 

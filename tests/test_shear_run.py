@@ -18,6 +18,8 @@ from yade_scripts.lib.shear_run import RunError, ShearRun
 
 from shear_processes import kill_after_a_checkpoint, yade_run
 
+pytestmark = [pytest.mark.yade]
+
 
 def write_run(tmp_path, name, scene_path, **keys):
     keys = dict({"scene": str(scene_path), "output": str(tmp_path / name)}, **keys)

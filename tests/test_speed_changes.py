@@ -25,6 +25,8 @@ from yade_scripts.lib import hand_built_scenes, run_config
 
 from shear_processes import SHEAR, kill_after_a_checkpoint, yade_run
 
+pytestmark = [pytest.mark.yade]
+
 # exact_resume: these changes are about reloaded scenes, which only the exact mode makes between checkpoints
 KEYS = {"shear_rate": 0.01, "start": "affine", "exact_resume": True, "sync_steps": 200}
 # One thread sums the same forces in a different order: the differences measured on this run

@@ -19,6 +19,8 @@ from yade_scripts.lib import bond_network, hand_built_scenes, run_config, stabil
 from yade_scripts.lib.scene_builder import Scene
 from yade_scripts.lib.shear_run import RunError, ShearRun
 
+pytestmark = [pytest.mark.yade]
+
 # YADE's dashpot uses the relative velocity times d/(d - overlap) (measured, see
 # stability.py); at the collision's v dt <= 1.5e-3 d this moves the en = 1 crossing
 # by < 2e-4 t0 (d en/d dt = 2 + 2 dt = 3.5 near the limit, en shifted by b * 1.5e-3 / 2).

@@ -118,6 +118,7 @@ def make_sweep(table, *extra):
                           capture_output=True, text=True, timeout=600)
 
 
+@pytest.mark.yade
 def test_make_sweep_runs_what_is_missing_reports_failures_and_never_redoes(study_table):
     """Two tiny runs and one bad one (a variant the run refuses): the good ones finish,
     the bad one is reported failed with its log; a second make does nothing."""
@@ -137,6 +138,7 @@ def test_make_sweep_runs_what_is_missing_reports_failures_and_never_redoes(study
     assert f"sweep_run.py {table.relative_to(paths.ROOT) if table.is_relative_to(paths.ROOT) else table}" in second.stdout
 
 
+@pytest.mark.yade
 def test_slurm_array_runs_two_lines(study_table, tmp_path):
     reason = slurm_cluster.ensure_installed()
     if reason:
@@ -359,6 +361,7 @@ def test_plan_with_a_number_or_an_unusable_file(tmp_path, capsys):
     assert "holds no run-loop throughput" in capsys.readouterr().err
 
 
+@pytest.mark.yade
 def test_a_raised_gamma_max_extends_the_finished_run(study_table):
     """Edit gamma_max in a table: make sweep extends the finished run in its own folder
     (never 'done' without running, never a new run from gamma 0)."""
@@ -381,6 +384,7 @@ def test_a_raised_gamma_max_extends_the_finished_run(study_table):
     assert len(rows) == 1 + 5 and rows_before == 1 + 3, rows
 
 
+@pytest.mark.yade
 def test_a_run_that_stopped_while_running_is_started_not_failed(study_table):
     # a run being extended, or one killed mid-run, records status "running": the next
     # sweep resumes it, so summary must not call it failed
@@ -394,6 +398,7 @@ def test_a_run_that_stopped_while_running_is_started_not_failed(study_table):
     assert sweeps.run_status(line) == "failed"
 
 
+@pytest.mark.yade
 def test_a_run_copied_into_another_study_is_that_studys_run_and_extends_there(study_table):
     """Two tables with a line of the same identity share a run: its folder copied into the
     other study counts there (not 'differs'), and a larger gamma_max there extends the copy,

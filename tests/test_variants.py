@@ -18,6 +18,8 @@ from yade_scripts.lib.pair_checks import PairScene
 from yade_scripts.lib.shear_run import ShearRun
 from yade_scripts.lib.shear_run import steps as run_steps
 
+pytestmark = [pytest.mark.yade]
+
 O = Omega()
 
 
