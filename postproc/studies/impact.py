@@ -61,14 +61,23 @@ def table_rows(rows, model, impact_parameter):
 
 
 def approach_summary(approach):
-    """Per rate: first contacts, and the median and quartiles of their approach speed in d gamma_dot."""
+    """Per rate: first contacts, the share of them closing (positive normal approach speed), and the
+    median and quartiles of the closing ones' speed in d gamma_dot (a contact made while the two
+    clusters slide past or part is no impact)."""
     out = {}
     for log_rate in sorted({r["log_rate"] for r in approach["rows"]}):
         units = np.array([r["speed_over_d_rate"] for r in approach["rows"] if r["log_rate"] == log_rate])
-        out[log_rate] = {"contacts": len(units), "median": float(np.median(units)),
-                         "quartiles": [float(np.percentile(units, 25)), float(np.percentile(units, 75))],
-                         "closing": float(np.mean(units > 0))}
+        closing = units[units > 0]
+        out[log_rate] = {"contacts": len(units), "closing": float(np.mean(units > 0)),
+                         "median": float(np.median(closing)),
+                         "quartiles": [float(np.percentile(closing, 25)), float(np.percentile(closing, 75))]}
     return out
+
+
+def closing_median(approach):
+    """The median approach speed of the closing first contacts over every rate, in d gamma_dot."""
+    units = np.array([r["speed_over_d_rate"] for r in approach["rows"]])
+    return float(np.median(units[units > 0]))
 
 
 def figure(rows, models, target):
@@ -124,7 +133,7 @@ def build(archive=ARCHIVE):
         for b in sorted({r["impact_parameter"] for r in mine}):
             lines += [f"Impact parameter {b:g}:", "",
                       "| V (d/t0) | runs | bonds broken above the floor: mean (min-max) | share of the bonds | "
-                      "fragments made: mean | largest fragment / disks |", "|---|---|---|---|---|---|"]
+                      "fragments made: mean | largest fragment / disks (0.5: a whole cluster) |", "|---|---|---|---|---|---|"]
             for speed, broken, share, made, largest, n in table_rows(rows, model, b):
                 label = "0 (floor)" if speed == 0 else f"{speed:.3g}"
                 lines.append(f"| {label} | {n} | {broken.mean():.1f} ({broken.min():.0f}-{broken.max():.0f}) | "
@@ -137,14 +146,17 @@ def build(archive=ARCHIVE):
         lines += ["## The first cluster contacts of the sheared scenes", "",
                   f"{aspec['preset']} scene, seeds {', '.join(map(str, aspec['seeds']))}, default run to gamma "
                   f"{aspec['gamma_max']:g}, scanned every {aspec['check_steps']} steps; the normal approach speed "
-                  "of the two clusters' centres at each pair's first contact, in units of d gamma_dot:", "",
-                  "| gamma_dot* | first contacts | median | quartiles | share closing |", "|---|---|---|---|---|"]
+                  "of the two clusters' centres at each pair's first contact, in units of d gamma_dot, over the "
+                  "contacts that close (the others are made while the clusters slide past or part):", "",
+                  "| gamma_dot* | first contacts | share closing | median of the closing | their quartiles |",
+                  "|---|---|---|---|---|"]
         for log_rate, s in summary.items():
-            lines.append(f"| 10^{log_rate:g} | {s['contacts']} | {s['median']:.3g} | {s['quartiles'][0]:.3g}-"
-                         f"{s['quartiles'][1]:.3g} | {s['closing']:.0%} |")
-        median = float(np.median([r["speed_over_d_rate"] for r in approach["rows"]]))
-        lines += ["", f"Over all rates the median is {median:.3g} d gamma_dot. A first contact at the median "
-                  "speed crosses an impact's threshold V* at gamma_dot* = V* / (median x d):", ""]
+            lines.append(f"| 10^{log_rate:g} | {s['contacts']} | {s['closing']:.0%} | {s['median']:.3g} | "
+                         f"[{s['quartiles'][0]:.3g}, {s['quartiles'][1]:.3g}] |")
+        median = closing_median(approach)
+        lines += ["", f"Over both rates the closing contacts' median is {median:.3g} d gamma_dot (the speeds scale "
+                  "with the rate, as the flow's do). A first contact at that speed crosses an impact's threshold "
+                  "V* at gamma_dot* = V* / (median x d):", ""]
         for model in models:
             v = crossings[model]
             if v is None:
@@ -153,9 +165,15 @@ def build(archive=ARCHIVE):
             rate = v / median
             lines.append(f"- {model}: V* = {v:.3g} d/t0, so first contacts break bonds at rates above "
                          f"gamma_dot* = {rate:.2g} (10^{math.log10(rate):.2f}) and mostly not below it.")
-        lines += ["", "The prediction is read against the onset-against-rate curve of the sheared scenes "
-                  "(docs/findings.md, \"Fragmentation starts early\"): the onset there moves later as the rate "
-                  "falls; a crossover rate inside the studied range says where first contacts stop chipping."]
+        known = [math.log10(v / median) for v in crossings.values() if v is not None]
+        if known:
+            low, high = min(known), max(known)
+            where = f"10^{low:.1f}" if abs(high - low) < 0.05 else f"10^{low:.1f} to 10^{high:.1f}"
+            lines += ["", f"So the crossover lies at {where}, inside the paper's range of rates (10^-5 to 10^-2.5): "
+                      "faster, most first contacts are impacts that chip their clusters; slower, most are not. That "
+                      "is where the onset of the sheared scenes moves from the first records towards gamma ~0.5 "
+                      "(docs/findings.md, \"Fragmentation starts early\"); the slow-rate runs at scale are to check "
+                      "it there."]
     figure(rows, models, FIGURES / "bonds_against_speed.png")
     return "\n".join(lines) + "\n"
 
