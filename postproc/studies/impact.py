@@ -68,7 +68,9 @@ def approach_summary(approach):
     for log_rate in sorted({r["log_rate"] for r in approach["rows"]}):
         units = np.array([r["speed_over_d_rate"] for r in approach["rows"] if r["log_rate"] == log_rate])
         closing = units[units > 0]
+        strains = [r["gamma"] for r in approach["rows"] if r["log_rate"] == log_rate]
         out[log_rate] = {"contacts": len(units), "closing": float(np.mean(units > 0)),
+                         "median_strain": float(np.median(strains)),
                          "median": float(np.median(closing)),
                          "quartiles": [float(np.percentile(closing, 25)), float(np.percentile(closing, 75))]}
     return out
@@ -148,10 +150,11 @@ def build(archive=ARCHIVE):
                   f"{aspec['gamma_max']:g}, scanned every {aspec['check_steps']} steps; the normal approach speed "
                   "of the two clusters' centres at each pair's first contact, in units of d gamma_dot, over the "
                   "contacts that close (the others are made while the clusters slide past or part):", "",
-                  "| gamma_dot* | first contacts | share closing | median of the closing | their quartiles |",
-                  "|---|---|---|---|---|"]
+                  "| gamma_dot* | first contacts | their median strain | share closing | median of the closing | "
+                  "their quartiles |", "|---|---|---|---|---|---|"]
         for log_rate, s in summary.items():
-            lines.append(f"| 10^{log_rate:g} | {s['contacts']} | {s['closing']:.0%} | {s['median']:.3g} | "
+            lines.append(f"| 10^{log_rate:g} | {s['contacts']} | {s['median_strain']:.2g} | {s['closing']:.0%} | "
+                         f"{s['median']:.3g} | "
                          f"[{s['quartiles'][0]:.3g}, {s['quartiles'][1]:.3g}] |")
         median = closing_median(approach)
         lines += ["", f"Over both rates the closing contacts' median is {median:.3g} d gamma_dot (the speeds scale "
