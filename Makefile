@@ -120,8 +120,10 @@ redraw: ## figures and report of a study from its archive only, no YADE: make re
 
 # made on first use by measuring the presets of TABLE (make bench-throughput adds the others)
 TABLE_PRESETS = $(shell cd $(ROOT) && PYTHONPATH=$(ROOT):$(YADE_PY) $(PYTHON) -c 'from yade_scripts.lib import sweeps; \
-  print(*dict.fromkeys(line.preset for line in sweeps.parse_table("$(TABLE)")))')
+  print(*dict.fromkeys(line.preset for line in sweeps.parse_table("$(TABLE)")))' 2>/dev/null)
 results/throughput.json:
+	@# a bad table says so in one line before anything is measured (its presets would come out empty)
+	@cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py names $(TABLE) > /dev/null
 	$(MAKE) --no-print-directory bench-throughput PRESETS="$(TABLE_PRESETS)"
 
 ##@ Optional: the compiled dashpot law (never needed: deps, demo and test work without it)

@@ -244,6 +244,9 @@ def test_kill_9_and_resume_of_a_default_run_loses_and_repeats_nothing(tmp_path, 
     ("variant", "nope", "'variant' = 'nope' is not a variant of materials/variants.toml"),
     ("start", "sideways", "'start' = 'sideways' must be one of"),
     ("sort_trigger", "sometimes", "'sort_trigger' = 'sometimes' must be one of"),
+    # above 1 the guard would let any dt through: refused, time_step_guard = false says so on purpose
+    ("stability_fraction", 3.0, "'stability_fraction' = 3.0 must be in (0, 1]"),
+    ("time_step_guard", "no", "'time_step_guard' = 'no' must be true or false"),
     ("snapshot_strains", [0.0, 9.0], "'snapshot_strains' = [0.0, 9.0] has strains beyond gamma_max"),
     ("colour", "red", "unknown key 'colour'"),
     ("scene", "/nonexistent/scene.npz", "'scene' = '/nonexistent/scene.npz' is not a readable scene file"),
@@ -308,7 +311,7 @@ def test_an_unstable_time_step_stops_the_run_with_a_clear_message(tmp_path, scen
     """dt = 1.5 t0 is beyond the critical step (0.73 t0): the run must stop, keep its rows
     and say why, instead of writing garbage."""
     path = write_run(tmp_path, "unstable", scenes["lattice"][0], shear_rate=0.01, gamma_max=1.0, dt=1.5,
-                     stability_fraction=10.0, start="affine")
+                     time_step_guard=False, start="affine")
     with pytest.raises(RunError, match="numerical failure at gamma"):
         run_in_process(path)
     out = tmp_path / "unstable"

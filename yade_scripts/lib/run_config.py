@@ -36,7 +36,7 @@ IDENTITY_KEYS = ("shear_rate", "dt", "start", "record_interval", "seed")
 # uninterrupted self exactly.
 BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "exact_resume", "sync_steps", "sorted_reloads",
                     "sort_trigger", "max_overlap", "max_kinetic_energy_per_disk", "max_energy_gain",
-                    "energy_check_steps", "stability_fraction")
+                    "energy_check_steps", "stability_fraction", "time_step_guard")
 # The values of bookkeeping keys added later, for the folders recorded before them.
 BEFORE_THE_KEY = {"sorted_reloads": False, "sort_trigger": "absolute", "exact_resume": True}
 # The collider's re-sort trigger (contact_law.resolve_sort_trigger): auto, YADE's own
@@ -121,6 +121,7 @@ class RunConfig:
     max_energy_gain: float
     energy_check_steps: int
     stability_fraction: float
+    time_step_guard: bool
     vtk: bool
 
     def as_dict(self):
@@ -244,11 +245,14 @@ def load_run_config(path):
         if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value <= 0:
             _fail(path, key, value, "must be a positive number")
         merged[key] = float(value)
+    if merged["stability_fraction"] > 1:
+        _fail(path, "stability_fraction", merged["stability_fraction"],
+              "must be in (0, 1]: a fraction of the critical step (time_step_guard = false steps past it on purpose)")
     if merged["start"] not in STARTS:
         _fail(path, "start", merged["start"], f"must be one of {', '.join(STARTS)}")
     if merged["sort_trigger"] not in SORT_TRIGGERS:
         _fail(path, "sort_trigger", merged["sort_trigger"], f"must be one of {', '.join(SORT_TRIGGERS)}")
-    for key in ("vtk", "sorted_reloads", "exact_resume"):
+    for key in ("vtk", "sorted_reloads", "exact_resume", "time_step_guard"):
         if not isinstance(merged[key], bool):
             _fail(path, key, merged[key], "must be true or false")
     strains = merged["snapshot_strains"]
@@ -263,7 +267,7 @@ def load_run_config(path):
         _fail(path, "scene", merged["scene"], "is not a readable scene file (build it: make scene)")
     material = params.load_material(resolve(merged["material"]))
     limit, one_contact, network = stability_limit(material, scene, merged["stability_fraction"], variant)
-    if merged["dt"] > limit:
+    if merged["time_step_guard"] and merged["dt"] > limit:
         _fail(path, "dt", merged["dt"], f"is above the stability limit {limit:.3g} t0 ({merged['stability_fraction']} "
                                         f"x the smaller critical step of one contact, {one_contact:.3g}, and of the "
                                         f"scene's bond network, {network:.3g}"

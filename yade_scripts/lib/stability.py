@@ -61,7 +61,7 @@ _SECTIONS = {
     "binary_collision": ("approach_speed", "contact_phase", "phase_extremes", "energy_gain_threshold",
                          "dt_low", "dt_high", "resolution", "max_steps"),
     "bonded_pair": ("gap", "tangential_speed", "steps", "growth_threshold", "dt_low", "dt_high", "resolution"),
-    "sheared_cluster": ("shear_rate", "start", "duration", "record_steps", "stability_fraction", "dt_low", "dt_high",
+    "sheared_cluster": ("shear_rate", "start", "duration", "record_steps", "time_step_guard", "dt_low", "dt_high",
                         "resolution", "spurious_breakage", "demo_preset", "demo_seed", "spectrum_max_disks", "lattice"),
 }
 
@@ -367,7 +367,7 @@ def write_run_file(folder, scene_path, material, variant, dt, sc):
             "variant": variant.name, "seed": int(scene.metadata["spec"]["seed"]), "dt": dt,
             "shear_rate": sc["shear_rate"], "gamma_max": sc["shear_rate"] * sc["duration"],
             "record_interval": per_step * sc["record_steps"], "start": sc["start"], "snapshot_strains": [],
-            "stability_fraction": sc["stability_fraction"]}
+            "time_step_guard": sc["time_step_guard"]}
     path = folder / "run.toml"
     path.write_text("".join(f"{key} = {json.dumps(value)}\n" for key, value in keys.items()))
     return path
