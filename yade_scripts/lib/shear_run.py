@@ -231,6 +231,18 @@ class ShearRun:
             O.loadTmp(SYNC_SLOT)
             compact_scene()
 
+    def checkpoint_at_record(self, done, due):
+        """At a record before the end: the default run saves a checkpoint when one is due;
+        exact_resume reloads at its sync points, writing the checkpoint there if due, and
+        takes none elsewhere. Returns whether a checkpoint was written."""
+        if self.config.exact_resume:
+            if done % self.sync_steps:
+                return False
+            self.sync(checkpoint=due)
+        elif due:
+            self.save_checkpoint()
+        return due
+
     def save_checkpoint(self):
         """Write checkpoint_<iter>.yade.gz; exact_resume: then reload the scene from it (see sync).
         A save leaves the scene in memory as it was (tests/test_shear_run.py: a run that saves at
@@ -416,14 +428,8 @@ class ShearRun:
                 if record_due:
                     self.record(handle)
                     now_s = time.time()
-                    at_sync = self.config.exact_resume and done % self.sync_steps == 0
-                    due = (done < self.steps_total and now_s - last_checkpoint >= self.config.checkpoint_interval_s
-                           and (at_sync or not self.config.exact_resume))
-                    if at_sync and done < self.steps_total:
-                        self.sync(checkpoint=due)
-                    elif due:
-                        self.save_checkpoint()
-                    if due:
+                    due = now_s - last_checkpoint >= self.config.checkpoint_interval_s
+                    if done < self.steps_total and self.checkpoint_at_record(done, due):
                         # a killed run keeps its wall time, and shows when it last made progress
                         self.write_run_json(wall_time_s=self.wall_time(), last_checkpoint=now(),
                                             steps_done=self.steps_done(), gamma_reached=self.gamma())
