@@ -12,7 +12,7 @@ from pathlib import Path
 from yade import Omega
 
 from postproc import paths
-from yade_scripts.lib import run_config, shear_run
+from yade_scripts.lib import run_config, shear_run, sweeps
 from yade_scripts.lib.bond_registry import cohesive_law
 from yade_scripts.lib.shear_run import ShearRun
 
@@ -116,6 +116,13 @@ def event_costs(config, repeats=3):
     return costs
 
 
+def sync_share(events, defaults, seconds_per_step):
+    """A sync reload's cost over the stepping between two of them; 0 for a default run, which keeps
+    its scene (sweeps.reload_every)."""
+    every = sweeps.reload_every(defaults)
+    return 0.0 if every is None else events["sync"] / (every * seconds_per_step)
+
+
 def amortized_overhead(seconds_per_step, events, defaults, rate):
     """Each event's cost as a fraction of the stepping time between two of its occurrences
     in a run at this rate with the default schedule (run_defaults.toml)."""
@@ -124,8 +131,7 @@ def amortized_overhead(seconds_per_step, events, defaults, rate):
     return {
         "startup_energy_check": events["startup_energy_check"] / (steps_per_run * seconds_per_step),
         "snapshot": events["snapshot"] * len(snapshot_strains) / (steps_per_run * seconds_per_step),
-        # a default run keeps its scene: only exact_resume reloads at every sync point
-        "sync": events["sync"] / (defaults["sync_steps"] * seconds_per_step) if defaults["exact_resume"] else 0.0,
+        "sync": sync_share(events, defaults, seconds_per_step),
         "checkpoint": events["checkpoint"] / defaults["checkpoint_interval_s"],
     }
 
@@ -189,8 +195,7 @@ def study_overhead(lines, measured, defaults):
         steps_per_row = max(1, round(defaults["record_interval"] / (line.shear_rate * defaults["dt"])))
         steps = line.gamma_max / (line.shear_rate * defaults["dt"])
         snapshots = sum(1 for g in defaults["snapshot_strains"] if g <= line.gamma_max)
-        syncs = events["sync"] / (defaults["sync_steps"] * step_s) if defaults["exact_resume"] else 0.0
-        share = (row_cost / (steps_per_row * step_s) + syncs
+        share = (row_cost / (steps_per_row * step_s) + sync_share(events, defaults, step_s)
                  + (snapshots * events["snapshot"] + events["startup_energy_check"]) / (steps * step_s)
                  + events["checkpoint"] / defaults["checkpoint_interval_s"])
         total_steps += steps
