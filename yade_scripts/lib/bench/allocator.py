@@ -13,7 +13,6 @@ tests/test_allocator.py.
 import json
 import os
 import statistics
-import subprocess
 import sys
 import time
 
@@ -52,13 +51,9 @@ def child(preset, log_rate, steps):
 
 
 def spawn(allocator, preset, log_rate, steps):
-    done = subprocess.run(["yade", "-n", "-x", str(ENTRY), "--child", preset, repr(log_rate), str(steps)],
-                          env=environment(allocator), cwd=paths.ROOT, capture_output=True, text=True)
-    lines = [line for line in done.stdout.splitlines() if line.startswith("ALLOCATOR_BLOCKS ")]
-    if done.returncode != 0 or not lines:
-        raise RuntimeError(f"bench-alloc: the {allocator} process for {preset} at 10^{log_rate} failed:\n"
-                           f"{done.stderr[-2000:]}")
-    answer = json.loads(lines[-1].split(" ", 1)[1])
+    answer = options.child_answer(["-x", str(ENTRY), "--child", preset, repr(log_rate), str(steps)],
+                                  environment(allocator), "ALLOCATOR_BLOCKS",
+                                  f"bench-alloc: the {allocator} process for {preset} at 10^{log_rate} failed")
     if answer["allocator"] != allocator:
         raise RuntimeError(f"bench-alloc: asked for {allocator}, the process ran {answer['allocator']}")
     return answer

@@ -1,5 +1,8 @@
-"""The command line the per-preset benchmarks share: presets and rounds (YADE-free)."""
+"""What the per-preset benchmarks share (YADE-free): their command line (presets and rounds) and the
+YADE processes of their own that they time blocks in, each answering one JSON line."""
 import argparse
+import json
+import subprocess
 
 from materials import params
 from postproc import paths
@@ -11,6 +14,16 @@ def preset_parser(prog, description, default_presets, rounds):
     parser.add_argument("presets", nargs="*", default=list(default_presets))
     parser.add_argument("--rounds", type=int, default=rounds)
     return parser
+
+
+def child_answer(yade_args, env, marker, failure):
+    """Run `yade -n <yade_args>` from the repository root and return the JSON of its last stdout line
+    that starts with `marker` and a space; RuntimeError(failure + its stderr) when it fails or says none."""
+    done = subprocess.run(["yade", "-n", *yade_args], env=env, cwd=paths.ROOT, capture_output=True, text=True)
+    lines = [line for line in done.stdout.splitlines() if line.startswith(marker + " ")]
+    if done.returncode != 0 or not lines:
+        raise RuntimeError(f"{failure}:\n{done.stderr[-2000:]}")
+    return json.loads(lines[-1].split(" ", 1)[1])
 
 
 def unknown_presets(presets):

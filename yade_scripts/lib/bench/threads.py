@@ -16,7 +16,6 @@ import json
 import os
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -43,18 +42,12 @@ def child(preset, steps):
     """In a YADE process started with -j N: one timed run-loop block; one JSON line on stdout."""
     from yade import Omega
     from yade_scripts.lib import scene_builder
-    from yade_scripts.lib.bench import benchmarks, throughput
+    from yade_scripts.lib.bench import throughput
     scene = scene_builder.ensure_scene(preset, 0)
     folder = Path(tempfile.mkdtemp(prefix="threads_"))
     try:
-        run = benchmarks.TimedShearRun(throughput.block_config(scene, folder, steps, 10 ** LOG_RATE))
-        run.out.mkdir(parents=True, exist_ok=True)
-        run.build()
-        with open(run.timeseries, "a") as handle:
-            run.record(handle)
-        start, cpu = time.perf_counter(), time.process_time()
-        run.loop()
-        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+        run = throughput.prepared_run(throughput.block_config(scene, folder, steps, 10 ** LOG_RATE))
+        wall, cpu = throughput.wall_and_cpu(run.loop)
         series = run.timeseries.read_bytes()
     finally:
         shutil.rmtree(folder, ignore_errors=True)
@@ -65,12 +58,9 @@ def child(preset, steps):
 
 
 def spawn(threads, preset, steps):
-    done = subprocess.run(["yade", "-n", "-j", str(threads), "-x", str(ENTRY), "--child", preset, str(steps)],
-                          env=environment(threads), cwd=paths.ROOT, capture_output=True, text=True)
-    lines = [line for line in done.stdout.splitlines() if line.startswith("THREADS_BLOCK ")]
-    if done.returncode != 0 or not lines:
-        raise RuntimeError(f"bench-threads: the {threads}-thread process for {preset} failed:\n{done.stderr[-2000:]}")
-    answer = json.loads(lines[-1].split(" ", 1)[1])
+    answer = options.child_answer(["-j", str(threads), "-x", str(ENTRY), "--child", preset, str(steps)],
+                                  environment(threads), "THREADS_BLOCK",
+                                  f"bench-threads: the {threads}-thread process for {preset} failed")
     if answer["threads"] != threads:
         raise RuntimeError(f"bench-threads: asked for {threads} threads, the process ran {answer['threads']}")
     return answer

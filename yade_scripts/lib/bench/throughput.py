@@ -67,7 +67,7 @@ from yade import Omega
 from materials import params
 from postproc import paths
 from yade_scripts.lib import contact_law, scene_builder, shear_run
-from yade_scripts.lib.bench import benchmarks, lammps_peer
+from yade_scripts.lib.bench import benchmarks, lammps_peer, options
 
 O = Omega()
 RATE = benchmarks.BENCH_RATE
@@ -96,7 +96,7 @@ def block_config(scene, folder, steps, rate=RATE, **keys):
     return benchmarks.bench_config(scene, folder, steps * rate * dt, rate, energy_check_steps=0, dt=dt, **keys)
 
 
-def _timed(action):
+def wall_and_cpu(action):
     start, cpu = time.perf_counter(), time.process_time()
     action()
     return time.perf_counter() - start, time.process_time() - cpu
@@ -105,44 +105,48 @@ def _timed(action):
 def bare_block(config):
     run = benchmarks.ShearRun(config)
     run.build()
-    wall, cpu = _timed(lambda: O.run(run.steps_total, True))
+    wall, cpu = wall_and_cpu(lambda: O.run(run.steps_total, True))
     run.registry.refresh()
     return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "intact_bonds": len(run.registry.bonds)}
 
 
-def run_loop_block(config, reload=False):
+def prepared_run(config, reload=False):
+    """A TimedShearRun built (and reloaded once if asked) with its row 0 written, which is once per
+    run, not per step: its seconds are not counted."""
     run = benchmarks.TimedShearRun(config)
     run.out.mkdir(parents=True, exist_ok=True)
     run.build()
     if reload:
         run.sync(checkpoint=False)
-    with open(run.timeseries, "a") as handle:  # row 0: once per run, not per step
+    with open(run.timeseries, "a") as handle:
         run.record(handle)
     run.inside["seconds_in_rows"] = 0.0
-    wall, cpu = _timed(run.loop)
-    return {"steps": run.steps_total, "wall_s": wall, "cpu_s": cpu, "rows": run.state["rows"] - 1,
-            "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds)}
+    return run
+
+
+def loop_result(run, steps, wall, cpu, **extra):
+    """A timed block of the run loop, as the summaries read it."""
+    return {"steps": steps, "wall_s": wall, "cpu_s": cpu, "rows": run.state["rows"] - 1,
+            "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds), **extra}
+
+
+def run_loop_block(config, reload=False):
+    run = prepared_run(config, reload)
+    return loop_result(run, run.steps_total, *wall_and_cpu(run.loop))
 
 
 def checkpointed_block(config, checkpoints):
     """The run loop to the block's end with `checkpoints` checkpoints at equal shares of its steps,
     taken as the run's mode takes them; the seconds inside them are left out of the times."""
-    run = benchmarks.TimedShearRun(config)
-    run.out.mkdir(parents=True, exist_ok=True)
-    run.build()
-    with open(run.timeseries, "a") as handle:
-        run.record(handle)
-    run.inside["seconds_in_rows"] = 0.0
+    run = prepared_run(config)
     total, wall, cpu = run.steps_total, 0.0, 0.0
     for part in range(1, checkpoints + 2):
         run.steps_total = total * part // (checkpoints + 1)
-        seconds = _timed(run.loop)
+        seconds = wall_and_cpu(run.loop)
         wall, cpu = wall + seconds[0], cpu + seconds[1]
         if part <= checkpoints:
             run.save_checkpoint()
-    return {"steps": total, "wall_s": wall, "cpu_s": cpu, "rows": run.state["rows"] - 1,
-            "seconds_in_rows": run.inside["seconds_in_rows"], "intact_bonds": len(run.registry.bonds),
-            "checkpoints": checkpoints}
+    return loop_result(run, total, wall, cpu, checkpoints=checkpoints)
 
 
 def child(preset, steps, log_rate, checkpoints):
@@ -154,13 +158,9 @@ def child(preset, steps, log_rate, checkpoints):
 
 def process_block(preset, steps, rate, checkpoints):
     """checkpointed_block in a YADE process of its own (child), one thread."""
-    done = subprocess.run(["yade", "-n", "-x", str(ENTRY), "--child", preset, str(steps), repr(math.log10(rate)),
-                           str(checkpoints)], cwd=paths.ROOT, capture_output=True, text=True,
-                          env=dict(os.environ, OMP_NUM_THREADS="1"))
-    lines = [line for line in done.stdout.splitlines() if line.startswith("THROUGHPUT_BLOCK ")]
-    if done.returncode != 0 or not lines:
-        raise RuntimeError(f"bench-throughput: the process block of {preset} failed:\n{done.stderr[-2000:]}")
-    return json.loads(lines[-1].split(" ", 1)[1])
+    return options.child_answer(["-x", str(ENTRY), "--child", preset, str(steps), repr(math.log10(rate)),
+                                 str(checkpoints)], dict(os.environ, OMP_NUM_THREADS="1"), "THROUGHPUT_BLOCK",
+                                f"bench-throughput: the process block of {preset} failed")
 
 
 def reloaded_block(config, compacted=False):
