@@ -9,9 +9,7 @@ positive when they close. In units of d gamma_dot the speeds are the flow's, so 
 spec should agree; the impact study's threshold speed over their median gives the rate below
 which a first contact breaks no bond. -> results/impact/approach.json.
 """
-import io
 import json
-import shutil
 import sys
 import tempfile
 import time
@@ -21,8 +19,7 @@ import numpy as np
 from yade import Omega
 
 from materials import params
-from yade_scripts.lib import impact, provenance, run_config, scene_builder, shear_run
-from yade_scripts.lib.shear_run import ShearRun
+from yade_scripts.lib import impact, provenance, scene_builder, shear_run
 
 O = Omega()
 JSON_NAME = "approach.json"
@@ -33,14 +30,10 @@ def first_contacts(preset, seed, log_rate, gamma_max, check_steps):
     scene_path = scene_builder.ensure_scene(preset, seed)
     scene = scene_builder.load_scene(scene_path)
     rate = 10 ** log_rate
-    folder = Path(tempfile.mkdtemp(prefix="approach_"))
-    try:
-        keys = {"scene": str(scene_path), "shear_rate": rate, "gamma_max": gamma_max, "output": str(folder / "run"),
-                "snapshot_strains": [], "progress_interval_s": 1e9, "seed": int(seed)}
-        (folder / "run.toml").write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in keys.items()))
-        run = ShearRun(run_config.load_run_config(folder / "run.toml"), log=io.StringIO())
-        run.out.mkdir(parents=True)
-        run.build()
+    with tempfile.TemporaryDirectory(prefix="approach_") as folder:
+        keys = {"scene": str(scene_path), "shear_rate": rate, "gamma_max": gamma_max, "snapshot_strains": [],
+                "progress_interval_s": 1e9, "seed": int(seed)}
+        run = shear_run.built_in(folder, keys)
         cluster = np.asarray(scene.cluster_id)
         masses = np.asarray(scene.masses)
         clusters = int(cluster.max()) + 1
@@ -58,8 +51,6 @@ def first_contacts(preset, seed, log_rate, gamma_max, check_steps):
             if new:
                 found += [(run.gamma(), *speed) for speed in approach_speeds(new, cluster, masses, clusters)]
         return found
-    finally:
-        shutil.rmtree(folder, ignore_errors=True)
 
 
 def approach_speeds(interactions, cluster, masses, clusters):
@@ -100,8 +91,10 @@ def main(argv):
             rows += [{"log_rate": log_rate, "seed": seed, "gamma": g, "clusters": [a, b], "speed": v,
                       "speed_over_d_rate": v / (material.diameter_small * rate)} for g, a, b, v in found]
             units = np.array([r["speed_over_d_rate"] for r in rows if r["log_rate"] == log_rate and r["seed"] == seed])
+            closing = units[units > 0]
             print(f"{spec['preset']} seed {seed} 10^{log_rate}: {len(found)} first contacts to gamma "
-                  f"{spec['gamma_max']}, approach speed median {np.median(units):.3g} d gamma_dot "
+                  f"{spec['gamma_max']}, {len(closing)} closing at a median "
+                  f"{np.median(closing) if len(closing) else float('nan'):.3g} d gamma_dot "
                   f"({time.time() - begin:.0f} s)", file=sys.stderr, flush=True)
     impact.ARCHIVE.mkdir(parents=True, exist_ok=True)
     target = impact.ARCHIVE / JSON_NAME

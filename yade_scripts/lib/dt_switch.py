@@ -9,9 +9,7 @@ switch_gamma and at dt after it; at every record_interval in gamma the registry 
 timeseries' row 0) and <k> of the intact bonds are taken. The cases of materials/dt_switch.toml
 run one after another in this process -> results/<spec's name>.json and a table on stdout.
 """
-import io
 import json
-import shutil
 import sys
 import tempfile
 import time
@@ -23,7 +21,6 @@ from materials import params
 from postproc import paths
 from postproc.fragments import fragment_stats
 from yade_scripts.lib import provenance, run_config, scene_builder, shear_run
-from yade_scripts.lib.shear_run import ShearRun
 
 O = Omega()
 SPEC = paths.MATERIALS / "dt_switch.toml"
@@ -41,20 +38,16 @@ def load_spec(path=SPEC):
 def run_case(scene, spec, dt_start, switch, dt):
     """[(gamma, broken fraction, <k>)] at each record of one case."""
     rate = 10 ** spec["log_rate"]
-    folder = Path(tempfile.mkdtemp(prefix="dt_switch_"))
-    try:
+    with tempfile.TemporaryDirectory(prefix="dt_switch_") as folder:
         # the run file only builds the scene: its dt is the start's; stability_fraction 1 lets the
         # case step at dt above the default guard's half of the critical step, as a switch would
-        keys = {"scene": str(scene), "shear_rate": rate, "gamma_max": spec["gamma_max"], "output": str(folder / "run"),
-                "dt": dt_start, "record_interval": spec["record_interval"], "snapshot_strains": [],
-                "progress_interval_s": 1e9, "stability_fraction": 1.0, "seed": spec["seed"]}
-        (folder / "run.toml").write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in keys.items()))
-        config = run_config.load_run_config(folder / "run.toml")
-        for step in {dt_start, dt}:
-            run_config.load_run_config(_with_dt(folder, keys, step))  # each dt within the stability limit
-        run = ShearRun(config, log=io.StringIO())
-        run.out.mkdir(parents=True)
-        run.build()
+        keys = {"scene": str(scene), "shear_rate": rate, "gamma_max": spec["gamma_max"], "dt": dt_start,
+                "record_interval": spec["record_interval"], "snapshot_strains": [], "progress_interval_s": 1e9,
+                "stability_fraction": 1.0, "seed": spec["seed"]}
+        run = shear_run.built_in(folder, keys)
+        limit = run_config.stability_limit(run.material, scene, keys["stability_fraction"], run.variant)[0]
+        if dt > limit:
+            raise params.ParameterError(f"dt {dt} is above the scene's critical step {limit:.3g} t0")
         run.registry.refresh()
         first, disks, check = len(run.registry.bonds), len(O.bodies), run.check_steps
         rows, next_row = [], spec["record_interval"]
@@ -68,14 +61,6 @@ def run_case(scene, spec, dt_start, switch, dt):
                 rows.append((run.gamma(), (first - len(bonds)) / first, fragment_stats(disks, bonds).mean_size))
                 next_row += spec["record_interval"]
         return rows
-    finally:
-        shutil.rmtree(folder, ignore_errors=True)
-
-
-def _with_dt(folder, keys, dt):
-    path = folder / f"check_{dt}.toml"
-    path.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in dict(keys, dt=dt).items()))
-    return path
 
 
 def label(dt_start, switch, dt):

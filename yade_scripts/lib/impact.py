@@ -13,10 +13,7 @@ which an impact breaks no bond is the largest measured speed at which no case br
 that floor. Every case's counts go to results/impact/impact.json (committed: reports/impact.md
 is drawn from it and from the approach speeds of yade_scripts/lib/approach.py).
 """
-import io
 import json
-import math
-import shutil
 import sys
 import tempfile
 import time
@@ -30,8 +27,7 @@ from materials import params
 from postproc import paths
 from postproc.fragments import fragment_stats
 from postproc.studies.impact import threshold
-from yade_scripts.lib import cluster_packing, provenance, run_config, scene_builder, shear_run
-from yade_scripts.lib.shear_run import ShearRun
+from yade_scripts.lib import cluster_packing, provenance, scene_builder, shear_run
 
 O = Omega()
 SPEC = paths.MATERIALS / "impact.toml"
@@ -103,16 +99,12 @@ def _separation_at_gap(clusters, offset, gap):
 
 def run_case(spec, variant, seed, impact_parameter, speed, window):
     """Bonds broken and fragments made in one impact (speed 0: the floor over `window` t0)."""
-    folder = Path(tempfile.mkdtemp(prefix="impact_"))
-    try:
-        scene, _, _ = pair_scene(spec, seed, impact_parameter, folder / "pair.npz")
-        keys = {"scene": str(folder / "pair.npz"), "shear_rate": REST_RATE, "gamma_max": 1.0,
-                "output": str(folder / "run"), "dt": spec["dt"], "variant": variant, "start": "rest",
-                "snapshot_strains": [], "progress_interval_s": 1e9, "seed": int(seed), "energy_check_steps": 0}
-        (folder / "run.toml").write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in keys.items()))
-        run = ShearRun(run_config.load_run_config(folder / "run.toml"), log=io.StringIO())
-        run.out.mkdir(parents=True)
-        run.build()
+    with tempfile.TemporaryDirectory(prefix="impact_") as folder:
+        scene, _, _ = pair_scene(spec, seed, impact_parameter, Path(folder) / "pair.npz")
+        keys = {"scene": str(Path(folder) / "pair.npz"), "shear_rate": REST_RATE, "gamma_max": 1.0, "dt": spec["dt"],
+                "variant": variant, "start": "rest", "snapshot_strains": [], "progress_interval_s": 1e9,
+                "seed": int(seed), "energy_check_steps": 0}
+        run = shear_run.built_in(folder, keys)
         O.cell.velGrad = Matrix3.Zero
         disks = len(O.bodies)
         shear_run.steps(int(round(spec["settle_time"] / spec["dt"])))
@@ -133,8 +125,6 @@ def run_case(spec, variant, seed, impact_parameter, speed, window):
         return {"bonds_broken": bonds_before - len(run.registry.bonds), "bonds": bonds_before,
                 "fragments_made": stats.n_fragments - fragments_before, "largest_fragment": stats.largest,
                 "steps": steps + int(round(spec["settle_time"] / spec["dt"])), "disks": disks}
-    finally:
-        shutil.rmtree(folder, ignore_errors=True)
 
 
 def cases(spec):

@@ -9,11 +9,13 @@ start, so that a resumed run takes its rows where an uninterrupted one does, and
 in the exact_resume mode repeats it to the byte (see sync).
 """
 import dataclasses
+import io
 import json
 import math
 import os
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import yade
@@ -31,7 +33,7 @@ from yade_scripts.lib.contact_law import (ContactModel, check_dashpot_engine, co
                                           sort_trigger_engine)
 from yade_scripts.lib.energy_balance import CHECKED_LAWS, EnergyBalance
 from yade_scripts.lib.provenance import allocator, now, project_commit
-from yade_scripts.lib.run_config import BEFORE_THE_KEY, BOOKKEEPING_KEYS, identity_hash, resolve, same_run
+from yade_scripts.lib.run_config import BEFORE_THE_KEY, BOOKKEEPING_KEYS, identity_hash, load_run_config, resolve, same_run
 
 O = Omega()
 CELL_DEPTH = 10.0  # in d: the periodic cell must be deeper than twice the largest Aabb
@@ -461,6 +463,18 @@ class ShearRun:
               f"({100 * done / self.steps_total:.1f} %), {rate:.0f} steps/s, "
               f"{rate * len(O.bodies):.2e} disk-steps/s, {len(self.registry.bonds)} bonds, "
               f"about {left / 60:.1f} min left", file=self.log, flush=True)
+
+
+def built_in(folder, keys):
+    """A ShearRun of the run-file keys (its output folder/run, no progress log), written to
+    folder/run.toml, checked as any run file is, and built: for the studies that step a run's scene
+    with their own loop (dt_switch, impact, approach)."""
+    path = Path(folder) / "run.toml"
+    path.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in dict(keys, output=str(Path(folder) / "run")).items()))
+    run = ShearRun(load_run_config(path), log=io.StringIO())
+    run.out.mkdir(parents=True)
+    run.build()
+    return run
 
 
 def prepare(config, program):
