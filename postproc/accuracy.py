@@ -42,11 +42,16 @@ def transient_mean(run, values, gamma_from=GAMMA_FROM, gamma_to=math.inf):
     return float(np.mean(values[inside])) if inside.any() else math.nan
 
 
+def censored(run, strain, horizon, snap=lambda g: g):
+    """strain (snap(strain) if given) where it is finite and within the horizon (and the run's end),
+    else that bound: a run that does not get there reads as where it stopped being read."""
+    horizon = min(horizon, run.gamma_end)
+    return snap(strain) if np.isfinite(strain) and strain <= horizon else horizon
+
+
 def bond_onset(run, horizon=math.inf):
     """The strain where the onset fraction of the bonds is broken, censored at the horizon."""
-    horizon = min(horizon, run.gamma_end)
-    g = estimates.broken_onset_strain(run.column("gamma"), estimates.broken_fraction(run))
-    return g if np.isfinite(g) and g <= horizon else horizon
+    return censored(run, estimates.broken_onset_strain(run.column("gamma"), estimates.broken_fraction(run)), horizon)
 
 
 def k_crossing(run, fraction, horizon=math.inf):
@@ -54,12 +59,9 @@ def k_crossing(run, fraction, horizon=math.inf):
     nominal strain of its record row (row k at k x record_interval: the rows of two time steps fall
     a fraction of a step apart, 1 % of the first row's strain at 10^-2.5); a crossing at the first
     record after row 0 reads as that row's strain (left-censored: "<= first row")."""
-    horizon = min(horizon, run.gamma_end)
-    g = estimates.onset_strain(run.column("gamma"), estimates.mean_fragment_size(run), fraction)
-    if not (np.isfinite(g) and g <= horizon):
-        return horizon
     interval = run.record_interval
-    return round(g / interval) * interval
+    return censored(run, estimates.onset_strain(run.column("gamma"), estimates.mean_fragment_size(run), fraction),
+                    horizon, lambda g: round(g / interval) * interval)
 
 
 def horizon_of(runs):
