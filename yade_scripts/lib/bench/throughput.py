@@ -77,7 +77,7 @@ DASHPOT_STEPS = {"demo": 189, "lite": 63}  # paper: not timed unless asked (--da
 DASHPOT_VARIANT = "bond_dashpots"
 COMPILED_DASHPOT_VARIANT = "bond_dashpots_compiled"
 ROUNDS = 3
-DEFAULT_VENV = paths.RESULTS / "lammps_venv"
+DEFAULT_VENV = paths.ROOT / "build" / "lammps_venv"  # throw-away, git-ignored with build/; not in results/
 LOOPS = ("bare", "run_loop", "run_loop_process", "default_run", "reloaded", "reloaded_unsorted", "run_loop_plugin", "reloaded_compacted",
          "bond_dashpots", "bond_dashpots_compiled", "lammps")
 # LAMMPS's neighbour skins timed beside the matched one (lammps_peer.SKIN), in d
@@ -477,7 +477,7 @@ def main(argv):
     parser.add_argument("--rounds", type=int)
     parser.add_argument("--no-lammps", action="store_true", help="leave the LAMMPS peer out")
     parser.add_argument("--venv", default=os.environ.get("LAMMPS_VENV", str(DEFAULT_VENV)),
-                        help="the LAMMPS venv (made if missing; default results/lammps_venv or $LAMMPS_VENV)")
+                        help="the LAMMPS venv (made if missing; default build/lammps_venv or $LAMMPS_VENV)")
     parser.add_argument("--dashpots-everywhere", action="store_true",
                         help="also time the bond-dashpot variant on presets other than demo and lite")
     parser.add_argument("--log-rate", type=float, default=math.log10(RATE),
