@@ -5,8 +5,7 @@ Demo scene, gamma_dot* = 10^-2.5 to gamma 2 (the rate where bonds break fastest)
 uninterrupted; seed 0 killed with SIGKILL after a checkpoint near gamma 0.6 and resumed. The resumed
 rows follow another force-summation order from the checkpoint on, a perturbation that grows in
 the sheared flow; measured here, at gamma 2 the resumed readings equal the uninterrupted ones but
-for -Pxy (1e-7 of the seeds' standard deviation), and in runs to gamma 3 (five seeds) they differed
-by 0-8 % of it. The test allows one standard deviation of four seeds: a resume that lost or repeated
+for -Pxy (1e-7 of the seeds' standard deviation). The test allows one standard deviation of four seeds: a resume that lost or repeated
 strain, or restarted the scene, would move the readings by a seed's spread or more (or fail the
 row check), while the growing round-off stays far below it.
 """

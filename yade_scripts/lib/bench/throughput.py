@@ -16,8 +16,7 @@ fastest rate of the studies, where rows are densest (--log-rate for another, wri
   reloads (every 20 000 steps), snapshots and checkpoints;
 - default_run and its comparator run_loop_process: the run loop as a real run has it, one
   scene in a fresh YADE process of its own (the in-process blocks build each scene on the
-  heap the block before freed: their speed varies 20 % with that, and a block after saves
-  came out 0.76-0.96 of one without on lite, which processes of their own do not repeat);
+  heap the block before freed, and their speed varies by up to 20 % with it);
   default_run takes two checkpoints as a default run takes them (exact_resume false: a save,
   the scene kept in memory) at a third and two thirds of its steps, run_loop_process none;
   both over PROCESS_BLOCKS times the block's steps, the checkpoints' own seconds left out
