@@ -101,6 +101,32 @@ def figure(rows, models, target):
     plt.close(fig)
 
 
+def time_step_lines(archive, spec, rows):
+    """The collisions around the threshold again at a smaller dt (ARCHIVE/impact_dt.json, from
+    materials/impact_dt.toml), beside the same cases of the study: is its dt adequate for them?"""
+    path = archive / "impact_dt.json"
+    if not path.exists():
+        return []
+    check = json.loads(path.read_text())
+    lines = [f"## The time step ({paths.display(path)})", "",
+             f"The same collisions at dt {check['spec']['dt']:g} against the study's {spec['dt']:g}: bonds broken "
+             "above the floor (fragments made).", "",
+             f"| model | cluster seed | impact parameter | V (d/t0) | dt {check['spec']['dt']:g} | dt {spec['dt']:g} |",
+             "|---|---|---|---|---|---|"]
+    for r in (r for r in check["rows"] if r["speed"] > 0):
+        same = [q for q in rows if (q["model"], q["seed"], q["impact_parameter"], q["speed"]) ==
+                (r["model"], r["seed"], r["impact_parameter"], r["speed"])]
+        study = (f"{same[0]['bonds_broken'] - same[0]['floor']} ({same[0]['fragments_made']})" if same else "not run")
+        lines.append(f"| {r['model']} | {r['seed']} | {r['impact_parameter']:g} | {r['speed']:.3g} | "
+                     f"{r['bonds_broken'] - r['floor']} ({r['fragments_made']}) | {study} |")
+    below, breaking = threshold(check["rows"])
+    models = {r["model"] for r in check["rows"]}
+    same = all(threshold([q for q in rows if q["model"] == m]) == (below, breaking) for m in models)
+    lines += ["", f"At dt {check['spec']['dt']:g} no bond breaks below {fmt(below)} d/t0 and bonds break from "
+              f"{fmt(breaking)}: {'the same bracket as' if same else 'another bracket than'} at the study's dt.", ""]
+    return lines
+
+
 def fmt(x, digits=3):
     return "-" if x is None else f"{x:.{digits}g}"
 
@@ -142,6 +168,7 @@ def build(archive=ARCHIVE):
                              f"{share.mean():.2%} | {made.mean():.1f} | {largest.mean():.2f} |")
             lines.append("")
     lines += ["![bonds against speed](../figures/impact/bonds_against_speed.png)", ""]
+    lines += time_step_lines(archive, spec, rows)
     if approach:
         summary = approach_summary(approach)
         aspec = approach["spec"]

@@ -171,7 +171,7 @@ def main(argv):
         below, breaking = threshold(mine)
         summary[name] = {"no_break_below": below, "breaks_from": breaking}
     ARCHIVE.mkdir(parents=True, exist_ok=True)
-    target = ARCHIVE / JSON_NAME
+    target = ARCHIVE / (JSON_NAME if source == SPEC else f"{source.stem}.json")  # another spec: its own file
     target.write_text(json.dumps({"spec": spec, "rows": rows, "summary": summary,
                                   "measured": time.strftime("%Y-%m-%d %H:%M:%S"),
                                   "project_commit": provenance.project_commit()}, indent=1))
