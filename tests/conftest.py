@@ -3,7 +3,7 @@
 Markers (pytest.ini): `yade` for a test that runs YADE, in this process or another. `make test-fast`
 (TEST_FAST=1, -m "not yade") runs the rest with YADE out of reach: importing it fails and a `yade`
 command exits at once, so that a test that needs YADE and is not marked fails loudly there; a
-module marked as a whole (pytestmark = pytest.mark.yade) is not even collected.
+module marked as a whole (pytestmark = [pytest.mark.yade, ...]) is not even collected.
 """
 import os
 import stat
