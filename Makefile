@@ -50,7 +50,7 @@ demo: deps ## the default study on all cores: 6 demo runs to gamma 5 -> figures/
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/demo.table
 	$(MAKE) --no-print-directory figures report STUDY=demo
 
-test: deps ## the test suite: real YADE runs, ~9 min on 2 cores
+test: deps ## the test suite: real YADE runs, ~9-11 min on 2 cores
 	cd $(ROOT) && $(PYTHON) -m pytest -q -p no:cacheprovider tests
 
 test-fast: ## the tests that need no YADE (YADE kept out of reach: a test that needs it fails), ~1 min
