@@ -51,12 +51,10 @@ def child(preset, log_rate, steps):
 
 
 def spawn(allocator, preset, log_rate, steps):
-    answer = options.child_answer(["-x", str(ENTRY), "--child", preset, repr(log_rate), str(steps)],
-                                  environment(allocator), "ALLOCATOR_BLOCKS",
-                                  f"bench-alloc: the {allocator} process for {preset} at 10^{log_rate} failed")
-    if answer["allocator"] != allocator:
-        raise RuntimeError(f"bench-alloc: asked for {allocator}, the process ran {answer['allocator']}")
-    return answer
+    return options.child_answer(["-x", str(ENTRY), "--child", preset, repr(log_rate), str(steps)],
+                                environment(allocator), "ALLOCATOR_BLOCKS",
+                                f"bench-alloc: the {allocator} process for {preset} at 10^{log_rate} failed",
+                                {"allocator": allocator})
 
 
 def summarise(records):

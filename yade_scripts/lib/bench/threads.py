@@ -58,12 +58,9 @@ def child(preset, steps):
 
 
 def spawn(threads, preset, steps):
-    answer = options.child_answer(["-j", str(threads), "-x", str(ENTRY), "--child", preset, str(steps)],
-                                  environment(threads), "THREADS_BLOCK",
-                                  f"bench-threads: the {threads}-thread process for {preset} failed")
-    if answer["threads"] != threads:
-        raise RuntimeError(f"bench-threads: asked for {threads} threads, the process ran {answer['threads']}")
-    return answer
+    return options.child_answer(["-j", str(threads), "-x", str(ENTRY), "--child", preset, str(steps)],
+                                environment(threads), "THREADS_BLOCK",
+                                f"bench-threads: the {threads}-thread process for {preset} failed", {"threads": threads})
 
 
 def summarise(records):
