@@ -28,12 +28,13 @@ endif
 # 1.1-1.25x faster once a run's heap is reused (1.07x a whole lite run), with identical
 # results (make bench-alloc; tests/test_allocator.py).
 # make ... JEMALLOC= turns it off.
-# the file is postproc/paths.py's JEMALLOC (tests/test_allocator.py checks they agree)
+# the file is postproc/base/paths.py's JEMALLOC (tests/test_allocator.py checks they agree)
 JEMALLOC ?= /usr/lib/x86_64-linux-gnu/libjemalloc.so.2
 ifneq ($(wildcard $(JEMALLOC)),)
 export LD_PRELOAD := $(strip $(JEMALLOC) $(filter-out $(JEMALLOC),$(LD_PRELOAD)))
 endif
 STUDY_OF = $(basename $(notdir $(1)))
+SCENE_FILE = scenes/$(1)_seed$(shell printf %02d $(2)).npz
 # shell text: resume study $(1) from its archive in results/ when it has one (make unpack)
 UNPACK_IF_ARCHIVED = if [ -d $(ROOT)/results/$(1) ]; then $(MAKE) --no-print-directory unpack STUDY=$(1) || exit 1; fi
 TOML_VALUE = $(shell $(PYTHON) -c 'import tomllib; print(tomllib.load(open("$(ROOT)/$(1)", "rb"))["$(2)"])')
@@ -69,6 +70,7 @@ have-yade:
 
 scene: have-yade ## build a scene: make scene PRESET=paper SEED=0 -> scenes/<preset>_seed<NN>.npz
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/build_scene.py $(PRESET) $(SEED)
+	cd $(ROOT) && $(PYTHON) -m postproc.figures.scene $(call SCENE_FILE,$(PRESET),$(SEED))
 
 run: have-yade ## shear one run: make run RUN=path/to/run.toml (resumes if interrupted, extends if gamma_max grew)
 	@test -n "$(RUN)" || { echo "make run: give RUN=path/to/run.toml"; exit 2; }
@@ -76,7 +78,7 @@ run: have-yade ## shear one run: make run RUN=path/to/run.toml (resumes if inter
 
 sweep: have-yade ## run every line of TABLE (make -j N sweep TABLE=...): only what is missing, failed or short
 	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py makefile $(TABLE) >/dev/null
-	cd $(ROOT) && $(MAKE) --no-print-directory -k -f runs/$(call STUDY_OF,$(TABLE))/sweep.mk all YADE=$(YADE) || true
+	cd $(ROOT) && $(MAKE) --no-print-directory -k -f runs/$(call STUDY_OF,$(TABLE))/sweep.mk all YADE=$(YADE) PYTHON=$(PYTHON) || true
 	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py summary $(TABLE)
 
 summary: ## done / short / failed / missing / differs for each line of TABLE, against its folder's record

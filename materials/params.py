@@ -8,7 +8,15 @@ import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from postproc import paths
+# The parameter files (postproc.base.paths re-exports them: one module names every path)
+MATERIALS = Path(__file__).resolve().parent
+PAPER_MATERIAL = MATERIALS / "paper.toml"
+VARIANTS = MATERIALS / "variants.toml"
+PACKING = MATERIALS / "packing.toml"
+CONTACT_CHECKS = MATERIALS / "contact_checks.toml"
+RUN_DEFAULTS = MATERIALS / "run_defaults.toml"
+STABILITY_CONFIG = MATERIALS / "stability.toml"
+SCENE_PRESETS = MATERIALS / "scenes.toml"
 
 
 class ParameterError(ValueError):
@@ -218,7 +226,7 @@ def check_table(path, where, table, schema, numeric=True):
             raise ParameterError(f"{path}: key '{where}{key}' = {value!r} is out of range (must be {allowed})")
 
 
-def load_material(path=paths.PAPER_MATERIAL):
+def load_material(path=PAPER_MATERIAL):
     """Read a material file such as materials/paper.toml into a Material."""
     data = read_toml(path)
     unknown = sorted(set(data) - set(MATERIAL_SCHEMA))
@@ -236,10 +244,10 @@ def load_material(path=paths.PAPER_MATERIAL):
 
 def default_dt():
     """run_defaults.toml's dt: the time step of a run whose variant, table line and run file set none."""
-    return float(read_toml(paths.RUN_DEFAULTS)["dt"])
+    return float(read_toml(RUN_DEFAULTS)["dt"])
 
 
-def load_variant(name=None, path=paths.VARIANTS):
+def load_variant(name=None, path=VARIANTS):
     """Read one named variant of materials/variants.toml (its default if name is None)."""
     data = read_toml(path)
     default = data.get("default")
@@ -267,7 +275,7 @@ def load_variant(name=None, path=paths.VARIANTS):
     return Variant(name=name, **table)
 
 
-def variant_names(path=paths.VARIANTS, pair_checked=False):
+def variant_names(path=VARIANTS, pair_checked=False):
     """The variants' names; with pair_checked, only those the pair-level checks of the
     paper's contact law apply to (not the ablations that change it by design)."""
     return [key for key, value in read_toml(path).items()

@@ -49,8 +49,8 @@ from pathlib import Path
 
 import numpy as np
 
-from postproc import paths
-from postproc.runfolder import (ARCHIVED_KEYS, ARCHIVED_SCALARS, FIELD_KEYS, RUN_JSON, SNAPSHOTS,
+from postproc.base import paths
+from postproc.base.runfolder import (ARCHIVED_KEYS, ARCHIVED_SCALARS, FIELD_KEYS, RUN_JSON, SNAPSHOTS,
                                 TIMESERIES_ARCHIVED, RunFolder)
 from postproc.runs import SkippedFolder, read_run, scan_study, usable_runs
 

@@ -11,7 +11,7 @@ import time
 import numpy as np
 from scipy.spatial import cKDTree
 
-from postproc.fragments import fragment_stats
+from postproc.base.fragments import fragment_stats
 
 
 def random_bond_graph(n_disks, n_bonds, seed=0):

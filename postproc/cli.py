@@ -3,7 +3,7 @@ import argparse
 import json
 from pathlib import Path
 
-from postproc import paths
+from postproc.base import paths
 from postproc.runs import open_study, study_name
 
 DEFAULT_STUDY = paths.RUNS / "demo"

@@ -6,7 +6,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
-from postproc import paths  # noqa: E402
+from postproc.base import paths  # noqa: E402
 
 plt.rcParams.update({key: value for key, value in matplotlib.rc_params_from_file(
     str(paths.ROOT / "matplotlibrc"), use_default_template=False).items() if key != "backend"})

@@ -23,10 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
-from postproc import cli, estimates, paths
-from postproc.fragments import fragment_stats
+from postproc import cli, estimates
+from postproc.base import paths
+from postproc.base.fragments import fragment_stats
 from postproc.paper import PAPER, TOLERANCES, VERDICT_RULE
-from postproc.runs import open_study, study_name
+from postproc.runs import newest_finish, open_study, study_name
 from postproc.studies import accuracy_dt, accuracy_scene, accuracy_variants, claims, onset, readings
 from postproc.text import fmt, link, rate_text, seeds_text, table
 
@@ -157,13 +158,6 @@ def related_section(study, output):
     elif not found:
         lines.append("None reported yet (`make study-onset`, `make study-accuracy`).")
     return "\n".join(lines + [""])
-
-
-def newest_finish(study):
-    """When the study's last run finished, from the runs' records: the report's date, the same
-    whenever and wherever it is redrawn (an archived study's report equals the committed one)."""
-    stamps = [r.info.get("finished") for r in study.runs if isinstance(r.info.get("finished"), str)]
-    return max(stamps) if stamps else "never"
 
 
 def header(study, title):

@@ -1,7 +1,7 @@
 """Reading a study: the run folders written by yade_scripts/shear_run.py.
 
 A study is a folder (runs/<study>/) whose sub-folders are runs; each run folder
-is in the format of postproc/runfolder.py (run.json: frozen configuration and
+is in the format of postproc/base/runfolder.py (run.json: frozen configuration and
 status; timeseries.csv: one row per 0.01 of strain; snapshots/gamma_<g>.npz),
 whose names are taken from there, or in its archived form (results/<study>/:
 timeseries.csv.gz, snapshots without some arrays; see Run.has_fields).
@@ -25,8 +25,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from postproc import paths
-from postproc.runfolder import FIELD_KEYS, RUN_JSON, SNAPSHOT_NAME, TIMESERIES_COLUMNS, RunFolder
+from postproc.base import paths
+from postproc.base.runfolder import FIELD_KEYS, RUN_JSON, SNAPSHOT_NAME, TIMESERIES_COLUMNS, RunFolder
 # a snapshot file is named after its target strain; a request matches it when
 # closer than this (the targets of one run are at least 0.1 apart)
 SNAPSHOT_TOLERANCE = 0.05
@@ -130,7 +130,7 @@ class Run:
 
     @property
     def folder(self):
-        """The paths of the run folder (postproc/runfolder.py)."""
+        """The paths of the run folder (postproc/base/runfolder.py)."""
         return RunFolder(self.path)
 
     @cached_property
@@ -355,3 +355,10 @@ def open_study(study_dir, finished_only=False):
         print(f"warning: {s.path} skipped: {s.reason}")
     used = usable_runs(runs, finished_only)
     return Study(Path(study_dir), runs, skipped, used, group_by_rate(used), finished_only)
+
+
+def newest_finish(study):
+    """When the study's last run finished, from the runs' records: the report's date, the same
+    whenever and wherever it is redrawn (an archived study's report equals the committed one)."""
+    stamps = [r.info.get("finished") for r in study.runs if isinstance(r.info.get("finished"), str)]
+    return max(stamps) if stamps else "never"

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 
 FAST = os.environ.get("TEST_FAST") == "1"
 WHOLE_MODULE_MARK = "pytestmark = [pytest.mark.yade"  # the start of a module's marks, alone or in a list

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from materials import params
 from postproc import runs
-from postproc.runfolder import RunFolder
+from postproc.base.runfolder import RunFolder
 
 REFERENCE = Path(__file__).resolve().parent / "reference"
 TIMESERIES = REFERENCE / "lattice_shear_timeseries.csv"

@@ -5,7 +5,7 @@ import signal
 import subprocess
 import time
 
-from postproc import paths
+from postproc.base import paths
 
 SHEAR = paths.YADE_SCRIPTS / "shear.py"
 

@@ -13,7 +13,7 @@ import pytest  # noqa: E402
 from synthetic_study import write_synthetic_study  # noqa: E402
 
 from postproc import accuracy  # noqa: E402
-from postproc.runfolder import RunFolder  # noqa: E402
+from postproc.base.runfolder import RunFolder  # noqa: E402
 from postproc.runs import open_study  # noqa: E402
 from postproc.studies import accuracy_dt  # noqa: E402
 

@@ -14,7 +14,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import hand_built_scenes
 from yade_scripts.lib.bench import allocator
 

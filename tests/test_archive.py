@@ -22,9 +22,10 @@ import pytest  # noqa: E402
 from synthetic_study import write_synthetic_study  # noqa: E402
 from test_readings import ARMS, K_FACTOR, relabel  # noqa: E402
 
-from postproc import archive, cli, paths, report  # noqa: E402
+from postproc import archive, cli, report  # noqa: E402
+from postproc.base import paths  # noqa: E402
 from postproc.figures import all as all_figures, fig2_snapshots, fig5_stress_field  # noqa: E402
-from postproc.runfolder import FIELD_KEYS, TIMESERIES_ARCHIVED, RunFolder  # noqa: E402
+from postproc.base.runfolder import FIELD_KEYS, TIMESERIES_ARCHIVED, RunFolder  # noqa: E402
 from postproc.runs import open_study  # noqa: E402
 from postproc.stress_field import smoothed_field  # noqa: E402
 from postproc.studies import readings  # noqa: E402

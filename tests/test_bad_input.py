@@ -9,8 +9,8 @@ import subprocess
 import numpy as np
 import pytest
 
-from postproc import paths
-from postproc.runfolder import RunFolder
+from postproc.base import paths
+from postproc.base.runfolder import RunFolder
 from yade_scripts.lib import hand_built_scenes
 
 pytestmark = [pytest.mark.yade]

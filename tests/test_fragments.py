@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from postproc.fragments import fragment_labels, fragment_sizes, fragment_stats
+from postproc.base.fragments import fragment_labels, fragment_sizes, fragment_stats
 
 # 10 disks: triangle {0,1,2}, chain 3-4-5-6, isolated pair {7,8}, lone disk 9
 TRIANGLE_CHAIN_PAIR = np.array([[0, 1], [1, 2], [2, 0],

@@ -1,7 +1,11 @@
 """The project's layers, read from the source (ast; imports inside functions count too).
 
-- postproc/ is YADE-free: it never imports yade_scripts/, materials/ or yade,
-  and never starts yade (a subprocess call naming it);
+- postproc/ is YADE-free: it never imports yade_scripts/ or yade, of materials/ only the
+  parameter files' paths (materials.params, itself importing nothing of the project), and never
+  starts yade (a subprocess call naming it);
+- yade_scripts/ and materials/ import of postproc only its base (postproc/base/);
+- inside postproc each layer imports only its own and those below it:
+  base -> analysis (postproc's top-level modules) -> studies/ -> figures/ -> report;
 - production code (postproc/, yade_scripts/, materials/) never imports tests/
   (neither as `tests.x` nor as a bare module of tests/ put on sys.path);
 - no import cycle among the project's modules, tests/ included.
@@ -135,6 +139,23 @@ def strongly_connected(graph):
     return found
 
 
+# the one module of materials/ that postproc may import: the parameter files' paths (base.paths)
+PARAMS = "materials.params"
+POSTPROC_LAYERS = ("base", "analysis", "studies", "figures", "report")
+
+
+def postproc_layer(module):
+    """The layer of a postproc module (POSTPROC_LAYERS), None outside postproc."""
+    parts = module.split(".")
+    if parts[0] != "postproc":
+        return None
+    if module == "postproc.report":
+        return "report"
+    if len(parts) >= 2 and parts[1] in ("base", "studies", "figures"):
+        return parts[1]
+    return "analysis"
+
+
 def test_postproc_never_imports_the_yade_side_nor_yade():
     modules = discover()
     bad = []
@@ -144,9 +165,39 @@ def test_postproc_never_imports_the_yade_side_nor_yade():
         for line, imported in imported_names(path, name):
             target = resolve(imported, modules)
             top = imported.split(".")[0]
-            if (target and owner(modules[target]) in ("yade_scripts", "materials")) or top in YADE_MODULES:
+            if ((target and owner(modules[target]) == "yade_scripts") or top in YADE_MODULES
+                    or (target and owner(modules[target]) == "materials" and target != PARAMS)):
                 bad.append(f"{where(path, line)} imports {imported}")
     assert not bad, "postproc/ must stay YADE-free:\n" + "\n".join(bad)
+
+
+def test_the_parameter_paths_module_imports_nothing_of_the_project_nor_yade():
+    """postproc.base.paths re-exports materials.params' file paths: params must then stay a leaf."""
+    path = discover()[PARAMS]
+    bad = [f"{where(path, line)} imports {name}" for line, name in imported_names(path, PARAMS)
+           if name.split(".")[0] in PACKAGES + (TESTS,) + YADE_MODULES]
+    assert not bad, f"{PARAMS} must import nothing of the project:\n" + "\n".join(bad)
+
+
+def test_the_yade_side_imports_only_the_base_of_postproc():
+    bad = [f"{where(path, line)} imports {target}" for path, line, _, target in import_edges()
+           if owner(path) in ("yade_scripts", "materials") and postproc_layer(target) not in (None, "base")]
+    assert not bad, "yade_scripts/ and materials/ may import only postproc.base:\n" + "\n".join(bad)
+
+
+def test_postproc_layers_import_only_downward():
+    rank = {layer: i for i, layer in enumerate(POSTPROC_LAYERS)}
+    bad = [f"{where(path, line)}: {source} ({postproc_layer(source)}) imports {target} ({postproc_layer(target)})"
+           for path, line, source, target in import_edges()
+           if postproc_layer(source) and postproc_layer(target)
+           and rank[postproc_layer(target)] > rank[postproc_layer(source)]]
+    assert not bad, ("inside postproc the order is " + " -> ".join(POSTPROC_LAYERS) + ":\n" + "\n".join(bad))
+
+
+def test_the_layer_of_a_module():
+    assert [postproc_layer(m) for m in ("postproc.base.paths", "postproc.runs", "postproc.studies.onset",
+                                        "postproc.figures.all", "postproc.report", "yade_scripts.lib.sweeps")] \
+        == ["base", "analysis", "studies", "figures", "report", None]
 
 
 def test_postproc_never_starts_yade():

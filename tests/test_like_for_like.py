@@ -2,7 +2,7 @@
 
 Time series are built here by hand (a Series has the two things the readings
 use: column(name) and gamma_end), or from chains of disks whose fragments
-postproc.fragments counts; the report-level tests use the synthetic studies
+postproc.base.fragments counts; the report-level tests use the synthetic studies
 of tests/synthetic_study.py, whose <k> is constant to gamma = 0.5 and then
 exactly <k>(0) 0.5 / gamma, with intact bonds proportional to <k> (400 bonds
 for 200 disks, rounded).
@@ -19,7 +19,7 @@ import pytest  # noqa: E402
 from synthetic_study import write_synthetic_study  # noqa: E402
 
 from postproc import estimates, paper, report  # noqa: E402
-from postproc.fragments import fragment_stats  # noqa: E402
+from postproc.base.fragments import fragment_stats  # noqa: E402
 from postproc.powerlaw import exponent_standard_error  # noqa: E402
 from postproc.runs import open_study  # noqa: E402
 from postproc.studies import claims  # noqa: E402

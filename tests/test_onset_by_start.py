@@ -17,7 +17,7 @@ import pytest  # noqa: E402
 from synthetic_study import write_synthetic_study  # noqa: E402
 
 from postproc.figures import onset_by_start as onset_figure  # noqa: E402
-from postproc.runfolder import RunFolder  # noqa: E402
+from postproc.base.runfolder import RunFolder  # noqa: E402
 from postproc.runs import open_study  # noqa: E402
 from postproc.studies import onset as onset_by_start  # noqa: E402
 

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from materials import params
-from postproc import paths
-from postproc.fragments import fragment_stats
+from postproc.base import paths
+from postproc.base.fragments import fragment_stats
 from yade_scripts.lib import cluster_packing
 
 pytestmark = [pytest.mark.yade]

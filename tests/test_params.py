@@ -2,7 +2,7 @@
 import pytest
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 
 PAPER_TEXT = paths.PAPER_MATERIAL.read_text()
 

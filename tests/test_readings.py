@@ -20,7 +20,7 @@ import pytest  # noqa: E402
 from synthetic_study import write_synthetic_study  # noqa: E402
 
 from postproc import pairing, report  # noqa: E402
-from postproc.runfolder import RunFolder  # noqa: E402
+from postproc.base.runfolder import RunFolder  # noqa: E402
 from postproc.runs import open_study  # noqa: E402
 from postproc.studies import readings  # noqa: E402
 

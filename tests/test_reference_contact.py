@@ -1,8 +1,8 @@
-"""The independent collision reference (postproc/reference_contact.py) against closed forms, no YADE."""
+"""The independent collision reference (postproc/base/reference_contact.py) against closed forms, no YADE."""
 import dataclasses
 import math
 
-from postproc import reference_contact
+from postproc.base import reference_contact
 
 
 def _stick_closed_form_et(material, mass, radius):

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from postproc import runs
-from postproc.runfolder import SNAPSHOT_KEYS, TIMESERIES_COLUMNS
+from postproc.base.runfolder import SNAPSHOT_KEYS, TIMESERIES_COLUMNS
 
 import regression_reference  # tests/ (on sys.path under pytest; 'tests' would be YADE's own package)
 

@@ -20,7 +20,7 @@ from synthetic_study import STRESS_RATE_EXPONENT, write_synthetic_study  # noqa:
 
 from postproc import estimates, paper, report, text  # noqa: E402
 from postproc.figures import fig3_mean_fragment_size, fig6_shear_stress  # noqa: E402
-from postproc.runfolder import RunFolder  # noqa: E402
+from postproc.base.runfolder import RunFolder  # noqa: E402
 from postproc.runs import RunFolderWarning, group_by_rate, load_study, open_study  # noqa: E402
 
 RATES = (-3.0, -2.5)

@@ -17,7 +17,7 @@ import pytest
 from scipy.spatial import cKDTree
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import cluster_packing, scene_builder
 
 pytestmark = [pytest.mark.yade]

@@ -11,8 +11,8 @@ import pandas as pd
 import pytest
 
 from materials import params
-from postproc import paths
-from postproc.fragments import fragment_stats
+from postproc.base import paths
+from postproc.base.fragments import fragment_stats
 from yade_scripts.lib import hand_built_scenes, run_config
 from yade_scripts.lib.shear_run import RunError, ShearRun
 

@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import hand_built_scenes, run_config
 
 from shear_processes import SHEAR, kill_after_a_checkpoint, yade_run

@@ -7,8 +7,8 @@ import uuid
 import pytest
 
 import slurm_cluster
-from postproc import paths
-from postproc.runfolder import RunFolder
+from postproc.base import paths
+from postproc.base.runfolder import RunFolder
 from yade_scripts.lib import sweeps
 
 HEADER = "preset  log_rate  seed  gamma_max\n"

@@ -1,9 +1,9 @@
 """Build a scene of crushable clusters: yade -n -x yade_scripts/build_scene.py PRESET SEED [n_small N_small n_large N_large]
 
 Writes scenes/<preset>_seed<SEED>.npz (positions, radii, masses, cluster ids,
-bonds, cell size, and the parameters and seed that made it), a picture of the
-initial configuration coloured by cluster (paper Fig. 2a) beside it, and
-prints the scene's report. Counts given after the seed override the preset
+bonds, cell size, and the parameters and seed that made it) and prints the
+scene's report; make scene then draws the initial configuration coloured by
+cluster (paper Fig. 2a) beside it (python3 -m postproc.figures.scene). Counts given after the seed override the preset
 ('-' keeps the preset's value).
 """
 import sys

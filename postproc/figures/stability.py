@@ -16,7 +16,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from postproc import paths
+from postproc.base import paths
 from postproc.plotting import save
 
 # Written by yade_scripts/stability_scan.py (which imports these: this module needs no YADE).

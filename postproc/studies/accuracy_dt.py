@@ -14,7 +14,8 @@ stability), into the Markdown of reports/<study>.md.
 import json
 import sys
 
-from postproc import cli, pairing, paths
+from postproc import cli, pairing
+from postproc.base import paths
 from postproc.accuracy import (K_PER_RUN, PER_RUN, ROUND_OFF, TEXT_LABELS, TIME_STEP_OBSERVABLES, compare_row, error_text,
                                horizon_of, observables)
 from postproc.runs import group_by

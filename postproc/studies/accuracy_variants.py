@@ -15,7 +15,8 @@ import math
 
 import numpy as np
 
-from postproc import cli, paths
+from postproc import cli
+from postproc.base import paths
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, TEXT_LABELS, compare_row, error_text, observables
 from postproc.runs import group_by
 from postproc.studies import onset

@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from postproc import paths
+from postproc.base import paths
+from postproc.base.collisions import threshold
 
 ARCHIVE = paths.RESULTS / "impact"
 REPORT = paths.report_file("impact")
@@ -22,21 +23,6 @@ FIGURES = paths.FIGURES / "impact"
 # The scaling estimate the study tests (issue text): the speed that breaks one bond is of order
 # Fn0 / sqrt(m kn); its constants are the material's.
 ESTIMATE = "Fn0 / sqrt(m kn)"
-
-
-def threshold(rows):
-    """(the largest speed below which no case breaks more bonds than its floor, the smallest speed
-    from which every case does); None where the measured speeds do not bracket it."""
-    speeds = sorted({r["speed"] for r in rows if r["speed"] > 0})
-    above = {v: [r["bonds_broken"] - r["floor"] for r in rows if r["speed"] == v] for v in speeds}
-    quiet = [v for v in speeds if max(above[v]) <= 0]
-    below = None
-    for v in speeds:
-        if v not in quiet:
-            break
-        below = v
-    breaking = [v for v in speeds if min(above[v]) > 0]
-    return below, min(breaking, default=None)
 
 
 def crossover_speed(below, breaking):

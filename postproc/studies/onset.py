@@ -14,7 +14,8 @@ postproc/figures/onset_by_start.py.
 """
 import json
 
-from postproc import cli, estimates, paths
+from postproc import cli, estimates
+from postproc.base import paths
 from postproc.paper import PAPER
 from postproc.runs import group_by
 from postproc.text import fmt, fmt_estimate, link, table

@@ -20,10 +20,10 @@ import dataclasses
 import math
 from pathlib import Path
 
-from postproc import cli, estimates, paths
+from postproc import cli, estimates
+from postproc.base import paths
 from postproc.paper import NOT_MEASURED
-from postproc.report import newest_finish
-from postproc.runs import Study, group_by, group_by_rate, open_study, usable_runs
+from postproc.runs import Study, group_by, group_by_rate, newest_finish, open_study, usable_runs
 from postproc.studies import accuracy_scene, claims, readings
 from postproc.text import fmt, fmt_interval, link, rate_text, seeds_text, table
 

@@ -3,7 +3,7 @@ import json
 import sys
 
 from materials import params
-from postproc import paths, plotting
+from postproc.base import paths
 from yade_scripts.lib import scene_builder
 
 USAGE = "usage: build_scene.py PRESET SEED [n_small N_small n_large N_large]"
@@ -21,15 +21,6 @@ def parse(argv):
     return preset, seed, dict(zip(scene_builder.PRESET_KEYS, counts))
 
 
-def picture(scene, path):
-    fig, ax = plotting.plt.subplots(figsize=(6, 6))
-    spec = scene.metadata["spec"]
-    plotting.draw_disks(ax, scene.positions, scene.radii, plotting.cluster_colours(scene.cluster_id), scene.L,
-                        title=f"{spec['preset']} seed {spec['seed']}: {len(scene.radii)} disks in "
-                              f"{int(scene.cluster_id.max()) + 1} clusters, gamma = 0")
-    return plotting.save(fig, path.with_suffix(""), formats=("png",))
-
-
 def main(argv):
     try:
         preset, seed, overrides = parse(argv)
@@ -40,7 +31,6 @@ def main(argv):
         sys.exit(2)
     out = paths.scene_file(scene_label(spec, overrides), seed)
     scene_builder.save_scene(scene, out)
-    picture(scene, out)
     print(json.dumps(scene_builder.scene_summary(scene), indent=1))
     print(f"wrote {out.relative_to(paths.ROOT)}")
     sys.exit(0)

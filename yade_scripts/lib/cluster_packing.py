@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from postproc import paths
-from postproc.fragments import fragment_labels, fragment_stats
+from postproc.base import paths
+from postproc.base.fragments import fragment_labels, fragment_stats
 
 PACKING_MATERIAL_LABEL = "packing"
 

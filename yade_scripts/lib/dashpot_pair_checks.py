@@ -16,7 +16,7 @@ from yade.minieigenHP import Vector3
 
 from materials import params
 from yade_scripts.lib.contact_law import SIZE_SMALL
-from postproc import reference_contact
+from postproc.base import reference_contact
 from yade_scripts.lib import dashpots
 from yade_scripts.lib.bond_registry import BondRegistry
 from yade_scripts.lib.pair_checks import PairScene, contact_point_relative_velocity, judge
@@ -96,7 +96,7 @@ def integrate_collision(material, vn, vt, dt=REFERENCE_DT, cap="dashpot"):
     incremental, capped alone at mu |Fn| (the law's Coulomb, not in the paper's Eq. 2);
     dashpot -eta_t v_t; if |spring + dashpot| > mu |Fn|:
     cap = "dashpot": the dashpot is cut (what dashpots.py does on top of the law);
-    cap = "spring": the spring is reset to cap - dashpot (as postproc.reference_contact,
+    cap = "spring": the spring is reset to cap - dashpot (as postproc.base.reference_contact,
     which has no cap of the spring alone).
     Returns (en, et) at the contact point.
     """
@@ -183,7 +183,7 @@ def check_restitution(material, variant):
         judge("oblique et, contact tangential dashpot on", et, 0.043, 0.01, expected=et_ref, kind="absolute",
               note=f"paper states 0.043; reference integration with rotation {et_ref:.4f} (dashpot-cut cap; "
                    f"with the spring reset instead {et_reset:.4f}); Eq. 2 without the law's cap of the spring "
-                   f"alone (postproc.reference_contact) {et_paper:.4f}; without the added dashpot YADE gives "
+                   f"alone (postproc.base.reference_contact) {et_paper:.4f}; without the added dashpot YADE gives "
                    f"{et_stock:.4f}; {capped} capped contact-steps; absolute 0.01 as pair_checks (et near 0)"),
     ]
 

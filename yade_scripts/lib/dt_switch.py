@@ -18,8 +18,8 @@ from pathlib import Path
 from yade import Omega
 
 from materials import params
-from postproc import paths
-from postproc.fragments import fragment_stats
+from postproc.base import paths
+from postproc.base.fragments import fragment_stats
 from yade_scripts.lib import provenance, run_config, scene_builder, shear_run
 
 O = Omega()

@@ -24,9 +24,9 @@ from yade import Omega
 from yade.minieigenHP import Matrix3, Vector3
 
 from materials import params
-from postproc import paths
-from postproc.fragments import fragment_stats
-from postproc.studies.impact import threshold
+from postproc.base import paths
+from postproc.base.collisions import threshold
+from postproc.base.fragments import fragment_stats
 from yade_scripts.lib import cluster_packing, provenance, scene_builder, shear_run
 
 O = Omega()

@@ -13,7 +13,7 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 
 from materials import params
-from postproc import reference_contact
+from postproc.base import reference_contact
 from yade_scripts.lib.bond_registry import BondRegistry, bond_is_intact
 from yade_scripts.lib.contact_law import ContactModel, SIZE_LARGE, SIZE_SMALL
 

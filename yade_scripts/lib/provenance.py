@@ -3,7 +3,7 @@ import datetime
 import subprocess
 from pathlib import Path
 
-from postproc import paths
+from postproc.base import paths
 
 
 def project_commit():

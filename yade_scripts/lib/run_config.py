@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib.bond_network import bond_network_critical_dt, damped_critical_dt, load_scene_arrays
 
 STARTS = ("affine", "rest", "rigid_clusters")

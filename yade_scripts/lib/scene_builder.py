@@ -15,8 +15,9 @@ import numpy as np
 from scipy.optimize import minimize
 
 from materials import params
-from postproc import paths
-from postproc.fragments import fragment_stats
+from postproc.base import paths
+from postproc.base.fragments import fragment_stats
+from postproc.base.scene_file import Scene, load_scene  # noqa: F401 (callers read scenes through here)
 from yade_scripts.lib import cluster_packing
 
 # Bidisperse disks (size ratio ~1.4) jam near 0.84 in 2D; random placement
@@ -150,17 +151,6 @@ def rotate(points, angle):
     return points @ np.array([[c, s], [-s, c]])
 
 
-@dataclass
-class Scene:
-    positions: np.ndarray  # (n, 2) in [0, L)
-    radii: np.ndarray
-    masses: np.ndarray
-    cluster_id: np.ndarray
-    bonds: np.ndarray      # (m, 2), id1 < id2, only inside clusters
-    L: float
-    metadata: dict
-
-
 def cluster_seed(spec, size_index, k):
     """Distinct clusters across scene seeds: the k-th cluster of one size in scene seed s."""
     count = spec.n_small if size_index == 0 else spec.n_large
@@ -245,12 +235,6 @@ def save_scene(scene, path):
     np.savez(tmp, positions=scene.positions, radii=scene.radii, masses=scene.masses, cluster_id=scene.cluster_id,
              bonds=scene.bonds, L=scene.L, metadata=json.dumps(metadata))
     tmp.replace(path)
-
-
-def load_scene(path):
-    with np.load(path) as data:
-        return Scene(data["positions"], data["radii"], data["masses"], data["cluster_id"], data["bonds"],
-                     float(data["L"]), json.loads(str(data["metadata"])))
 
 
 def ensure_scene(preset, seed, progress=lambda message: print(message, file=sys.stderr, flush=True)):

@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import scene_builder
 
 USAGE = "usage: scene_survey.py PRESET SEED [SEED ...]"

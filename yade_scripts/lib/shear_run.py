@@ -23,10 +23,10 @@ from yade import Omega
 from yade.minieigenHP import Matrix3, Vector3
 
 from materials import params
-from postproc.files import write_text_atomic
-from postproc.fragments import fragment_stats
-from postproc.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
-from postproc.vtk_files import write_vtk
+from postproc.base.files import write_text_atomic
+from postproc.base.fragments import fragment_stats
+from postproc.base.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
+from yade_scripts.lib.vtk_files import write_vtk
 from yade_scripts.lib import dashpots, scene_builder, shear_state
 from yade_scripts.lib.bond_registry import BondRegistry, scan_bonds
 from yade_scripts.lib.contact_law import (ContactModel, check_dashpot_engine, compact_scene, resolve_sort_trigger,

@@ -10,8 +10,8 @@ import numpy as np
 from yade import Omega, utils
 
 from yade_scripts.lib.bond_registry import cohesive_law
-from postproc.fragments import fragment_labels
-from postproc.runfolder import TIMESERIES_COLUMNS
+from postproc.base.fragments import fragment_labels
+from postproc.base.runfolder import TIMESERIES_COLUMNS
 
 O = Omega()
 

@@ -39,7 +39,7 @@ from yade.minieigenHP import Vector3
 
 from materials import params
 from yade_scripts.lib.contact_law import SIZE_SMALL, ContactModel
-from postproc import paths, reference_contact
+from postproc.base import paths, reference_contact
 from yade_scripts.lib import pair_checks, run_config, scene_builder
 from yade_scripts.lib.bond_network import bond_network_critical_dt, bond_network_dynamical_matrix, damped_critical_dt
 from yade_scripts.lib.pair_checks import PairScene

@@ -6,7 +6,7 @@ import time
 import yade
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import hand_built_scenes, run_config, scene_builder, stability
 from yade_scripts.lib.provenance import project_commit
 

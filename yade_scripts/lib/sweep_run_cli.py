@@ -5,7 +5,7 @@ import re
 import sys
 
 from materials import params
-from postproc.files import write_text_atomic
+from postproc.base.files import write_text_atomic
 from yade_scripts.lib import run_config, scene_builder, sweeps
 
 

@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from materials import params
-from postproc import paths
-from postproc.runfolder import RunFolder
+from postproc.base import paths
+from postproc.base.runfolder import RunFolder
 from yade_scripts.lib import run_config, scene_builder
 
 REQUIRED = ("preset", "log_rate", "seed", "gamma_max")
@@ -242,7 +242,7 @@ def write_makefile(table):
     (study_dir(table) / paths.STUDY_LOGS).mkdir(exist_ok=True)
     table_arg = relative(Path(table).resolve())
     out = [f"# Written by yade_scripts/sweep.py from {table_arg}; run from the repository root.",
-           "YADE ?= yade", "SHELL := /bin/bash", ".SHELLFLAGS := -o pipefail -c", "",
+           "YADE ?= yade", "PYTHON ?= python3", "SHELL := /bin/bash", ".SHELLFLAGS := -o pipefail -c", "",
            "all: " + " ".join(relative(l.done_stamp) for l in pending), ""]
     for line in lines:
         out += [f"{relative(line.done_stamp)}: {relative(line.scene)}",
@@ -252,7 +252,8 @@ def write_makefile(table):
         scene_file = paths.scene_file(*scene)
         log = study_dir(table) / paths.STUDY_LOGS / f"scene_{scene_file.stem}.log"
         out += [f"{relative(scene_file)}:",
-                f"\t$(YADE) -n -x yade_scripts/build_scene.py {scene[0]} {scene[1]} > {relative(log)} 2>&1", ""]
+                f"\t$(YADE) -n -x yade_scripts/build_scene.py {scene[0]} {scene[1]} > {relative(log)} 2>&1",
+                f"\t$(PYTHON) -m postproc.figures.scene {relative(scene_file)} >> {relative(log)} 2>&1", ""]
     out.append(".PHONY: all")
     target.write_text("\n".join(out) + "\n")
     return target

@@ -8,8 +8,8 @@ import json
 import sys
 
 from materials import params
-from postproc import paths
-from postproc.files import write_text_atomic
+from postproc.base import paths
+from postproc.base.files import write_text_atomic
 from yade_scripts.lib import dashpot_pair_checks, pair_checks
 
 

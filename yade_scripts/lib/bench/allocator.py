@@ -16,7 +16,7 @@ import statistics
 import sys
 import time
 
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import provenance
 from yade_scripts.lib.bench import options
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from yade import Omega
 
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import run_config, shear_run, sweeps
 from yade_scripts.lib.bond_registry import cohesive_law
 from yade_scripts.lib.shear_run import ShearRun

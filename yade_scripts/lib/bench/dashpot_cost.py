@@ -22,7 +22,7 @@ from yade.minieigenHP import Vector3
 from yade.wrapper import PyRunner
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import dashpots, scene_builder, shear_run
 from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.shear_run import ShearRun

@@ -21,7 +21,7 @@ import numpy as np
 import yade
 from yade import Omega
 
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import contact_law, provenance, scene_builder
 from yade_scripts.lib.bench import benchmarks, throughput
 

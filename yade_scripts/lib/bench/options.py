@@ -5,7 +5,7 @@ import json
 import subprocess
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 
 
 def preset_parser(prog, description, default_presets, rounds):

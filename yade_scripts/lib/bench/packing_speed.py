@@ -7,7 +7,7 @@ import time
 from dataclasses import asdict
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import cluster_packing
 
 USAGE = "usage: bench_packing.py [N ...] [--seed S]"

@@ -4,7 +4,7 @@ import tempfile
 from pathlib import Path
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import scene_builder, sweeps
 from yade_scripts.lib.bench import benchmarks
 

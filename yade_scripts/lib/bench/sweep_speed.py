@@ -10,7 +10,7 @@ import shutil
 import subprocess
 import time
 
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import sweeps
 
 LINES = "preset  log_rate  seed  gamma_max\n" + "".join(f"demo  -2.5  {seed}  0.5\n" for seed in range(4))

@@ -21,7 +21,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import provenance
 from yade_scripts.lib.bench import options
 

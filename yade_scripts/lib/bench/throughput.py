@@ -64,7 +64,7 @@ from pathlib import Path
 from yade import Omega
 
 from materials import params
-from postproc import paths
+from postproc.base import paths
 from yade_scripts.lib import contact_law, scene_builder, shear_run
 from yade_scripts.lib.bench import benchmarks, lammps_peer, options
 

@@ -4,15 +4,11 @@ No other module spells a project path: import the constant from here.
 """
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-MATERIALS = ROOT / "materials"
-PAPER_MATERIAL = MATERIALS / "paper.toml"
-VARIANTS = MATERIALS / "variants.toml"
-PACKING = MATERIALS / "packing.toml"
-CONTACT_CHECKS = MATERIALS / "contact_checks.toml"
-RUN_DEFAULTS = MATERIALS / "run_defaults.toml"
-STABILITY_CONFIG = MATERIALS / "stability.toml"
-SCENE_PRESETS = MATERIALS / "scenes.toml"
+# the parameter files are materials/params.py's own; here so that one module names every path
+from materials.params import (CONTACT_CHECKS, MATERIALS, PACKING, PAPER_MATERIAL,  # noqa: F401
+                              RUN_DEFAULTS, SCENE_PRESETS, STABILITY_CONFIG, VARIANTS)
+
+ROOT = Path(__file__).resolve().parents[2]
 YADE_SCRIPTS = ROOT / "yade_scripts"
 RESULTS = ROOT / "results"
 CONTACT_LAW_RESULTS = RESULTS / "contact_law.json"

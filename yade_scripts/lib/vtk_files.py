@@ -1,6 +1,6 @@
 """A snapshot as a legacy ASCII VTK file (POLYDATA, one vertex per disk) for ParaView.
 
-Written from the snapshot's arrays (postproc.runfolder.SNAPSHOT_KEYS), so that
+Written from the snapshot's arrays (postproc.base.runfolder.SNAPSHOT_KEYS), so that
 the VTK file shows exactly what the snapshot holds: positions in the
 Lees-Edwards square, radius, initial cluster, fragment, velocities and spin.
 """
@@ -8,7 +8,7 @@ import io
 
 import numpy as np
 
-from postproc.files import write_text_atomic
+from postproc.base.files import write_text_atomic
 
 SCALARS = (("radius", "radii", "double"), ("cluster_id", "cluster_id", "int"), ("fragment_id", "fragment_id", "int"),
            ("angular_velocity", "angular_velocities", "double"))
