@@ -37,7 +37,6 @@ STUDY_OF = $(basename $(notdir $(1)))
 SCENE_FILE = scenes/$(1)_seed$(shell printf %02d $(2)).npz
 # shell text: resume study $(1) from its archive in results/ when it has one (make unpack)
 UNPACK_IF_ARCHIVED = if [ -d $(ROOT)/results/$(1) ]; then $(MAKE) --no-print-directory unpack STUDY=$(1) || exit 1; fi
-TOML_VALUE = $(shell $(PYTHON) -c 'import tomllib; print(tomllib.load(open("$(ROOT)/$(1)", "rb"))["$(2)"])')
 
 .PHONY: help deps have-yade demo test test-fast scene run sweep summary figures report plan slurm reference
 
@@ -87,11 +86,11 @@ summary: ## done / short / failed / missing / differs for each line of TABLE, ag
 STUDY_RUN_FILES = $(wildcard $(ROOT)/runs/$(STUDY)/*/run.json $(ROOT)/runs/$(STUDY)/*/timeseries.csv \
                              $(ROOT)/runs/$(STUDY)/*/snapshots/*.npz)
 $(ROOT)/figures/$(STUDY)/.made: $(STUDY_RUN_FILES)
-	cd $(ROOT) && $(PYTHON) -m postproc.figures.all runs/$(STUDY)
+	cd $(ROOT) && $(PYTHON) -m postproc.study $(STUDY) --step measure --step figures
 	touch $@
 
 $(ROOT)/reports/$(STUDY).md: $(ROOT)/figures/$(STUDY)/.made
-	cd $(ROOT) && $(PYTHON) -m postproc.report runs/$(STUDY)
+	cd $(ROOT) && $(PYTHON) -m postproc.study $(STUDY) --step report
 
 figures: $(ROOT)/figures/$(STUDY)/.made ## Figures 2-6 of a study (redrawn when its runs changed): make figures STUDY=demo
 report: $(ROOT)/reports/$(STUDY).md ## reports/<study>.md, every number computed from the runs: make report STUDY=demo
@@ -117,8 +116,7 @@ unpack: ## copy the archived runs absent from runs/<study>/ there, stamped done 
 	cd $(ROOT) && $(PYTHON) -m postproc.archive unpack results/$(STUDY) runs/$(STUDY)
 
 redraw: ## figures and report of a study from its archive only, no YADE: make redraw STUDY=x -> figures/x/, reports/x.md
-	cd $(ROOT) && $(PYTHON) -m postproc.figures.all results/$(STUDY) --figures figures/$(STUDY)
-	cd $(ROOT) && $(PYTHON) -m postproc.report results/$(STUDY)
+	cd $(ROOT) && $(PYTHON) -m postproc.study $(STUDY) --archive
 
 # made on first use by measuring the presets of TABLE (make bench-throughput adds the others)
 TABLE_PRESETS = $(shell cd $(ROOT) && PYTHONPATH=$(ROOT):$(YADE_PY) $(PYTHON) -c 'from yade_scripts.lib import sweeps; \
@@ -170,9 +168,7 @@ paper: ## the paper's full study (60 runs; the plan prints its core-hours): prin
 
 study-onset: have-yade ## onset of fragmentation against the start of shear (88 demo runs, ~66 min) -> reports/onset_start.md
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/onset_start.table
-	cd $(ROOT) && $(PYTHON) -m postproc.studies.onset runs/onset_start
-	cd $(ROOT) && $(PYTHON) -m postproc.figures.onset_by_start runs/onset_start
-	cd $(ROOT) && $(PYTHON) -m postproc.report runs/onset_start
+	cd $(ROOT) && $(PYTHON) -m postproc.study onset_start
 
 # with the plugin built, the dashpot arms run the compiled twins (readings_compiled.table)
 READINGS := $(if $(PLUGIN_BUILT),readings_compiled,readings)
@@ -186,18 +182,16 @@ study-readings: have-yade ## what explains each disagreement: 6 arms (dashpots, 
 
 redraw-readings: ## the readings studies' reports from their committed results/ only (no YADE, no run) -> reports/readings*.md
 	cd $(ROOT) && for study in readings readings_compiled; do \
-	  if [ -d results/$$study ]; then \
-	    $(PYTHON) -m postproc.studies.readings results/$$study --figures figures/$$study && \
-	    $(PYTHON) -m postproc.report results/$$study --figures figures/$$study || exit 1; fi; done
+	  if [ -d results/$$study ]; then $(PYTHON) -m postproc.study $$study --archive || exit 1; fi; done
 
 ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow accuracy_dt_onset $(if $(PLUGIN_BUILT),accuracy_dt_dashpots accuracy_dt_dashpots_lite)
 study-impact: have-yade ## two clusters thrown at each other (both models) and the approach speeds of the sheared scenes' first contacts -> results/impact/, reports/impact.md
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/impact.py
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/approach.py
-	cd $(ROOT) && $(PYTHON) -m postproc.studies.impact
+	cd $(ROOT) && $(PYTHON) -m postproc.study impact
 
 redraw-impact: ## the impact study's report from its committed results/impact/ only (no YADE) -> reports/impact.md
-	cd $(ROOT) && $(PYTHON) -m postproc.studies.impact
+	cd $(ROOT) && $(PYTHON) -m postproc.study impact
 
 DT_SWITCH ?= materials/dt_switch.toml
 study-dt-switch: have-yade ## a run started at a small dt and switched to a larger one: bonds and <k> per record (DT_SWITCH=materials/dt_switch.toml) -> results/<its name>.json
@@ -210,17 +204,8 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 	for study in $(ACCURACY_DT_STUDIES) accuracy_scene accuracy_variants; do \
 	  $(call UNPACK_IF_ARCHIVED,$$study); \
 	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; done
-	cd $(ROOT) && for study in $(ACCURACY_DT_STUDIES); do \
-	  $(PYTHON) -m postproc.studies.accuracy_dt runs/$$study && \
-	  $(PYTHON) -m postproc.figures.speed_accuracy_dt runs/$$study --default-dt $(call TOML_VALUE,materials/run_defaults.toml,dt) && \
-	  $(PYTHON) -m postproc.report runs/$$study || exit 1; done
-	cd $(ROOT) && $(PYTHON) -m postproc.studies.accuracy_scene runs/accuracy_scene
-	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_scene runs/accuracy_scene
-	cd $(ROOT) && $(PYTHON) -m postproc.report runs/accuracy_scene
-	cd $(ROOT) && $(PYTHON) -m postproc.studies.accuracy_variants runs/accuracy_variants \
-	  --default-variant $(call TOML_VALUE,materials/variants.toml,default)
-	cd $(ROOT) && $(PYTHON) -m postproc.figures.speed_accuracy_variants runs/accuracy_variants
-	cd $(ROOT) && $(PYTHON) -m postproc.report runs/accuracy_variants
+	cd $(ROOT) && for study in $(ACCURACY_DT_STUDIES) accuracy_scene accuracy_variants; do \
+	  $(PYTHON) -m postproc.study $$study || exit 1; done
 
 # The paper-scene study and its scale rungs (the demo and lite scenes on the same lines): today's
 # model, and the bond dashpots where the optional plugin is built.
@@ -237,7 +222,7 @@ study-paper: have-yade ## the paper scene (30 000 disks) and its scale rungs, 3 
 redraw-paper: ## the paper-scene study's figures and reports from its committed results/ only (no YADE, no run)
 	for study in paper_study paper_study_dashpots; do \
 	  if [ -d results/$$study ]; then $(MAKE) --no-print-directory redraw STUDY=$$study || exit 1; fi; done
-	cd $(ROOT) && $(PYTHON) -m postproc.studies.paper_scene && $(PYTHON) -m postproc.figures.paper_scene
+	cd $(ROOT) && $(PYTHON) -m postproc.study paper_scene
 
 STABILITY_OUT = $(if $(VARIANT),results/stability_$(VARIANT),results)
 stability: have-yade ## pair-level dt scan and critical time steps against theory -> results/stability.json (VARIANT=v: results/stability_v/)

@@ -11,8 +11,8 @@ snapshots against the time series and the figures. A research study gets the
 section of its own study module from that study's json (written first by
 python3 -m postproc.studies.<module> runs/<study>): onset (onset_start),
 accuracy_dt (accuracy_dt, accuracy_dt_lite), accuracy_scene,
-accuracy_variants. --kind names the kind; by default it is the kind whose
-json is in the study's figures folder, else a study of rates. Another
+accuracy_variants. --kind names the kind; by default it is the kind of the
+study's name (postproc/studies/registry.py), else a study of rates. Another
 study's results appear only as a reference to its own report. Every number
 is computed from the run folders through postproc.estimates, with the
 figures' default parameters; the only typed-in numbers are the paper's
@@ -28,7 +28,7 @@ from postproc.base import paths
 from postproc.base.fragments import fragment_stats
 from postproc.paper import PAPER, TOLERANCES, VERDICT_RULE
 from postproc.runs import newest_finish, open_study, study_name
-from postproc.studies import accuracy_dt, accuracy_scene, accuracy_variants, claims, onset, readings
+from postproc.studies import accuracy_dt, accuracy_scene, accuracy_variants, claims, onset, readings, registry
 from postproc.text import fmt, link, rate_text, seeds_text, table
 
 # The research studies: kind -> (its module, the title of its report). A module has
@@ -40,7 +40,7 @@ RESEARCH = {
     "accuracy_variants": (accuracy_variants, "model variants against cost"),
     "readings": (readings, "what explains each disagreement with the paper"),
 }
-RATES = "rates"
+RATES = registry.RATES
 KINDS = (RATES, *RESEARCH)
 # Studies a report of rates refers to (by a link to their report, when it exists).
 RELATED = (("onset_start", "onset"), ("accuracy_dt", "accuracy_dt"), ("accuracy_dt_lite", "accuracy_dt"),
@@ -241,16 +241,11 @@ def build_research(study, kind, figures, output):
     return "\n".join(header(study, title) + [section, every_run_section(study)])
 
 
-def kind_of(figures):
-    """The research kind whose json is in the figures folder, else a study of rates."""
-    return next((kind for kind, (module, _) in RESEARCH.items() if module.result_file(figures).exists()), RATES)
-
-
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("study", nargs="?", default=str(cli.DEFAULT_STUDY))
     p.add_argument("--kind", choices=KINDS, default=None,
-                   help="what the study is (default: from the json in its figures folder, else rates)")
+                   help="what the study is (default: its name's kind, postproc/studies/registry.py)")
     p.add_argument("--output", default=None, help="the report file (default reports/<study>.md)")
     p.add_argument("--figures", default=None, help="where the figures are (default figures/<study>)")
     p.add_argument("--finished-only", action="store_true")
@@ -262,7 +257,7 @@ def main(argv=None):
     output = Path(args.output or paths.report_file(study_name(args.study))).resolve()
     output.parent.mkdir(parents=True, exist_ok=True)
     figures = cli.figures_dir(args.study, args.figures).resolve()
-    kind = args.kind or kind_of(figures)
+    kind = args.kind or registry.kind_of(args.study)
     if kind == RATES:
         text, found = build(study, figures, output, args.n_boot)
     else:

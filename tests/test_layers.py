@@ -5,7 +5,8 @@
   starts yade (a subprocess call naming it);
 - yade_scripts/ and materials/ import of postproc only its base (postproc/base/);
 - inside postproc each layer imports only its own and those below it:
-  base -> analysis (postproc's top-level modules) -> studies/ -> figures/ -> report;
+  base -> analysis (postproc's top-level modules) -> studies/ -> figures/ -> report (and the
+  study command, postproc/study.py);
 - production code (postproc/, yade_scripts/, materials/) never imports tests/
   (neither as `tests.x` nor as a bare module of tests/ put on sys.path);
 - no import cycle among the project's modules, tests/ included.
@@ -149,7 +150,7 @@ def postproc_layer(module):
     parts = module.split(".")
     if parts[0] != "postproc":
         return None
-    if module == "postproc.report":
+    if module in ("postproc.report", "postproc.study"):     # the report and the study command on top
         return "report"
     if len(parts) >= 2 and parts[1] in ("base", "studies", "figures"):
         return parts[1]
