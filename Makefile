@@ -119,8 +119,8 @@ redraw: ## figures and report of a study from its archive only, no YADE: make re
 	cd $(ROOT) && $(PYTHON) -m postproc.study $(STUDY) --archive
 
 # made on first use by measuring the presets of TABLE (make bench-throughput adds the others)
-TABLE_PRESETS = $(shell cd $(ROOT) && PYTHONPATH=$(ROOT):$(YADE_PY) $(PYTHON) -c 'from yade_scripts.lib import sweeps; \
-  print(*dict.fromkeys(line.preset for line in sweeps.parse_table("$(TABLE)")))' 2>/dev/null)
+TABLE_PRESETS = $(shell cd $(ROOT) && PYTHONPATH=$(ROOT):$(YADE_PY) $(PYTHON) -c 'from yade_scripts.lib.sweeps import tables; \
+  print(*dict.fromkeys(line.preset for line in tables.parse_table("$(TABLE)")))' 2>/dev/null)
 results/throughput.json:
 	@# a bad table says so in one line before anything is measured (its presets would come out empty)
 	@cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py names $(TABLE) > /dev/null

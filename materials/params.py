@@ -67,7 +67,7 @@ MATERIAL_SCHEMA = {
 UNBONDED_LAWS = ("frictvisco", "viscel", "cohfrict")
 # Eq. 3 tested on the bond's spring force (the stock law) or on spring + dashpot.
 BREAKAGE_CRITERIA = ("spring", "total")
-# Who adds the dashpots: the Python engine (yade_scripts/lib/dashpots.py) or the optional compiled
+# Who adds the dashpots: the Python engine (yade_scripts/lib/law/dashpots.py) or the optional compiled
 # laws of yade_scripts/plugin/ (make plugin YADE_SRC=...; the run needs YADE_PREFIX, make sets it).
 DASHPOT_ENGINES = ("python", "compiled")
 
@@ -182,7 +182,7 @@ class Variant:
 
     @property
     def has_dashpot_engine(self):
-        """The Python dashpot engine (yade_scripts/lib/dashpots.py) runs in this variant."""
+        """The Python dashpot engine (yade_scripts/lib/law/dashpots.py) runs in this variant."""
         return self.has_dashpots and self.dashpot_engine == "python"
 
     @property

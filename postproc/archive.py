@@ -34,7 +34,7 @@ unpack copies every archived run absent from runs/<study>/ there (a present
 folder is never touched), with timeseries.csv decompressed (the run-folder
 format, which the Makefile's figure target watches), and writes the sweep's
 stamp (.done-gamma<gamma_max>) of each finished run, so that `make sweep`
-sees it done and leaves it out (yade_scripts/lib/sweeps.py). An unpacked run
+sees it done and leaves it out (yade_scripts/lib/sweeps/). An unpacked run
 has no checkpoint: a larger gamma_max cannot extend it, and an unpacked
 partial run would be started again from gamma = 0 by the sweep.
 """

@@ -29,8 +29,9 @@ LATTICE = {"clusters_per_side": 2, "cluster_radius": 6.0, "spacing": 14.0}
 
 def make_run(folder):
     """Shear the reference scene into folder/run; returns the run folder (read back by postproc)."""
-    from yade_scripts.lib import hand_built_scenes, run_config
-    from yade_scripts.lib.shear_run import ShearRun
+    from yade_scripts.lib.run import run_config
+    from yade_scripts.lib.scene import hand_built_scenes
+    from yade_scripts.lib.run.shear_run import ShearRun
     folder = Path(folder)
     scene = folder / "lattice.npz"
     hand_built_scenes.lattice_cluster_scene(scene, params.load_material(), **LATTICE)

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from postproc.base import paths
-from yade_scripts.lib import hand_built_scenes
+from yade_scripts.lib.scene import hand_built_scenes
 from yade_scripts.lib.bench import allocator
 
 pytestmark = [pytest.mark.yade,

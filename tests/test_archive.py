@@ -29,7 +29,8 @@ from postproc.base.runfolder import FIELD_KEYS, TIMESERIES_ARCHIVED, RunFolder  
 from postproc.runs import open_study  # noqa: E402
 from postproc.stress_field import smoothed_field  # noqa: E402
 from postproc.studies import readings  # noqa: E402
-from yade_scripts.lib import sweeps  # noqa: E402
+from yade_scripts.lib.sweeps import executors  # noqa: E402
+from yade_scripts.lib.sweeps import tables  # noqa: E402
 
 RATES = (-3.0, -2.5)
 SMALL = dict(log_rates=RATES, seeds=(0, 1), n_disks=200, n_clusters=4, n_rows=501, gamma_max=5.0,
@@ -301,13 +302,13 @@ def sweep_table(tmp_path):
     table = tmp_path / f"test_archive_{uuid.uuid4().hex[:8]}.table"
     table.write_text("preset  log_rate  seed  gamma_max\ntiny  -2.0  0  0.02\ntiny  -2.5  0  0.02\n")
     yield table
-    shutil.rmtree(sweeps.study_dir(table), ignore_errors=True)
+    shutil.rmtree(tables.study_dir(table), ignore_errors=True)
 
 
 def finished_run_of(line, folder, template):
     """A run folder that the sweep's run_status takes for line's finished run."""
     shutil.copytree(template, folder)
-    config = dict(sweeps.run_defaults(), **line.run_config())
+    config = dict(tables.run_defaults(), **line.run_config())
     info = json.loads(RunFolder(folder).run_json.read_text())
     info.update(config=config, identity=line.identity, physics=line.physics, status="finished",
                 gamma_reached=line.gamma_max)
@@ -315,24 +316,24 @@ def finished_run_of(line, folder, template):
 
 
 def test_unpacked_runs_are_stamped_done_and_left_out_of_the_sweep(study_dir, sweep_table, tmp_path):
-    done_line, missing_line = sweeps.parse_table(sweep_table)
+    done_line, missing_line = tables.parse_table(sweep_table)
     source = tmp_path / "runs" / sweep_table.stem
     finished_run_of(done_line, source / done_line.name, study_dir / "synthetic_rate-3_seed01")
     shutil.copytree(study_dir / "synthetic_rate-3_seed02", source / "partial_run")
     target = tmp_path / "results" / sweep_table.stem
     archive.pack(source, target)
-    study = sweeps.study_dir(sweep_table)
+    study = tables.study_dir(sweep_table)
     copied, present, stamped = archive.unpack(target, study)
     assert sorted(copied) == sorted([done_line.name, "partial_run"]) and present == []
     assert stamped == [done_line.done_stamp] and done_line.done_stamp.exists()
     unpacked = RunFolder(done_line.run_dir)
     assert unpacked.timeseries.read_bytes() == RunFolder(source / done_line.name).timeseries.read_bytes()
     assert not unpacked.timeseries_archived.exists()
-    assert sweeps.run_status(done_line) == "done" and sweeps.run_status(missing_line) == "missing"
-    makefile = sweeps.write_makefile(sweep_table).read_text()
+    assert executors.run_status(done_line) == "done" and executors.run_status(missing_line) == "missing"
+    makefile = executors.write_makefile(sweep_table).read_text()
     (all_line,) = [line for line in makefile.splitlines() if line.startswith("all:")]
-    assert all_line.split()[1:] == [sweeps.relative(missing_line.done_stamp)], all_line
-    assert f"{sweeps.relative(done_line.done_stamp)}:" in makefile       # its rule stays, made by name only
+    assert all_line.split()[1:] == [tables.relative(missing_line.done_stamp)], all_line
+    assert f"{tables.relative(done_line.done_stamp)}:" in makefile       # its rule stays, made by name only
     # a second unpack leaves the present folders alone
     unpacked.timeseries.write_text("edited\n")
     copied, present, _ = archive.unpack(target, study)

@@ -11,7 +11,7 @@ import pytest
 
 from postproc.base import paths
 from postproc.base.runfolder import RunFolder
-from yade_scripts.lib import hand_built_scenes
+from yade_scripts.lib.scene import hand_built_scenes
 
 pytestmark = [pytest.mark.yade]
 

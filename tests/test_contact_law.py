@@ -8,7 +8,7 @@ independent integration of that law's own force model gives.
 import pytest
 
 from materials import params
-from yade_scripts.lib import pair_checks
+from yade_scripts.lib.checks import pair_checks
 
 pytestmark = [pytest.mark.yade]
 

@@ -1,12 +1,15 @@
-"""The Python dashpots (yade_scripts/lib/dashpots.py) on pairs and on a bonded scene, real YADE."""
+"""The Python dashpots (yade_scripts/lib/law/dashpots.py) on pairs and on a bonded scene, real YADE."""
 import numpy as np
 import pytest
 from yade import Omega
 
 from materials import params
-from yade_scripts.lib import dashpot_pair_checks, dashpots, hand_built_scenes, shear_state
+from yade_scripts.lib.checks import dashpot_pair_checks
+from yade_scripts.lib.law import dashpots
+from yade_scripts.lib.run import shear_state
+from yade_scripts.lib.scene import hand_built_scenes
 from yade_scripts.lib.bench import benchmarks
-from yade_scripts.lib.shear_run import ShearRun
+from yade_scripts.lib.run.shear_run import ShearRun
 
 pytestmark = [pytest.mark.yade]
 

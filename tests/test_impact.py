@@ -9,7 +9,7 @@ below 2e-3 d/t0 would contradict the measured threshold by a factor of two in sp
 """
 import pytest
 
-from yade_scripts.lib import impact
+from yade_scripts.lib.cli import impact
 
 pytestmark = [pytest.mark.yade]
 

@@ -14,7 +14,7 @@ import pytest
 from materials import params
 from postproc.base import paths
 from postproc.base.fragments import fragment_stats
-from yade_scripts.lib import cluster_packing
+from yade_scripts.lib.scene import cluster_packing
 
 pytestmark = [pytest.mark.yade]
 

@@ -33,10 +33,12 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 
 from materials import params
-from yade_scripts.lib import contact_law, dashpots, hand_built_scenes, shear_run
+from yade_scripts.lib.law import contact_law, dashpots
+from yade_scripts.lib.run import shear_run
+from yade_scripts.lib.scene import hand_built_scenes
 from yade_scripts.lib.bench import benchmarks
-from yade_scripts.lib.pair_checks import KINEMATIC, PairScene
-from yade_scripts.lib.shear_run import ShearRun
+from yade_scripts.lib.checks.pair_checks import KINEMATIC, PairScene
+from yade_scripts.lib.run.shear_run import ShearRun
 
 from shear_processes import SHEAR, yade_run
 

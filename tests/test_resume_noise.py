@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from yade_scripts.lib import scene_builder
+from yade_scripts.lib.scene import scene_builder
 
 from shear_processes import kill_after_a_checkpoint, yade_run
 

@@ -18,7 +18,7 @@ from scipy.spatial import cKDTree
 
 from materials import params
 from postproc.base import paths
-from yade_scripts.lib import cluster_packing, scene_builder
+from yade_scripts.lib.scene import cluster_packing, scene_builder
 
 pytestmark = [pytest.mark.yade]
 

@@ -13,8 +13,9 @@ import pytest
 from materials import params
 from postproc.base import paths
 from postproc.base.fragments import fragment_stats
-from yade_scripts.lib import hand_built_scenes, run_config
-from yade_scripts.lib.shear_run import RunError, ShearRun
+from yade_scripts.lib.run import run_config
+from yade_scripts.lib.scene import hand_built_scenes
+from yade_scripts.lib.run.shear_run import RunError, ShearRun
 
 from shear_processes import kill_after_a_checkpoint, yade_run
 
@@ -337,8 +338,8 @@ def test_bond_refresh_gives_the_bonds_of_a_full_scan_at_every_step(tmp_path, sce
     outcomes (unchanged, changed) must have been met at least 3 times.
     """
     from yade import Omega
-    from yade_scripts.lib.bond_registry import scan_bonds
-    from yade_scripts.lib import shear_run
+    from yade_scripts.lib.law.bond_registry import scan_bonds
+    from yade_scripts.lib.run import shear_run
 
     O = Omega()
     # dt 0.05: the step counts above (every 3, every 61) were chosen for it
@@ -376,7 +377,7 @@ def test_elastic_energy_by_yade_equals_a_sum_over_every_real_interaction(tmp_pat
     sums differ only in order: relative tolerance 1e-12."""
     from yade import Omega
 
-    from yade_scripts.lib import shear_run, shear_state
+    from yade_scripts.lib.run import shear_run, shear_state
 
     config = run_config.load_run_config(write_run(tmp_path, "energy", scenes["lattice"][0], shear_rate=0.01,
                                                   gamma_max=0.3, start="affine", snapshot_strains=[0.0]))

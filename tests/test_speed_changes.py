@@ -21,7 +21,8 @@ import pandas as pd
 import pytest
 
 from postproc.base import paths
-from yade_scripts.lib import hand_built_scenes, run_config
+from yade_scripts.lib.run import run_config
+from yade_scripts.lib.scene import hand_built_scenes
 
 from shear_processes import SHEAR, kill_after_a_checkpoint, yade_run
 

@@ -9,7 +9,8 @@ import pytest
 import slurm_cluster
 from postproc.base import paths
 from postproc.base.runfolder import RunFolder
-from yade_scripts.lib import sweeps
+from yade_scripts.lib.cli import sweep
+from yade_scripts.lib.sweeps import executors, planner, tables
 
 HEADER = "preset  log_rate  seed  gamma_max\n"
 
@@ -22,7 +23,7 @@ def study_table(tmp_path):
     def make(text):
         table = tmp_path / f"test_{uuid.uuid4().hex[:8]}.table"
         table.write_text(text)
-        made.append(sweeps.study_dir(table))
+        made.append(tables.study_dir(table))
         return table
     yield make
     for folder in made:
@@ -43,14 +44,14 @@ def study_table(tmp_path):
 def test_bad_table_lines_are_named(tmp_path, text, message):
     table = tmp_path / "bad.table"
     table.write_text(text)
-    with pytest.raises(sweeps.TableError, match=message.replace("(", r"\(").replace(")", r"\)")):
-        sweeps.parse_table(table)
+    with pytest.raises(tables.TableError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        tables.parse_table(table)
 
 
 def test_table_lines_are_numbered_as_in_the_file(tmp_path):
     table = tmp_path / "ok.table"
     table.write_text("# a comment\n\n" + HEADER + "demo -2.5 0 5   # first\n= -3.0 = =\n")
-    first, second = sweeps.parse_table(table)
+    first, second = tables.parse_table(table)
     assert (first.lineno, second.lineno) == (4, 5)
     assert (second.preset, second.seed, second.gamma_max) == ("demo", 0, 5.0)
     assert second.name.startswith("demo_rate-3.0_seed00_frictvisco_dt0.1_rigid_clusters_")
@@ -61,13 +62,13 @@ def test_lines_for_a_cluster_are_left_out_of_the_local_makefile_only(study_table
     """local = no (the paper study's slow rates): make sweep's `all` skips the line, which keeps its
     rule; the SLURM array has every line."""
     table = study_table("preset log_rate seed gamma_max local\ndemo -2.5 0 5 yes\ndemo -5.0 0 5 no\n")
-    fast, slow = sweeps.parse_table(table)
+    fast, slow = tables.parse_table(table)
     assert fast.local and not slow.local
-    makefile = sweeps.write_makefile(table).read_text()
+    makefile = executors.write_makefile(table).read_text()
     (all_line,) = [line for line in makefile.splitlines() if line.startswith("all:")]
     assert fast.name in all_line and slow.name not in all_line
     assert f"{slow.name}/.done-gamma5:" in makefile
-    assert "--array=0-1" in sweeps.write_sbatch(table).read_text()
+    assert "--array=0-1" in executors.write_sbatch(table).read_text()
 
 
 def test_a_folder_name_carries_every_physics_key_and_the_identity_hash(tmp_path):
@@ -82,33 +83,33 @@ def test_a_folder_name_carries_every_physics_key_and_the_identity_hash(tmp_path)
                      "demo -2.5 1 5 0.05 frictvisco rigid_clusters\n"
                      "demo -3.0 0 5 0.05 frictvisco rigid_clusters\n"
                      "lite -2.5 0 5 0.05 frictvisco rigid_clusters\n")
-    lines = sweeps.parse_table(table)
+    lines = tables.parse_table(table)
     assert len({line.identity for line in lines}) == len(lines)
     assert [line.name.rsplit("_", 1)[1] for line in lines] == [line.identity for line in lines]
     table.write_text("preset log_rate seed gamma_max dt\ndemo -2.5 0 10 0.05\n")
-    (longer,) = sweeps.parse_table(table)
+    (longer,) = tables.parse_table(table)
     assert longer.name == lines[0].name, "gamma_max must not change the run's identity"
     changed = dict(lines[0].physics)
     changed["material"] = dict(changed["material"], eta_n=0.5)
-    assert sweeps.run_config.identity_hash(changed) != lines[0].identity
+    assert tables.run_config.identity_hash(changed) != lines[0].identity
 
 
 def test_a_line_without_dt_takes_its_variants_then_the_run_default(tmp_path, monkeypatch):
     """With run_defaults' dt at 0.2, a default-variant line gets 0.2, a bond-dashpot line its
     variant's 0.05, and a dt column wins over both; the variant's dt is not in the identity, so a
     line that states the same dt is the same run."""
-    defaults = dict(sweeps.run_defaults(), dt=0.2)
-    monkeypatch.setattr(sweeps, "run_defaults", lambda: defaults)
+    defaults = dict(tables.run_defaults(), dt=0.2)
+    monkeypatch.setattr(tables, "run_defaults", lambda: defaults)
     table = tmp_path / "dt.table"
     table.write_text("preset log_rate seed gamma_max variant\n"
                      "demo -2.5 0 5 frictvisco\ndemo -2.5 0 5 bond_dashpots\n")
-    plain, damped = sweeps.parse_table(table)
+    plain, damped = tables.parse_table(table)
     assert (plain.dt, damped.dt) == (0.2, 0.05)
     assert "_dt0.2_" in plain.name and "_dt0.05_" in damped.name
     assert "dt" not in damped.physics["variant"]
     table.write_text("preset log_rate seed gamma_max variant dt\n"
                      "demo -2.5 0 5 frictvisco 0.1\ndemo -2.5 0 5 bond_dashpots 0.05\n")
-    stated, damped_stated = sweeps.parse_table(table)
+    stated, damped_stated = tables.parse_table(table)
     assert stated.dt == 0.1
     assert damped_stated.name == damped.name
 
@@ -126,7 +127,7 @@ def test_make_sweep_runs_what_is_missing_reports_failures_and_never_redoes(study
                         "tiny  -2.0  0  0.05  0.05\ntiny  -2.5  0  0.05  0.05\ntiny  -2.0  0  0.05  5.0\n")
     first = make_sweep(table, "-j2")
     assert "2 done, 0 short, 0 started, 1 failed, 0 missing, 0 differs" in first.stdout, first.stdout + first.stderr
-    lines = sweeps.parse_table(table)
+    lines = tables.parse_table(table)
     assert f"failed   {lines[2].name}  (log runs/" in first.stdout
     stamps = [line.done_stamp for line in lines[:2]]
     assert all(stamp.exists() for stamp in stamps)
@@ -144,7 +145,7 @@ def test_slurm_array_runs_two_lines(study_table, tmp_path):
     if reason:
         pytest.skip(reason)
     table = study_table(HEADER + "tiny  -2.0  1  0.05\ntiny  -2.5  1  0.05\n")
-    script = sweeps.write_sbatch(table)
+    script = executors.write_sbatch(table)
     cluster = slurm_cluster.LocalCluster(tmp_path / "slurm")
     try:
         cluster.start()
@@ -152,8 +153,8 @@ def test_slurm_array_runs_two_lines(study_table, tmp_path):
     finally:
         cluster.stop()
     assert result.returncode == 0, result.stdout + result.stderr
-    for line in sweeps.parse_table(table):
-        assert sweeps.run_status(line) == "done", (line.name, list(line.run_dir.iterdir()))
+    for line in tables.parse_table(table):
+        assert executors.run_status(line) == "done", (line.name, list(line.run_dir.iterdir()))
 
 
 def test_yade_batch_runs_the_same_table(study_table, tmp_path):
@@ -162,21 +163,21 @@ def test_yade_batch_runs_the_same_table(study_table, tmp_path):
     result = subprocess.run(["yade-batch", "-j", "1", "--log", str(tmp_path / "batch.%.log"), str(table),
                              "yade_scripts/sweep_run.py"], cwd=paths.ROOT, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stdout + result.stderr
-    (line,) = sweeps.parse_table(table)
-    assert sweeps.run_status(line) == "done", result.stdout
+    (line,) = tables.parse_table(table)
+    assert executors.run_status(line) == "done", result.stdout
 
 
 def test_plan_without_a_throughput_prints_the_usage(tmp_path, capsys):
     table = tmp_path / "t.table"
     table.write_text(HEADER + "demo -2.5 0 5\n")
-    assert sweeps.main(["plan", str(table)]) == 2
+    assert sweep.main(["plan", str(table)]) == 2
     assert "usage:" in capsys.readouterr().err
 
 
 def throughput_file(tmp_path, presets):
     path = tmp_path / "throughput.json"
     path.write_text(json.dumps({"presets": {
-        p: {"disks": sweeps.disks_of(p), "run_loop_disk_steps_per_s": rate, "bare_disk_steps_per_s": 10 * rate,
+        p: {"disks": tables.disks_of(p), "run_loop_disk_steps_per_s": rate, "bare_disk_steps_per_s": 10 * rate,
             "measured": "today", "load": [[1.0, 1.0, 1.0], [1.0, 1.0, 1.0]]} for p, rate in presets.items()}}))
     return path
 
@@ -185,13 +186,13 @@ def test_plan_uses_each_presets_own_run_loop_number(tmp_path, capsys):
     table = tmp_path / "t.table"
     table.write_text(HEADER + "demo -2.5 0 5\nlite -2.5 0 5\n")
     path = throughput_file(tmp_path, {"demo": 2.0e6, "lite": 1.0e6})
-    assert sweeps.main(["plan", str(table), str(path)]) == 0
+    assert sweep.main(["plan", str(table), str(path)]) == 0
     out = capsys.readouterr().out
     assert "throughput for demo: 2e+06 disk-steps/s (demo's run loop per core" in out
     assert "throughput for lite: 1e+06 disk-steps/s (lite's run loop per core" in out
-    hours, _ = sweeps.plan(table, path)
-    demo, lite = sweeps.parse_table(table)
-    expected = (demo.steps * sweeps.disks_of("demo") / 2.0e6 + lite.steps * sweeps.disks_of("lite") / 1.0e6) / 3600
+    hours, _ = planner.plan(table, path)
+    demo, lite = tables.parse_table(table)
+    expected = (demo.steps * tables.disks_of("demo") / 2.0e6 + lite.steps * tables.disks_of("lite") / 1.0e6) / 3600
     assert abs(hours - expected) < 1e-12 * expected
 
 
@@ -201,28 +202,28 @@ def test_plan_costs_a_threaded_line_at_the_measured_core_efficiency(tmp_path, mo
     threads = tmp_path / "threads.json"
     threads.write_text(json.dumps({"presets": {"lite": {"threads": {"1": {"efficiency": 1.0},
                                                                      "2": {"efficiency": 0.8}}}}}))
-    assert sweeps.read_thread_efficiency(threads) == {"lite": {1: 1.0, 2: 0.8}}
-    monkeypatch.setattr(sweeps, "read_thread_efficiency", lambda: {"lite": {1: 1.0, 2: 0.8}})
+    assert planner.read_thread_efficiency(threads) == {"lite": {1: 1.0, 2: 0.8}}
+    monkeypatch.setattr(planner, "read_thread_efficiency", lambda: {"lite": {1: 1.0, 2: 0.8}})
     table = tmp_path / "t.table"
     table.write_text("preset  log_rate  seed  gamma_max  cpus\nlite -2.5 0 1 2\nlite -2.5 1 1 1\npaper -2.5 0 1 4\n")
     path = throughput_file(tmp_path, {"lite": 1.0e6, "paper": 5.0e5})
-    hours, _ = sweeps.plan(table, path)
-    two, one, paper = sweeps.parse_table(table)
-    single = (two.steps * sweeps.disks_of("lite") / 1.0e6, paper.steps * sweeps.disks_of("paper") / 5.0e5)
+    hours, _ = planner.plan(table, path)
+    two, one, paper = tables.parse_table(table)
+    single = (two.steps * tables.disks_of("lite") / 1.0e6, paper.steps * tables.disks_of("paper") / 5.0e5)
     expected = (single[0] / 0.8 + single[0] + single[1] / 0.8) / 3600
     assert abs(hours - expected) < 1e-12 * expected
     out = capsys.readouterr().out
     assert "threads for lite at cpus = 2: core efficiency 0.8 (lite's measured efficiency at 2 threads)" in out
     assert "at 2 threads, paper not measured (none measured at 4))" in out
-    assert sweeps.thread_efficiency("lite", 2, {}) == (1.0, "2 threads: efficiency not measured (make bench-threads), "
+    assert planner.thread_efficiency("lite", 2, {}) == (1.0, "2 threads: efficiency not measured (make bench-threads), "
                                                            "costed as 1")
 
 
 @pytest.fixture
 def exact_resume(monkeypatch):
     """Run defaults with exact_resume true: runs reload their scene at every sync point."""
-    defaults = dict(sweeps.run_defaults(), exact_resume=True)
-    monkeypatch.setattr(sweeps, "run_defaults", lambda: dict(defaults))
+    defaults = dict(tables.run_defaults(), exact_resume=True)
+    monkeypatch.setattr(tables, "run_defaults", lambda: dict(defaults))
 
 
 def plan_with_a_slower_reload(tmp_path):
@@ -234,18 +235,18 @@ def plan_with_a_slower_reload(tmp_path):
     data = json.loads(path.read_text())
     data["presets"]["lite"]["reloaded_disk_steps_per_s"] = 0.5e6
     path.write_text(json.dumps(data))
-    hours, _ = sweeps.plan(table, path)
-    (line,) = sweeps.parse_table(table)
-    assert line.steps > 2 * sweeps.run_defaults()["sync_steps"]
+    hours, _ = planner.plan(table, path)
+    (line,) = tables.parse_table(table)
+    assert line.steps > 2 * tables.run_defaults()["sync_steps"]
     return hours, line
 
 
 def test_plan_costs_a_default_run_at_the_built_scenes_rate_throughout(tmp_path):
     """A default run keeps its scene between checkpoints: every step at the run loop's rate, though
     the json has a slower rate after a reload and the line has more steps than sync_steps."""
-    assert sweeps.run_defaults()["exact_resume"] is False
+    assert tables.run_defaults()["exact_resume"] is False
     hours, line = plan_with_a_slower_reload(tmp_path)
-    expected = line.steps / 1.0e6 * sweeps.disks_of("lite") / 3600
+    expected = line.steps / 1.0e6 * tables.disks_of("lite") / 3600
     assert abs(hours - expected) < 1e-12 * expected
 
 
@@ -253,8 +254,8 @@ def test_plan_costs_the_steps_after_the_first_reload_at_the_reloaded_rate(tmp_pa
     """exact_resume: a run's first sync_steps run on the built scene, the rest after a reload, slower
     (the json's reloaded_disk_steps_per_s)."""
     hours, line = plan_with_a_slower_reload(tmp_path)
-    sync = sweeps.run_defaults()["sync_steps"]
-    expected = (sync / 1.0e6 + (line.steps - sync) / 0.5e6) * sweeps.disks_of("lite") / 3600
+    sync = tables.run_defaults()["sync_steps"]
+    expected = (sync / 1.0e6 + (line.steps - sync) / 0.5e6) * tables.disks_of("lite") / 3600
     assert abs(hours - expected) < 1e-12 * expected
 
 
@@ -268,10 +269,10 @@ def lite_slow_plan(tmp_path, built, reloaded, **rates):
     data = json.loads(path.read_text())
     data["presets"]["lite"].update(rates)
     path.write_text(json.dumps(data))
-    hours, _ = sweeps.plan(table, path)
-    (line,) = sweeps.parse_table(table)
-    sync = sweeps.run_defaults()["sync_steps"]
-    return hours, (sync / built + (line.steps - sync) / reloaded) * sweeps.disks_of("lite") / 3600
+    hours, _ = planner.plan(table, path)
+    (line,) = tables.parse_table(table)
+    sync = tables.run_defaults()["sync_steps"]
+    return hours, (sync / built + (line.steps - sync) / reloaded) * tables.disks_of("lite") / 3600
 
 
 def test_plan_takes_the_compacted_reload_rate_where_the_benchmark_timed_it(tmp_path, capsys, exact_resume):
@@ -297,7 +298,7 @@ def test_plan_falls_back_to_the_nearest_measured_preset_and_says_so(tmp_path, ca
     table = tmp_path / "t.table"
     table.write_text(HEADER + "paper -2.5 0 5\n")
     path = throughput_file(tmp_path, {"demo": 2.0e6, "lite": 1.0e6})
-    sweeps.plan(table, path)
+    planner.plan(table, path)
     out = capsys.readouterr().out
     assert "paper not measured: lite's number (9000 disks, against 30000)" in out
     assert "paper 1e+06 (from lite)" in out
@@ -314,8 +315,8 @@ def dashpot_plan(tmp_path, presets, ratios, table_lines):
     for preset, mine in ratios.items():
         data["presets"][preset]["ratios"] = mine
     path.write_text(json.dumps(data))
-    hours, _ = sweeps.plan(table, path)
-    return hours, sweeps.parse_table(table)
+    hours, _ = planner.plan(table, path)
+    return hours, tables.parse_table(table)
 
 
 def test_plan_costs_a_dashpot_variant_by_its_measured_ratio_to_the_stock_run_loop(tmp_path, capsys):
@@ -327,7 +328,7 @@ def test_plan_costs_a_dashpot_variant_by_its_measured_ratio_to_the_stock_run_loo
         {"lite": {"bond_dashpots_compiled_over_run_loop_plugin": 0.8, "bond_dashpots_over_run_loop": 0.05}},
         [("lite", -2.5, "frictvisco"), ("lite", -2.5, "bond_dashpots_compiled"), ("lite", -2.5, "bond_dashpots")])
     assert compiled.steps == python.steps and abs(compiled.steps - 2 * stock.steps) <= 1  # their variants' dt 0.05
-    disks = sweeps.disks_of("lite")
+    disks = tables.disks_of("lite")
     expected = (stock.steps / 1.0e6 + compiled.steps / 0.8e6 + python.steps / 0.05e6) * disks / 3600
     assert abs(hours - expected) < 1e-12 * expected
     out = capsys.readouterr().out
@@ -339,11 +340,11 @@ def test_plan_takes_a_dashpot_ratio_from_the_nearest_preset_or_says_it_has_none(
     hours, (line,) = dashpot_plan(tmp_path, {"demo": 2.0e6, "lite": 1.0e6},
                                   {"demo": {"bond_dashpots_compiled_over_run_loop_plugin": 0.5}},
                                   [("lite", -2.5, "bond_dashpots_compiled")])
-    expected = line.steps * sweeps.disks_of("lite") / (0.5 * 1.0e6) / 3600
+    expected = line.steps * tables.disks_of("lite") / (0.5 * 1.0e6) / 3600
     assert abs(hours - expected) < 1e-12 * expected
     assert "demo's in-round ratio, lite not measured" in capsys.readouterr().out
     hours, (line,) = dashpot_plan(tmp_path, {"lite": 1.0e6}, {}, [("lite", -2.5, "bond_dashpots_compiled")])
-    expected = line.steps * sweeps.disks_of("lite") / 1.0e6 / 3600
+    expected = line.steps * tables.disks_of("lite") / 1.0e6 / 3600
     assert abs(hours - expected) < 1e-12 * expected
     assert "not measured (make bench-throughput times it where the plugin is built)" in capsys.readouterr().out
 
@@ -351,13 +352,13 @@ def test_plan_takes_a_dashpot_ratio_from_the_nearest_preset_or_says_it_has_none(
 def test_plan_with_a_number_or_an_unusable_file(tmp_path, capsys):
     table = tmp_path / "t.table"
     table.write_text(HEADER + "demo -2.5 0 5\n")
-    assert sweeps.main(["plan", str(table), "1.5e6"]) == 0
+    assert sweep.main(["plan", str(table), "1.5e6"]) == 0
     assert "1.5e+06 disk-steps/s (given on the command line)" in capsys.readouterr().out
-    assert sweeps.main(["plan", str(table), str(tmp_path / "missing.json")]) == 2
+    assert sweep.main(["plan", str(table), str(tmp_path / "missing.json")]) == 2
     assert "make bench-throughput writes it" in capsys.readouterr().err
     empty = tmp_path / "empty.json"
     empty.write_text(json.dumps({"presets": {"demo": {"lammps_disk_steps_per_s": None}}}))
-    assert sweeps.main(["plan", str(table), str(empty)]) == 2
+    assert sweep.main(["plan", str(table), str(empty)]) == 2
     assert "holds no run-loop throughput" in capsys.readouterr().err
 
 
@@ -367,13 +368,13 @@ def test_a_raised_gamma_max_extends_the_finished_run(study_table):
     (never 'done' without running, never a new run from gamma 0)."""
     table = study_table(HEADER + "tiny  -2.0  0  0.02\n")
     first = make_sweep(table)
-    (short,) = sweeps.parse_table(table)
-    assert sweeps.run_status(short) == "done", first.stdout + first.stderr
+    (short,) = tables.parse_table(table)
+    assert executors.run_status(short) == "done", first.stdout + first.stderr
     rows_before = len(RunFolder(short.run_dir).timeseries.read_text().splitlines())
     table.write_text(HEADER + "tiny  -2.0  0  0.04\n")
-    (longer,) = sweeps.parse_table(table)
+    (longer,) = tables.parse_table(table)
     assert longer.run_dir == short.run_dir
-    assert sweeps.run_status(longer) == "short"
+    assert executors.run_status(longer) == "short"
     second = make_sweep(table)
     assert "1 done, 0 short" in second.stdout, second.stdout + second.stderr
     recorded = json.loads(RunFolder(longer.run_dir).run_json.read_text())
@@ -390,12 +391,12 @@ def test_a_run_that_stopped_while_running_is_started_not_failed(study_table):
     # sweep resumes it, so summary must not call it failed
     table = study_table(HEADER + "tiny  -2.0  0  0.02\n")
     make_sweep(table)
-    (line,) = sweeps.parse_table(table)
+    (line,) = tables.parse_table(table)
     run_json = RunFolder(line.run_dir).run_json
     run_json.write_text(json.dumps({**json.loads(run_json.read_text()), "status": "running"}))
-    assert sweeps.run_status(line) == "started"
+    assert executors.run_status(line) == "started"
     run_json.write_text(json.dumps({**json.loads(run_json.read_text()), "status": "failed: overlap"}))
-    assert sweeps.run_status(line) == "failed"
+    assert executors.run_status(line) == "failed"
 
 
 @pytest.mark.yade
@@ -405,26 +406,26 @@ def test_a_run_copied_into_another_study_is_that_studys_run_and_extends_there(st
     which then records its own folder; the original is left as it was."""
     first_table = study_table(HEADER + "tiny  -2.0  0  0.02\n")
     make_sweep(first_table)
-    (first,) = sweeps.parse_table(first_table)
+    (first,) = tables.parse_table(first_table)
     other_table = study_table(HEADER + "tiny  -2.0  0  0.04\n")
-    (other,) = sweeps.parse_table(other_table)
+    (other,) = tables.parse_table(other_table)
     assert other.run_dir != first.run_dir and other.identity == first.identity
     shutil.copytree(first.run_dir, other.run_dir)
-    assert sweeps.run_status(other) == "short"
+    assert executors.run_status(other) == "short"
     extended = make_sweep(other_table)
     assert "1 done, 0 short" in extended.stdout, extended.stdout + extended.stderr
     recorded = json.loads(RunFolder(other.run_dir).run_json.read_text())
-    assert recorded["config"]["output"] == sweeps.relative(other.run_dir)
+    assert recorded["config"]["output"] == tables.relative(other.run_dir)
     assert len(RunFolder(other.run_dir).timeseries.read_text().splitlines()) == 1 + 5
     assert len(RunFolder(first.run_dir).timeseries.read_text().splitlines()) == 1 + 3
-    assert sweeps.run_status(first) == "done"
+    assert executors.run_status(first) == "done"
 
 
 @pytest.mark.parametrize("table", sorted((paths.MATERIALS / "sweeps").glob("*.table")), ids=lambda p: p.stem)
 def test_every_committed_table_parses(table):
     # a typo in a table line (an unknown preset or variant, a duplicate run) would
     # otherwise surface only when its study is started, hours into a sweep
-    assert sweeps.parse_table(table)
+    assert tables.parse_table(table)
 
 
 ARCHIVES = sorted(p for p in paths.RESULTS.iterdir() if p.is_dir() and any(p.glob("*/run.json"))) \
@@ -438,14 +439,14 @@ def test_every_committed_archive_holds_only_runs_its_table_names(archive):
     table = paths.MATERIALS / "sweeps" / f"{archive.name}.table"
     assert table.is_file(), f"{archive.name}: no table of that name"
     archived = {p.parent.name for p in archive.glob("*/run.json")}
-    assert archived <= {line.name for line in sweeps.parse_table(table)}
+    assert archived <= {line.name for line in tables.parse_table(table)}
 
 
 def test_names_prints_each_lines_run_folder(study_table, capsys):
     table = study_table(HEADER + "demo -2.5 0 5\ndemo -3.0 1 5\n")
-    assert sweeps.main(["names", str(table)]) == 0
+    assert sweep.main(["names", str(table)]) == 0
     names = capsys.readouterr().out.split()
-    assert names == [line.name for line in sweeps.parse_table(table)] and len(set(names)) == 2
+    assert names == [line.name for line in tables.parse_table(table)] and len(set(names)) == 2
 
 
 def test_the_compiled_readings_table_mirrors_the_python_one():
@@ -453,8 +454,8 @@ def test_the_compiled_readings_table_mirrors_the_python_one():
     # runs, each dashpot arm by its compiled twin and nothing else changed
     def key(line):
         return line.preset, line.log_rate, line.seed, line.gamma_max, line.dt, line.start
-    python = sweeps.parse_table(paths.MATERIALS / "sweeps" / "readings.table")
-    compiled = sweeps.parse_table(paths.MATERIALS / "sweeps" / "readings_compiled.table")
+    python = tables.parse_table(paths.MATERIALS / "sweeps" / "readings.table")
+    compiled = tables.parse_table(paths.MATERIALS / "sweeps" / "readings_compiled.table")
     assert [key(a) for a in python] == [key(b) for b in compiled]
     twins = {(a.variant, b.variant) for a, b in zip(python, compiled) if a.variant != b.variant}
     assert twins == {(v, f"{v}_compiled") for v in ("bond_dashpots", "bond_dashpots_total", "paper_dashpots")}
@@ -464,18 +465,18 @@ def test_plan_reads_measured_runs_and_costs_what_is_left_at_their_cells_rate(tmp
     """A run of the table (here in the study's archive) gives its recorded core-hours and its cell's
     rate (steps x disks / core seconds), which then costs the cell's unrun line; another cell keeps
     the plan's throughput."""
-    monkeypatch.setattr(sweeps.paths, "RUNS", tmp_path / "runs")
-    monkeypatch.setattr(sweeps.paths, "RESULTS", tmp_path / "results")
+    monkeypatch.setattr(tables.paths, "RUNS", tmp_path / "runs")
+    monkeypatch.setattr(tables.paths, "RESULTS", tmp_path / "results")
     table = tmp_path / "t.table"
     table.write_text(HEADER + "demo -2.5 0 1\ndemo -2.5 1 1\ndemo -3.0 0 1\n")
-    ran, same_cell, other_cell = sweeps.parse_table(table)
+    ran, same_cell, other_cell = tables.parse_table(table)
     archived = tmp_path / "results" / "t" / ran.name
     archived.mkdir(parents=True)
-    disks, throughput = sweeps.disks_of("demo"), 2.0e6
+    disks, throughput = tables.disks_of("demo"), 2.0e6
     core_s = ran.steps * disks / (throughput / 4)  # this cell runs at a quarter of the plan's rate
     (archived / "run.json").write_text(json.dumps({"identity": ran.identity, "steps_done": ran.steps,
                                                    "wall_time_s": core_s / 2, "threads": 2}))
-    sweeps.plan(table, throughput)
+    planner.plan(table, throughput)
     out = capsys.readouterr().out
     rows = {line.split()[0]: line.split() for line in out.splitlines() if line.startswith("demo_")}
     assert float(rows[ran.name][6]) == pytest.approx(core_s / 3600, abs=0.005)
@@ -487,12 +488,12 @@ def test_plan_reads_measured_runs_and_costs_what_is_left_at_their_cells_rate(tmp
 
 
 def test_plan_ignores_a_folder_of_another_identity(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(sweeps.paths, "RUNS", tmp_path / "runs")
-    monkeypatch.setattr(sweeps.paths, "RESULTS", tmp_path / "results")
+    monkeypatch.setattr(tables.paths, "RUNS", tmp_path / "runs")
+    monkeypatch.setattr(tables.paths, "RESULTS", tmp_path / "results")
     table = tmp_path / "t.table"
     table.write_text(HEADER + "demo -2.5 0 1\n")
-    (line,) = sweeps.parse_table(table)
+    (line,) = tables.parse_table(table)
     line.run_dir.mkdir(parents=True)
     (line.run_dir / "run.json").write_text(json.dumps({"identity": "other", "steps_done": 5, "wall_time_s": 9.0}))
-    sweeps.plan(table, 2.0e6)
+    planner.plan(table, 2.0e6)
     assert "runs measured" not in capsys.readouterr().out

@@ -14,7 +14,7 @@ from pathlib import Path
 # yade -x runs this file in its own namespace and does not put the repository on sys.path
 sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
-from yade_scripts.lib import scene_survey  # noqa: E402
+from yade_scripts.lib.cli import scene_survey  # noqa: E402
 
 if __name__ == "__main__":
     scene_survey.main(sys.argv[1:])

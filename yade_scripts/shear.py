@@ -12,7 +12,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
 from materials import params  # noqa: E402
-from yade_scripts.lib import run_config  # noqa: E402
+from yade_scripts.lib.run import run_config  # noqa: E402
 
 
 def main():
@@ -24,7 +24,7 @@ def main():
     except params.ParameterError as error:
         print(f"shear: {error}", file=sys.stderr)
         sys.exit(2)
-    from yade_scripts.lib import shear_run
+    from yade_scripts.lib.run import shear_run
     shear_run.execute_or_exit(shear_run.prepare(config, "shear"), "shear")
     sys.exit(0)
 

@@ -17,7 +17,7 @@ from pathlib import Path
 # yade -x runs this file in its own namespace and does not put the repository on sys.path
 sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
-from yade_scripts.lib import stability_scan  # noqa: E402
+from yade_scripts.lib.cli import stability_scan  # noqa: E402
 
 if __name__ == "__main__":
     stability_scan.main(sys.argv[1:])

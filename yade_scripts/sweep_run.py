@@ -12,7 +12,7 @@ from pathlib import Path
 # yade -x runs this file in its own namespace and does not put the repository on sys.path
 sys.path.insert(0, str(Path(sys.argv[0]).resolve().parent.parent))
 
-from yade_scripts.lib import sweep_run_cli  # noqa: E402
+from yade_scripts.lib.cli import sweep_run  # noqa: E402
 
 if __name__ == "__main__":
-    sweep_run_cli.main(sys.argv[1:])
+    sweep_run.main(sys.argv[1:])

@@ -1,5 +1,5 @@
 """The impact study's collision rows (one per case: speed, bonds broken, the floor of bonds a case
-breaks at rest): the threshold that both the runner (yade_scripts/lib/impact.py, its summary) and
+breaks at rest): the threshold that both the runner (yade_scripts/lib/cli/impact.py, its summary) and
 the report read."""
 
 

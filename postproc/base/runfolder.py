@@ -1,6 +1,6 @@
 """The run-folder format: every file name and column a shear run writes and the readers read.
 
-The writer (yade_scripts/lib/shear_run.py) and every reader (postproc.runs, the
+The writer (yade_scripts/lib/run/shear_run.py) and every reader (postproc.runs, the
 sweep summary, the tests) take names from here; nothing else spells them.
 
     <run>/run.json            frozen resolved configuration, status, versions

@@ -1,5 +1,5 @@
 """A scene file (scenes/<preset>_seed<NN>.npz): the disks, their clusters and bonds, the cell,
-and the metadata of the spec that built it. Written by yade_scripts/lib/scene_builder.py, read by
+and the metadata of the spec that built it. Written by yade_scripts/lib/scene/scene_builder.py, read by
 the runs and by the scene picture (postproc/figures/scene.py)."""
 import json
 from dataclasses import dataclass

@@ -3,8 +3,8 @@ speed below which it breaks nothing, and the rate at which the sheared scenes' f
 
     python3 -m postproc.studies.impact [ARCHIVE]     (make study-impact, make redraw STUDY=impact)
 
-reads ARCHIVE/impact.json (yade_scripts/lib/impact.py) and ARCHIVE/approach.json
-(yade_scripts/lib/approach.py), default results/impact/, and writes reports/impact.md and
+reads ARCHIVE/impact.json (yade_scripts/lib/cli/impact.py) and ARCHIVE/approach.json
+(yade_scripts/lib/cli/approach.py), default results/impact/, and writes reports/impact.md and
 figures/impact/bonds_against_speed.png. YADE-free.
 """
 import json
@@ -124,7 +124,7 @@ def build(archive=ARCHIVE):
     spec, rows = data["spec"], data["rows"]
     models = list(spec["models"])
     lines = ["# Impact study: what one collision of two clusters breaks", "",
-             "`make study-impact` (yade_scripts/lib/impact.py, yade_scripts/lib/approach.py; parameters in "
+             "`make study-impact` (yade_scripts/lib/cli/impact.py, yade_scripts/lib/cli/approach.py; parameters in "
              "materials/impact.toml); this report: `python3 -m postproc.studies.impact` from results/impact/. "
              f"Two library clusters of {spec['cluster_disks']} disks, a closest gap of {spec['gap']:g} d, at rest "
              f"{spec['settle_time']:g} t0, then thrown at each other at relative speed V and followed for "

@@ -33,7 +33,7 @@ SCENE = ROOT / "scenes" / "demo_seed00.npz"
 
 def one(variant, steps, warm):
     """Inside the measured process: build, warm up, count STEPS steps."""
-    from yade_scripts.lib import shear_run
+    from yade_scripts.lib.run import shear_run
     from yade_scripts.lib.bench import benchmarks
 
     config = benchmarks.bench_config(SCENE, Path(tempfile.mkdtemp(prefix="plugin_cost_")), 10.0, variant=variant)
@@ -60,7 +60,7 @@ def main(steps=100, warm=200):
     if not SCENE.exists():
         subprocess.run(["yade", "-n", "-x", str(ROOT / "yade_scripts" / "build_scene.py"), "demo", "0"], check=True,
                        cwd=ROOT)
-    from yade_scripts.lib.contact_law import PLUGIN_PREFIX, plugin_built
+    from yade_scripts.lib.law.contact_law import PLUGIN_PREFIX, plugin_built
     if not plugin_built():
         raise SystemExit("plugin-cost: the compiled dashpot law is not built (make plugin YADE_SRC=/path/to/yade-2023.02a)")
     env = dict(os.environ, OMP_NUM_THREADS="1", YADE_PREFIX=PLUGIN_PREFIX,

@@ -17,7 +17,7 @@ import sys
 import time
 
 from postproc.base import paths
-from yade_scripts.lib import provenance
+from yade_scripts.lib.run import provenance
 from yade_scripts.lib.bench import options
 
 ALLOCATORS = ("glibc", "jemalloc")
@@ -38,7 +38,7 @@ def environment(allocator):
 
 def child(preset, log_rate, steps):
     """In a YADE process: two run-loop blocks; one JSON line on stdout."""
-    from yade_scripts.lib import scene_builder
+    from yade_scripts.lib.scene import scene_builder
     from yade_scripts.lib.bench import throughput
     scene = scene_builder.ensure_scene(preset, 0)
     blocks = []

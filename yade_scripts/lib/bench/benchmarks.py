@@ -12,9 +12,10 @@ from pathlib import Path
 from yade import Omega
 
 from postproc.base import paths
-from yade_scripts.lib import run_config, shear_run, sweeps
-from yade_scripts.lib.bond_registry import cohesive_law
-from yade_scripts.lib.shear_run import ShearRun
+from yade_scripts.lib.run import run_config, shear_run
+from yade_scripts.lib.sweeps import planner
+from yade_scripts.lib.law.bond_registry import cohesive_law
+from yade_scripts.lib.run.shear_run import ShearRun
 
 O = Omega()
 BENCH_RATE = 10 ** -2.5
@@ -118,8 +119,8 @@ def event_costs(config, repeats=3):
 
 def sync_share(events, defaults, seconds_per_step):
     """A sync reload's cost over the stepping between two of them; 0 for a default run, which keeps
-    its scene (sweeps.reload_every)."""
-    every = sweeps.reload_every(defaults)
+    its scene (planner.reload_every)."""
+    every = planner.reload_every(defaults)
     return 0.0 if every is None else events["sync"] / (every * seconds_per_step)
 
 

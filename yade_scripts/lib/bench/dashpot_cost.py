@@ -5,7 +5,7 @@ On a shear run's scene (scenes/<preset>_seed00.npz, built first if missing), at
 (stock, bonds, bonds+contacts, stock, ...) on the same evolving scene, so that
 a change of the machine's load hits all three alike:
 - stock: the run's engines only (the dashpot PyRunner taken out);
-- bonds: plus the bond dashpots (yade_scripts/lib/dashpots.py);
+- bonds: plus the bond dashpots (yade_scripts/lib/law/dashpots.py);
 - bonds+contacts: plus the tangential dashpot of FrictViscoPhys contacts.
 Also times the per-bond alternative (minieigen arithmetic and four addF/addT
 calls per bond) once. Prints ms per step (median and best block) and the
@@ -16,6 +16,7 @@ import os
 import statistics
 import tempfile
 import time
+from pathlib import Path
 
 from yade import Omega
 from yade.minieigenHP import Vector3
@@ -23,9 +24,11 @@ from yade.wrapper import PyRunner
 
 from materials import params
 from postproc.base import paths
-from yade_scripts.lib import dashpots, scene_builder, shear_run
+from yade_scripts.lib.law import dashpots
+from yade_scripts.lib.run import shear_run
+from yade_scripts.lib.scene import scene_builder
 from yade_scripts.lib.bench import benchmarks
-from yade_scripts.lib.shear_run import ShearRun
+from yade_scripts.lib.run.shear_run import ShearRun
 
 O = Omega()
 BLOCK_STEPS = {"demo": 200, "lite": 60}

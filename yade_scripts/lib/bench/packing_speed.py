@@ -8,7 +8,7 @@ from dataclasses import asdict
 
 from materials import params
 from postproc.base import paths
-from yade_scripts.lib import cluster_packing
+from yade_scripts.lib.scene import cluster_packing
 
 USAGE = "usage: bench_packing.py [N ...] [--seed S]"
 DEFAULT_SIZES = (500, 1000)

@@ -5,7 +5,8 @@ from pathlib import Path
 
 from materials import params
 from postproc.base import paths
-from yade_scripts.lib import scene_builder, sweeps
+from yade_scripts.lib.scene import scene_builder
+from yade_scripts.lib.sweeps import tables
 from yade_scripts.lib.bench import benchmarks
 
 STEPS = {"demo": 3162, "lite": 1264}  # the start of a run: a few seconds, 0.5 resp. 0.2 in gamma at 10^-2.5
@@ -105,7 +106,7 @@ def describe(preset, label, r):
 def main(argv):
     presets = argv or ["demo", "lite"]
     defaults = params.read_toml(paths.RUN_DEFAULTS)
-    log_rates = sorted({line.log_rate for line in sweeps.parse_table(RATES_FROM)}, reverse=True)
+    log_rates = sorted({line.log_rate for line in tables.parse_table(RATES_FROM)}, reverse=True)
     report = {}
     for preset in presets:
         scene = scene_builder.ensure_scene(preset, 0)
@@ -122,7 +123,7 @@ def main(argv):
         report[preset][f"whole_run_{log_rates[0]:g}"] = r
         describe_whole_run(preset, r)
         for study in STUDIES:
-            lines = sweeps.parse_table(paths.MATERIALS / "sweeps" / f"{study}.table")
+            lines = tables.parse_table(paths.MATERIALS / "sweeps" / f"{study}.table")
             share = benchmarks.study_overhead(lines, measured, defaults)
             report[preset][f"study_{study}"] = share
             print(f"{preset}: the {study} study ({len(lines)} runs, weighted by their steps) would spend at most "

@@ -11,7 +11,7 @@ import subprocess
 import time
 
 from postproc.base import paths
-from yade_scripts.lib import sweeps
+from yade_scripts.lib.sweeps import tables
 
 LINES = "preset  log_rate  seed  gamma_max\n" + "".join(f"demo  -2.5  {seed}  0.5\n" for seed in range(4))
 
@@ -24,22 +24,22 @@ def timed_sweep(table, jobs):
 
 
 def main():
-    tables = {}
+    table_files = {}
     for jobs in (1, 2):
         table = paths.RESULTS / f"bench_sweep_j{jobs}.table"
         paths.RESULTS.mkdir(exist_ok=True)
         table.write_text(LINES)
-        tables[jobs] = table
+        table_files[jobs] = table
     try:
-        for line in sweeps.parse_table(tables[1]):
+        for line in tables.parse_table(table_files[1]):
             if not line.scene.exists():
                 subprocess.run(["yade", "-n", "-x", "yade_scripts/build_scene.py", line.preset, str(line.seed)],
                                cwd=paths.ROOT, check=True, capture_output=True)
-        serial = timed_sweep(tables[1], 1)
-        parallel = timed_sweep(tables[2], 2)
+        serial = timed_sweep(table_files[1], 1)
+        parallel = timed_sweep(table_files[2], 2)
     finally:
-        for table in tables.values():
-            shutil.rmtree(sweeps.study_dir(table), ignore_errors=True)
+        for table in table_files.values():
+            shutil.rmtree(tables.study_dir(table), ignore_errors=True)
             table.unlink(missing_ok=True)
     ratio = parallel / serial
     result = {"serial_s": serial, "parallel_j2_s": parallel, "ratio": ratio, "runs": 4}

@@ -22,7 +22,7 @@ import time
 from pathlib import Path
 
 from postproc.base import paths
-from yade_scripts.lib import provenance
+from yade_scripts.lib.run import provenance
 from yade_scripts.lib.bench import options
 
 THREADS = (1, 2)
@@ -41,7 +41,7 @@ def environment(threads):
 def child(preset, steps):
     """In a YADE process started with -j N: one timed run-loop block; one JSON line on stdout."""
     from yade import Omega
-    from yade_scripts.lib import scene_builder
+    from yade_scripts.lib.scene import scene_builder
     from yade_scripts.lib.bench import throughput
     scene = scene_builder.ensure_scene(preset, 0)
     folder = Path(tempfile.mkdtemp(prefix="threads_"))

@@ -31,7 +31,7 @@ fastest rate of the studies, where rows are densest (--log-rate for another, wri
   plugin is loaded), timed only there; run_loop_plugin: run_loop with the plugin's trigger
   (a run's steps before its first reload where the plugin is loaded), timed only there;
 - bond_dashpots: the same loop with the bond_dashpots variant (the Python dashpot engine,
-  yade_scripts/lib/dashpots.py), on fewer steps (it is 15-20x dearer per step);
+  yade_scripts/lib/law/dashpots.py), on fewer steps (it is 15-20x dearer per step);
   bond_dashpots_compiled: the same with the plugin's compiled dashpot laws (and its trigger, as
   those runs have), timed where they are loaded, on every preset; both at their variant's dt
   (0.05), so a disk-step covers half the strain of a stock one. make plan costs the dashpot
@@ -65,7 +65,9 @@ from yade import Omega
 
 from materials import params
 from postproc.base import paths
-from yade_scripts.lib import contact_law, scene_builder, shear_run
+from yade_scripts.lib.law import contact_law
+from yade_scripts.lib.run import shear_run
+from yade_scripts.lib.scene import scene_builder
 from yade_scripts.lib.bench import benchmarks, lammps_peer, options
 
 O = Omega()

@@ -6,7 +6,9 @@ import sys
 
 from materials import params
 from postproc.base.files import write_text_atomic
-from yade_scripts.lib import run_config, scene_builder, sweeps
+from yade_scripts.lib.run import run_config
+from yade_scripts.lib.scene import scene_builder
+from yade_scripts.lib.sweeps import tables
 
 
 def table_and_line(argv):
@@ -17,7 +19,7 @@ def table_and_line(argv):
     if ":" in batch:
         table, line = batch.rsplit(":", 1)
         return table, int(line)
-    raise sweeps.TableError("usage: sweep_run.py TABLE LINE (or run under yade-batch)")
+    raise tables.TableError("usage: sweep_run.py TABLE LINE (or run under yade-batch)")
 
 
 def write_config(line):
@@ -40,14 +42,14 @@ def check_identity(line, config):
 def main(argv):
     try:
         table, lineno = table_and_line(argv)
-        line = sweeps.line_by_number(table, lineno)
+        line = tables.line_by_number(table, lineno)
         scene_builder.ensure_scene(line.preset, line.seed)
         config = run_config.load_run_config(write_config(line))
         check_identity(line, config)
-    except (sweeps.TableError, params.ParameterError, RuntimeError, ValueError) as error:
+    except (tables.TableError, params.ParameterError, RuntimeError, ValueError) as error:
         print(f"sweep_run: {error}", file=sys.stderr)
         sys.exit(2)
-    from yade_scripts.lib import shear_run
+    from yade_scripts.lib.run import shear_run
     shear_run.execute_or_exit(shear_run.prepare(config, "sweep_run"), "sweep_run")
     line.done_stamp.touch()
     sys.exit(0)

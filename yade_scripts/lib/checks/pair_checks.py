@@ -14,8 +14,8 @@ from yade.minieigenHP import Vector3
 
 from materials import params
 from postproc.base import reference_contact
-from yade_scripts.lib.bond_registry import BondRegistry, bond_is_intact
-from yade_scripts.lib.contact_law import ContactModel, SIZE_LARGE, SIZE_SMALL
+from yade_scripts.lib.law.bond_registry import BondRegistry, bond_is_intact
+from yade_scripts.lib.law.contact_law import ContactModel, SIZE_LARGE, SIZE_SMALL
 
 O = Omega()
 KINEMATIC = "xyzXYZ"

@@ -4,7 +4,7 @@ import sys
 
 from materials import params
 from postproc.base import paths
-from yade_scripts.lib import scene_builder
+from yade_scripts.lib.scene import scene_builder
 
 USAGE = "usage: build_scene.py PRESET SEED [n_small N_small n_large N_large]"
 

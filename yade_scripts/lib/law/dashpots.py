@@ -362,7 +362,7 @@ def cell_area():
 
 def contact_stress_with_dashpots(engine):
     """shear_state.contact_stress() plus the dashpots' part (Eq. 4's contact part in full)."""
-    from yade_scripts.lib import shear_state
+    from yade_scripts.lib.run import shear_state
     stress = shear_state.contact_stress()
     return stress if engine is None else stress + engine.stress()
 
@@ -374,14 +374,14 @@ class DashpotEnergyBalance:
     Same call protocol as EnergyBalance.step()."""
 
     def __init__(self, engine, shear_rate, area, dt, flow_energy):
-        from yade_scripts.lib.energy_balance import EnergyBalance
+        from yade_scripts.lib.run.energy_balance import EnergyBalance
         self.engine = engine
         self.inner = EnergyBalance(shear_rate, area, dt, flow_energy)
         self.inner.shear_stress = self.shear_stress
         self._dissipation_at_reference = None
 
     def shear_stress(self):
-        from yade_scripts.lib import shear_state
+        from yade_scripts.lib.run import shear_state
         return (contact_stress_with_dashpots(self.engine) + shear_state.kinetic_stress_from_yade())[1, 0]
 
     def step(self):
@@ -430,7 +430,7 @@ class CompiledDashpots:
     def laws():
         """The compiled dashpot law functors of the running scene (bond law, contact law; either may be None)."""
         from yade.wrapper import InteractionLoop
-        from yade_scripts.lib.contact_law import COMPILED_BOND_LAW, COMPILED_CONTACT_LAW
+        from yade_scripts.lib.law.contact_law import COMPILED_BOND_LAW, COMPILED_CONTACT_LAW
         bond = contact = None
         for engine in O.engines:
             if isinstance(engine, InteractionLoop):

@@ -8,7 +8,7 @@ import numpy as np
 
 from materials import params
 from postproc.base import paths
-from yade_scripts.lib import scene_builder
+from yade_scripts.lib.scene import scene_builder
 
 USAGE = "usage: scene_survey.py PRESET SEED [SEED ...]"
 COLUMNS = (  # key in the row, header, format

@@ -10,7 +10,7 @@ import sys
 from materials import params
 from postproc.base import paths
 from postproc.base.files import write_text_atomic
-from yade_scripts.lib import dashpot_pair_checks, pair_checks
+from yade_scripts.lib.checks import dashpot_pair_checks, pair_checks
 
 
 def default_variants():

@@ -18,7 +18,7 @@ from materials import params
 from postproc.base import paths
 from postproc.base.fragments import fragment_stats
 from postproc.base.scene_file import Scene, load_scene  # noqa: F401 (callers read scenes through here)
-from yade_scripts.lib import cluster_packing
+from yade_scripts.lib.scene import cluster_packing
 
 # Bidisperse disks (size ratio ~1.4) jam near 0.84 in 2D; random placement
 # with overlap removal cannot go beyond it.

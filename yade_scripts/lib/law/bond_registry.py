@@ -10,7 +10,7 @@ import numpy as np
 from yade import Omega
 from yade.wrapper import CohFrictPhys, InteractionLoop
 
-from yade_scripts.lib.contact_law import is_bond_law
+from yade_scripts.lib.law.contact_law import is_bond_law
 
 O = Omega()
 _MADE_REAL = attrgetter("iterMadeReal")

@@ -20,7 +20,7 @@ import numpy as np
 
 from materials import params
 from postproc.base import paths
-from yade_scripts.lib.bond_network import bond_network_critical_dt, damped_critical_dt, load_scene_arrays
+from yade_scripts.lib.law.bond_network import bond_network_critical_dt, damped_critical_dt, load_scene_arrays
 
 STARTS = ("affine", "rest", "rigid_clusters")
 REQUIRED = ("scene", "shear_rate", "gamma_max", "output")

@@ -20,7 +20,8 @@ from yade import Omega
 from materials import params
 from postproc.base import paths
 from postproc.base.fragments import fragment_stats
-from yade_scripts.lib import provenance, run_config, scene_builder, shear_run
+from yade_scripts.lib.run import provenance, run_config, shear_run
+from yade_scripts.lib.scene import scene_builder
 
 O = Omega()
 SPEC = paths.MATERIALS / "dt_switch.toml"

@@ -19,7 +19,9 @@ import numpy as np
 from yade import Omega
 
 from materials import params
-from yade_scripts.lib import impact, provenance, scene_builder, shear_run
+from yade_scripts.lib.cli import impact
+from yade_scripts.lib.run import provenance, shear_run
+from yade_scripts.lib.scene import scene_builder
 
 O = Omega()
 JSON_NAME = "approach.json"

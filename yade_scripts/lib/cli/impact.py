@@ -11,7 +11,7 @@ Bonds broken and fragments made are counted from the end of the rest. A case at 
 longest window gives each model's floor (bonds that break without an impact). The speed below
 which an impact breaks no bond is the largest measured speed at which no case breaks more than
 that floor. Every case's counts go to results/impact/impact.json (committed: reports/impact.md
-is drawn from it and from the approach speeds of yade_scripts/lib/approach.py).
+is drawn from it and from the approach speeds of yade_scripts/lib/cli/approach.py).
 """
 import json
 import sys
@@ -27,7 +27,8 @@ from materials import params
 from postproc.base import paths
 from postproc.base.collisions import threshold
 from postproc.base.fragments import fragment_stats
-from yade_scripts.lib import cluster_packing, provenance, scene_builder, shear_run
+from yade_scripts.lib.run import provenance, shear_run
+from yade_scripts.lib.scene import cluster_packing, scene_builder
 
 O = Omega()
 SPEC = paths.MATERIALS / "impact.toml"

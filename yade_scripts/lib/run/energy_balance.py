@@ -10,7 +10,7 @@ balance is checked step by step at the start, where that happens.
 """
 from yade import Omega, utils
 
-from yade_scripts.lib import shear_state
+from yade_scripts.lib.run import shear_state
 
 O = Omega()
 # The first steps after the start mix the start's velocities with the forces of

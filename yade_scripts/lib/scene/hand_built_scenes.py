@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from yade_scripts.lib.scene_builder import Scene, save_scene
+from yade_scripts.lib.scene.scene_builder import Scene, save_scene
 
 
 def _metadata(material, L, centres, seed):

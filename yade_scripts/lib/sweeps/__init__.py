@@ -1,0 +1,1 @@
+"""Sweep tables (tables), what runs them (executors) and what they cost (planner)."""

@@ -1,0 +1,215 @@
+"""A sweep table: one run per line, in YADE's batch-table format (columns REQUIRED and OPTIONAL).
+
+The study is the table's file name without suffix; run folders are
+runs/<study>/<preset>_rate<log_rate>_seed<NN>_<variant>_dt<dt>_<start>_<hash>,
+the hash of the run's identity (yade_scripts/lib/run/run_config.py: the resolved
+material, variant, scene parameters and run keys), so that a changed default
+gives new folders and never renames or reuses old ones.
+"""
+import math
+import re
+import shlex
+import tomllib
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+from materials import params
+from postproc.base import paths
+from postproc.base.runfolder import RunFolder
+from yade_scripts.lib.run import run_config
+from yade_scripts.lib.scene import scene_builder
+
+REQUIRED = ("preset", "log_rate", "seed", "gamma_max")
+OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem", "local")
+# local = no: a line meant for a cluster (sweep.sbatch runs it; make sweep leaves it out of `all`)
+LOCAL_VALUES = ("yes", "no")
+SLURM_DEFAULTS = {"cpus": "1", "time": "1-00:00:00", "mem": "2G"}
+SLURM_TIME = re.compile(r"^(\d+-)?\d{1,2}:\d{2}:\d{2}$|^\d+$")
+SLURM_MEM = re.compile(r"^\d+[KMGT]?$")
+
+
+class TableError(ValueError):
+    """A sweep table line that cannot be run."""
+
+
+@dataclass(frozen=True)
+class SweepLine:
+    table: Path
+    lineno: int
+    preset: str
+    log_rate: float
+    seed: int
+    gamma_max: float
+    dt: float
+    variant: str
+    start: str
+    cpus: int
+    time: str
+    mem: str
+    local: bool = True
+
+    @property
+    def study(self):
+        return self.table.stem
+
+    @property
+    def shear_rate(self):
+        return 10.0 ** self.log_rate
+
+    @cached_property
+    def physics(self):
+        """The identity of this line's run, as the run will compute it from its files."""
+        defaults = run_defaults()
+        keys = {"shear_rate": self.shear_rate, "dt": self.dt, "start": self.start,
+                "record_interval": defaults["record_interval"], "seed": self.seed}
+        material = params.load_material(run_config.resolve(defaults["material"]))
+        return run_config.physics(keys, material, params.load_variant(self.variant),
+                                  scene_builder.preset_scene_parameters(self.preset, self.seed))
+
+    @cached_property
+    def identity(self):
+        return run_config.identity_hash(self.physics)
+
+    @property
+    def name(self):
+        return (f"{self.preset}_rate{self.log_rate:+.1f}_seed{self.seed:02d}_{self.variant}_dt{self.dt:g}"
+                f"_{self.start}_{self.identity}")
+
+    @property
+    def run_dir(self):
+        return study_dir(self.table) / self.name
+
+    @property
+    def config_file(self):
+        return study_dir(self.table) / paths.STUDY_CONFIGS / f"{self.name}.toml"
+
+    @property
+    def log_file(self):
+        return study_dir(self.table) / paths.STUDY_LOGS / f"{self.name}.log"
+
+    @property
+    def done_stamp(self):
+        return RunFolder(self.run_dir).done_stamp(self.gamma_max)
+
+    @property
+    def scene(self):
+        return paths.scene_file(self.preset, self.seed)
+
+    @property
+    def steps(self):
+        return int(round(self.gamma_max / (self.shear_rate * self.dt)))
+
+    def run_config(self):
+        """The run file's keys for this line (paths relative to the repository root)."""
+        return {
+            "scene": str(self.scene.relative_to(paths.ROOT)), "shear_rate": self.shear_rate,
+            "gamma_max": self.gamma_max, "dt": self.dt, "variant": self.variant, "start": self.start,
+            "seed": self.seed, "output": str(self.run_dir.relative_to(paths.ROOT)),
+            "snapshot_strains": [g for g in run_defaults()["snapshot_strains"] if g <= self.gamma_max],
+        }
+
+
+def run_defaults():
+    with open(paths.RUN_DEFAULTS, "rb") as handle:
+        return tomllib.load(handle)
+
+
+def presets():
+    with open(paths.SCENE_PRESETS, "rb") as handle:
+        return {k: v for k, v in tomllib.load(handle).items() if isinstance(v, dict)}
+
+
+def study_dir(table):
+    return paths.RUNS / Path(table).stem
+
+
+def _number(text, kind, where, column):
+    try:
+        return kind(text)
+    except ValueError:
+        raise TableError(f"{where}: column '{column}' = {text!r} is not {'an integer' if kind is int else 'a number'}") from None
+
+
+def parse_table(table):
+    """Every line of a sweep table, checked; a bad line raises TableError naming it."""
+    table = Path(table)
+    try:
+        raw = table.read_text().splitlines()
+    except OSError as error:
+        raise TableError(f"{table}: cannot read the table ({error.strerror})") from None
+    cleaned = [(n, re.sub(r"\s*#.*", "", text).split()) for n, text in enumerate(raw, start=1)]
+    cleaned = [(n, fields) for n, fields in cleaned if fields]
+    if not cleaned:
+        raise TableError(f"{table}: the table is empty")
+    header_line, header = cleaned[0]
+    header = [h.rstrip("!") for h in header]
+    unknown = [h for h in header if h not in REQUIRED + OPTIONAL]
+    if unknown:
+        raise TableError(f"{table}:{header_line}: unknown column '{unknown[0]}' (known: {', '.join(REQUIRED + OPTIONAL)})")
+    missing = [h for h in REQUIRED if h not in header]
+    if missing:
+        raise TableError(f"{table}:{header_line}: missing column '{missing[0]}'")
+    defaults = run_defaults()
+    known_presets = presets()
+    # each variant's time step for the lines that set none, read once per table
+    variant_dts = {name: params.load_variant(name).run_dt(defaults["dt"]) for name in params.variant_names()}
+    lines, previous, names = [], None, {}
+    for lineno, fields in cleaned[1:]:
+        where = f"{table}:{lineno}"
+        if len(fields) != len(header):
+            raise TableError(f"{where}: {len(fields)} values for {len(header)} columns")
+        values = dict(zip(header, fields))
+        for key, value in values.items():
+            if value == "=":
+                if previous is None:
+                    raise TableError(f"{where}: '=' in column '{key}' but there is no line above")
+                values[key] = previous[key]
+        previous = values
+        if values.get("local", "yes") not in LOCAL_VALUES:
+            raise TableError(f"{where}: local {values['local']!r} must be yes or no")
+        variant = values.get("variant", defaults["variant"])
+        if variant not in variant_dts:
+            raise TableError(f"{where}: unknown variant '{variant}' (known: {', '.join(variant_dts)})")
+        line = SweepLine(
+            table=table, lineno=lineno, preset=values["preset"],
+            log_rate=_number(values["log_rate"], float, where, "log_rate"),
+            seed=_number(values["seed"], int, where, "seed"),
+            gamma_max=_number(values["gamma_max"], float, where, "gamma_max"),
+            dt=_number(values.get("dt", str(variant_dts[variant])), float, where, "dt"),
+            variant=variant, start=values.get("start", defaults["start"]),
+            cpus=_number(values.get("cpus", SLURM_DEFAULTS["cpus"]), int, where, "cpus"),
+            time=values.get("time", SLURM_DEFAULTS["time"]), mem=values.get("mem", SLURM_DEFAULTS["mem"]),
+            local=values.get("local", "yes") == "yes",
+        )
+        if line.preset not in known_presets:
+            raise TableError(f"{where}: unknown preset '{line.preset}' (known: {', '.join(known_presets)})")
+        if line.seed < 0 or line.gamma_max <= 0 or line.dt <= 0 or line.cpus < 1 or not math.isfinite(line.log_rate):
+            raise TableError(f"{where}: seed must be >= 0, gamma_max and dt > 0, cpus >= 1")
+        if not SLURM_TIME.match(line.time) or not SLURM_MEM.match(line.mem):
+            raise TableError(f"{where}: time {line.time!r} or mem {line.mem!r} is not in SLURM's format")
+        if line.name in names:
+            raise TableError(f"{where}: same run as line {names[line.name]} ({line.name})")
+        names[line.name] = lineno
+        lines.append(line)
+    if not lines:
+        raise TableError(f"{table}: the table has a header but no run")
+    return lines
+
+
+def line_by_number(table, lineno):
+    for line in parse_table(table):
+        if line.lineno == lineno:
+            return line
+    raise TableError(f"{table}: no run on line {lineno}")
+
+
+def disks_of(preset):
+    p = presets()[preset]
+    return p["n_small"] * p["N_small"] + p["n_large"] * p["N_large"]
+
+
+def relative(path):
+    """A path for the generated files: relative to the repository root where it lies inside."""
+    path = Path(path).resolve()
+    return shlex.quote(str(path.relative_to(paths.ROOT) if path.is_relative_to(paths.ROOT) else path))
