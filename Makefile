@@ -54,7 +54,7 @@ test: deps ## the test suite: real YADE runs, ~9-11 min on 2 cores
 	cd $(ROOT) && $(PYTHON) -m pytest -q -p no:cacheprovider tests
 
 test-fast: ## the tests that need no YADE (YADE kept out of reach: a test that needs it fails), ~1 min
-	cd $(ROOT) && TEST_FAST=1 $(PYTHON) -m pytest -q -p no:cacheprovider -m "not yade" tests
+	cd $(ROOT) && TEST_FAST=1 $(PYTHON) -m pytest -q -p no:cacheprovider -m "not yade and not slow" tests
 
 ##@ Runs, sweeps and their outputs
 deps: ## install the Debian packages the study needs (only what is missing)
@@ -95,6 +95,9 @@ $(ROOT)/reports/$(STUDY).md: $(ROOT)/figures/$(STUDY)/.made
 figures: $(ROOT)/figures/$(STUDY)/.made ## Figures 2-6 of a study (redrawn when its runs changed): make figures STUDY=demo
 report: $(ROOT)/reports/$(STUDY).md ## reports/<study>.md, every number computed from the runs: make report STUDY=demo
 
+dt-verdicts: ## the time-step verdicts that plan and sweep check each line's dt against, from the committed time-step studies (results/accuracy_dt*/) -> results/dt_verdicts.json
+	cd $(ROOT) && $(PYTHON) -m postproc.studies.dt_verdicts
+
 plan: results/throughput.json ## runs, steps, core-hours and disk of TABLE, from each preset's measured run-loop throughput
 	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py plan $(TABLE) results/throughput.json
 
@@ -105,7 +108,7 @@ reference: have-yade ## regenerate the stored regression run of tests/reference/
 	cd $(ROOT) && $(PYTHON) tests/regression_reference.py --write
 
 ##@ Archives: a study's compact, committed form, results/<study>/ (postproc/archive.py)
-.PHONY: archive unpack redraw
+.PHONY: archive unpack redraw dt-verdicts
 archive: ## pack the usable runs of runs/<study> into results/<study>/, no checkpoints (over 50 MB refused; MAX_MB=n); with materials/sweeps/<study>.table only its lines' runs: make archive STUDY=x
 	cd $(ROOT) && names=$$(mktemp) && trap 'rm -f $$names' EXIT && if [ -f materials/sweeps/$(STUDY).table ]; then \
 	  $(PYTHON) yade_scripts/sweep.py names materials/sweeps/$(STUDY).table > $$names || exit 2; \

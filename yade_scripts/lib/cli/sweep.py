@@ -8,7 +8,7 @@
 """
 import sys
 
-from yade_scripts.lib.sweeps import executors, planner, tables
+from yade_scripts.lib.sweeps import dt_check, executors, planner, tables
 
 
 def main(argv=None):
@@ -20,6 +20,9 @@ def main(argv=None):
         return 2
     command, table = argv[0], argv[1]
     try:
+        if command in ("makefile", "sbatch", "plan"):
+            for flag in dt_check.flags(table):       # a time step the time-step studies found inadequate
+                print(f"sweep: {flag}", file=sys.stderr)
         if command == "makefile":
             print(executors.write_makefile(table))
         elif command == "sbatch":

@@ -1,7 +1,6 @@
 """The plan of a table before it runs: steps, core-hours and disk per line, from the measured
 throughput of each preset (make bench-throughput) and, where runs exist, their measured cost."""
 import json
-import math
 from pathlib import Path
 
 import numpy as np
@@ -73,16 +72,9 @@ def read_throughput(source):
     return measured
 
 
-def nearest_by_disks(preset, candidates, disks=None):
-    """Of the candidate presets, the one nearest to preset in disk count (disks: a preset's count,
-    by default tables.disks_of); ties by name."""
-    disks = disks or tables.disks_of
-    return min(candidates, key=lambda p: (abs(math.log(disks(p) / tables.disks_of(preset))), p))
-
-
 def nearest_measured(preset, measured, candidates=None):
     """Of the measured presets (or those of them in candidates), the one nearest to preset in disk count."""
-    return nearest_by_disks(preset, candidates or measured, lambda p: measured[p][0])
+    return tables.nearest_by_disks(preset, candidates or measured, lambda p: measured[p][0])
 
 
 def throughput_for(preset, measured):
@@ -170,7 +162,7 @@ def thread_efficiency(preset, threads, efficiencies):
     having = {p: e for p, e in efficiencies.items() if any(1 < n <= threads for n in e)}
     if not having:
         return 1.0, f"{threads} threads: efficiency not measured (make bench-threads), costed as 1"
-    source = preset if preset in having else nearest_by_disks(preset, having)
+    source = preset if preset in having else tables.nearest_by_disks(preset, having)
     count = max(n for n in having[source] if 1 < n <= threads)
     note = f"{source}'s measured efficiency at {count} threads" + ("" if source == preset else f", {preset} not measured")
     return having[source][count], note + ("" if count == threads else f" (none measured at {threads})")

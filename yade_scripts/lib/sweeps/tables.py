@@ -209,6 +209,13 @@ def disks_of(preset):
     return p["n_small"] * p["N_small"] + p["n_large"] * p["N_large"]
 
 
+def nearest_by_disks(preset, candidates, disks=None):
+    """Of the candidate presets, the one nearest to preset in disk count (disks: a preset's count,
+    by default disks_of); ties by name."""
+    disks = disks or disks_of
+    return min(candidates, key=lambda p: (abs(math.log(disks(p) / disks_of(preset))), p))
+
+
 def relative(path):
     """A path for the generated files: relative to the repository root where it lies inside."""
     path = Path(path).resolve()
