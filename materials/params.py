@@ -17,6 +17,8 @@ CONTACT_CHECKS = MATERIALS / "contact_checks.toml"
 RUN_DEFAULTS = MATERIALS / "run_defaults.toml"
 STABILITY_CONFIG = MATERIALS / "stability.toml"
 SCENE_PRESETS = MATERIALS / "scenes.toml"
+SWEEPS = MATERIALS / "sweeps"
+SWEEP_SPECS = SWEEPS / "specs.toml"
 
 
 class ParameterError(ValueError):

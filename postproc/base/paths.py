@@ -6,7 +6,7 @@ from pathlib import Path
 
 # the parameter files are materials/params.py's own; here so that one module names every path
 from materials.params import (CONTACT_CHECKS, MATERIALS, PACKING, PAPER_MATERIAL,  # noqa: F401
-                              RUN_DEFAULTS, SCENE_PRESETS, STABILITY_CONFIG, VARIANTS)
+                              RUN_DEFAULTS, SCENE_PRESETS, STABILITY_CONFIG, SWEEP_SPECS, SWEEPS, VARIANTS)
 
 ROOT = Path(__file__).resolve().parents[2]
 YADE_SCRIPTS = ROOT / "yade_scripts"
