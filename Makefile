@@ -38,7 +38,7 @@ SCENE_FILE = scenes/$(1)_seed$(shell printf %02d $(2)).npz
 # shell text: resume study $(1) from its archive in results/ when it has one (make unpack)
 UNPACK_IF_ARCHIVED = if [ -d $(ROOT)/results/$(1) ]; then $(MAKE) --no-print-directory unpack STUDY=$(1) || exit 1; fi
 
-.PHONY: help deps have-yade demo test test-fast scene run sweep summary figures report plan slurm reference
+.PHONY: help deps have-yade demo test test-fast scene run tables sweep summary figures report plan slurm reference
 
 help: ## this list
 	@awk 'BEGIN {FS = ":.*## "} /^##@ / {printf "\n%s\n", substr($$0, 5)} \
@@ -74,6 +74,9 @@ scene: have-yade ## build a scene: make scene PRESET=paper SEED=0 -> scenes/<pre
 run: have-yade ## shear one run: make run RUN=path/to/run.toml (resumes if interrupted, extends if gamma_max grew)
 	@test -n "$(RUN)" || { echo "make run: give RUN=path/to/run.toml"; exit 2; }
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/shear.py $(abspath $(RUN))
+
+tables: ## write the sweep tables of materials/sweeps/ from their specs (specs.toml); CHECK=1 only names those that differ
+	cd $(ROOT) && $(PYTHON) -m materials.sweep_specs $(if $(CHECK),--check)
 
 sweep: have-yade ## run every line of TABLE (make -j N sweep TABLE=...): only what is missing, failed or short
 	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py makefile $(TABLE) >/dev/null
