@@ -20,7 +20,7 @@ from pathlib import Path
 
 from materials import params
 
-# the columns yade_scripts/lib/sweeps.py reads (REQUIRED + OPTIONAL; tests/test_sweep_specs.py checks they agree)
+# the columns yade_scripts/lib/sweeps/tables.py reads (REQUIRED + OPTIONAL; tests/test_sweep_specs.py checks they agree)
 KNOWN_COLUMNS = ("preset", "log_rate", "seed", "gamma_max", "description", "dt", "variant", "start",
                  "cpus", "time", "mem", "local")
 FORMS = ("grid", "from", "hand_written")

@@ -4,7 +4,7 @@ import textwrap
 import pytest
 
 from materials import params, sweep_specs
-from yade_scripts.lib import sweeps
+from yade_scripts.lib.sweeps import tables
 
 SPECS = sweep_specs.load()
 
@@ -34,8 +34,8 @@ def test_the_table_whose_runs_are_under_way_stays_hand_written():
 
 
 def test_the_known_columns_are_the_parsers():
-    assert set(sweep_specs.KNOWN_COLUMNS) == set(sweeps.REQUIRED + sweeps.OPTIONAL)
-    assert len(sweep_specs.KNOWN_COLUMNS) == len(sweeps.REQUIRED + sweeps.OPTIONAL)
+    assert set(sweep_specs.KNOWN_COLUMNS) == set(tables.REQUIRED + tables.OPTIONAL)
+    assert len(sweep_specs.KNOWN_COLUMNS) == len(tables.REQUIRED + tables.OPTIONAL)
 
 
 def write_spec(tmp_path, text):
@@ -83,7 +83,7 @@ def test_a_grid_nests_its_loops_in_the_order_written_and_aligns_the_columns(tmp_
 def test_a_generated_table_parses_to_its_grid(tmp_path):
     table = tmp_path / "t.table"
     table.write_text(generated(tmp_path, GRID))
-    lines = sweeps.parse_table(table)
+    lines = tables.parse_table(table)
     assert [(l.lineno, l.log_rate, l.seed, l.gamma_max) for l in lines] == [
         (4, -3.0, 0, 5), (5, -3.0, 1, 5), (6, -2.5, 0, 5), (7, -2.5, 1, 5), (9, -3.5, 10, 2)]
 
