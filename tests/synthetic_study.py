@@ -15,7 +15,7 @@ import numpy as np
 from postproc.powerlaw import sample_discrete_powerlaw
 from postproc.base.runfolder import SNAPSHOT_KEYS, TIMESERIES_COLUMNS, RunFolder
 
-MEAN_DISK_AREA = 1.162       # d^2, disks of d and 1.4 d in number ratio 1:1 (DESIGN.md section 2)
+MEAN_DISK_AREA = 1.162       # d^2, disks of d and 1.4 d in number ratio 1:1 (materials/paper.toml: the two sizes)
 AREA_FRACTION = 0.64         # disk area / cell area: 0.8 inside clusters x 0.8 of clusters
 SHEAR_STRESS_PREFACTOR = 1e-3  # -Pxy = prefactor * rate^STRESS_RATE_EXPONENT
 STRESS_RATE_EXPONENT = 0.5

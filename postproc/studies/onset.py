@@ -5,7 +5,7 @@ onset_start.table: rigid_clusters, affine, rest) and gives, per rate and
 start, over the seeds (mean +- SE): the onset strain (first strain where <k>
 falls below 90 % of <k>(0), the report's criterion), <k>/<k>(0) at the
 paper's onset strain 0.5, and the fraction of bonds broken by gamma 0.3 (the
-strain over which DESIGN.md section 4 says the start decides breakage).
+early window where the start of shear can decide breakage; docs/running.md, "How the shear starts").
 Runs that stopped on a numerical failure are counted, not used.
 
 Writes figures/<study>/onset_by_start.json; report_section(output) turns it
@@ -22,7 +22,7 @@ from postproc.text import fmt, fmt_estimate, link, table
 
 STEM = "onset_by_start"
 STUDY = "onset_start"
-EARLY_STRAIN = 0.3  # DESIGN.md section 4: the start decides how much breaks in the first 0.3
+EARLY_STRAIN = 0.3  # the early window where the start of shear can decide breakage (this study's choice)
 STARTS = ("rigid_clusters", "affine", "rest")  # the options of yade_scripts/run_config.py, default first
 
 
