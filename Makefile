@@ -9,6 +9,8 @@ export PYTHONPATH := $(ROOT):$(YADE_PY)
 export MPLCONFIGDIR := $(ROOT)/.mplconfig
 export OMP_NUM_THREADS ?= 1
 DEB_PACKAGES := yade python3-numpy python3-scipy python3-matplotlib python3-pandas python3-pytest libjemalloc2
+# what make test needs beyond them: a one-node SLURM cluster for the sbatch executor's test
+TEST_DEB_PACKAGES := slurm-wlm munge
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 NPROC := $(shell nproc)
 PRESET ?= demo
@@ -50,19 +52,24 @@ demo: deps ## the default study on all cores: 6 demo runs to gamma 5 -> figures/
 	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/demo.table
 	$(MAKE) --no-print-directory figures report STUDY=demo
 
-test: deps ## the test suite: real YADE runs, ~9-11 min on 2 cores
+test: deps test-deps ## the test suite: real YADE runs, ~9-11 min on 2 cores
 	cd $(ROOT) && $(PYTHON) -m pytest -q -p no:cacheprovider tests
 
 test-fast: ## the tests that need no YADE (YADE kept out of reach: a test that needs it fails), ~1 min
 	cd $(ROOT) && TEST_FAST=1 $(PYTHON) -m pytest -q -p no:cacheprovider -m "not yade and not slow" tests
 
 ##@ Runs, sweeps and their outputs
-deps: ## install the Debian packages the study needs (only what is missing)
-	@missing=$$(for p in $(DEB_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+# $(call APT_MISSING,target,packages): install those not installed yet
+APT_MISSING = missing=$$(for p in $(2); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
-	  echo "deps: installing" $$missing; \
+	  echo "$(1): installing" $$missing; \
 	  $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $$missing; \
-	else echo "deps: all present"; fi
+	else echo "$(1): all present"; fi
+deps: ## install the Debian packages the study needs (only what is missing)
+	@$(call APT_MISSING,deps,$(DEB_PACKAGES))
+
+test-deps: ## what make test needs beyond make deps (a one-node SLURM cluster: slurm-wlm, munge)
+	@$(call APT_MISSING,test-deps,$(TEST_DEB_PACKAGES))
 
 have-yade:
 	@command -v $(YADE) >/dev/null || { echo "yade is not installed: run 'make deps' first"; exit 2; }
@@ -107,8 +114,8 @@ plan: results/throughput.json ## runs, steps, core-hours and disk of TABLE, from
 slurm: ## write runs/<study>/sweep.sbatch, a SLURM job array for TABLE (submit it with sbatch)
 	cd $(ROOT) && $(PYTHON) yade_scripts/sweep.py sbatch $(TABLE)
 
-reference: have-yade ## regenerate the stored regression run of tests/reference/ (after a deliberate physics change)
-	cd $(ROOT) && $(PYTHON) tests/regression_reference.py --write
+reference: have-yade ## regenerate the stored regression runs of tests/reference/, one per variant (after a deliberate physics change)
+	cd $(ROOT) && $(PYTHON) -m yade_scripts.lib.checks.reference --write
 
 ##@ Archives: a study's compact, committed form, results/<study>/ (postproc/archive.py)
 .PHONY: archive unpack redraw dt-verdicts
@@ -257,7 +264,7 @@ bench-sweep: have-yade ## make -j2 sweep of four demo runs against the same one 
 	cd $(ROOT) && $(PYTHON) yade_scripts/bench_sweep.py
 
 bench-figures: ## all figures and the report of a synthetic study of 30 runs of 30 000 disks
-	cd $(ROOT) && $(PYTHON) tests/bench_figures.py
+	cd $(ROOT) && $(PYTHON) -m postproc.bench.figures
 
 bench-dashpots: have-yade ## cost per step of the Python dashpot engine against the stock loop (demo, lite) -> results/bench_dashpots.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_dashpots.py $(PRESETS)
@@ -272,4 +279,4 @@ bench-pack: have-yade ## packing a fresh 500- and 1000-disk cluster on one core 
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_packing.py
 
 bench-fragments: ## fragment labelling of a 30 000-disk snapshot
-	cd $(ROOT) && $(PYTHON) -m postproc.bench_fragments
+	cd $(ROOT) && $(PYTHON) -m postproc.bench.fragments

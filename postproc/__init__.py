@@ -10,5 +10,7 @@ Layers, each importing only its own and those below it (tests/test_layers.py):
 - cli (the shared command line), plotting (drawing helpers), archive (a study's committed form);
 - studies/: what each study measures and decides, its json and its report section;
 - figures/: one script per figure, drawing only;
-- report (reports/<study>.md), on top; bench_fragments (a benchmark).
+- report (reports/<study>.md) and the study command (study.py), on top;
+- bench/: the benchmarks of this side (make bench-figures, make bench-fragments), above all;
+- synthetic_study: run folders with exactly known values, for the tests and bench/figures.
 """

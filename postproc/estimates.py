@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import stats
 
+from postproc.base.fragments import fragment_stats
 from postproc.distribution import log_binned_pdf, pooled_sizes
 from postproc.ensemble import mean_and_sem, on_common_grid
-from postproc.base.fragments import fragment_stats
 from postproc.meansize_fit import fit_beta, fit_beta_ensemble
 from postproc.powerlaw import bootstrap_exponent, exponent_standard_error, scan_k_min
 

@@ -11,9 +11,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from yade_scripts.lib.run import shear_run  # noqa: E402
 from yade_scripts.lib.bench import benchmarks  # noqa: E402
 from yade_scripts.lib.law.contact_law import compiled_laws_loaded  # noqa: E402
+from yade_scripts.lib.run import shear_run  # noqa: E402
 
 
 def state():

@@ -1,5 +1,5 @@
-"""Shear runs in their own one-thread YADE processes, and killing one mid-run: for the tests
-that need a real process (exit codes, kill -9 and resume, byte-for-byte comparisons)."""
+"""YADE in processes of its own, one thread, for the tests that need a real process (exit codes,
+kill -9 and resume, byte-for-byte comparisons, another allocator): every test starts yade here."""
 import os
 import signal
 import subprocess
@@ -8,6 +8,14 @@ import time
 from postproc.base import paths
 
 SHEAR = paths.YADE_SCRIPTS / "shear.py"
+
+
+def run_yade(entry, *args, env=None, cwd=paths.ROOT, timeout=300):
+    """yade -n -x ENTRY ARGS... to its end, one thread unless env says otherwise: a CompletedProcess
+    with its output as text."""
+    env = dict(os.environ, OMP_NUM_THREADS="1") if env is None else env
+    return subprocess.run(["yade", "-n", "-x", str(entry), *map(str, args)], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=timeout)
 
 
 def yade_run(path, entry=SHEAR, **kwargs):

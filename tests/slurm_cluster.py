@@ -1,7 +1,6 @@
 """A single-node SLURM cluster on localhost, for the sweep executor test.
 
-Needs Debian's slurm-wlm and munge (installed on demand with apt-get when
-running as root). Everything lives in a temporary folder; stop() ends the daemons.
+Needs Debian's slurm-wlm and munge (make test-deps, which make test runs first). Everything lives in a temporary folder; stop() ends the daemons.
 """
 import os
 import shutil
@@ -17,17 +16,7 @@ def ensure_installed():
     """None if the SLURM daemons are available, else the reason they are not."""
     if all(shutil.which(tool) for tool in ("slurmctld", "slurmd", "munged", "sbatch")):
         return None
-    if os.geteuid() != 0:
-        return "slurm-wlm/munge are not installed and the tests do not run as root"
-    result = subprocess.run(["apt-get", "install", "-y", "-q", *PACKAGES], capture_output=True, text=True,
-                            env=dict(os.environ, DEBIAN_FRONTEND="noninteractive"))
-    if result.returncode != 0:
-        subprocess.run(["apt-get", "update", "-q"], capture_output=True)
-        result = subprocess.run(["apt-get", "install", "-y", "-q", *PACKAGES], capture_output=True, text=True,
-                                env=dict(os.environ, DEBIAN_FRONTEND="noninteractive"))
-    if result.returncode != 0:
-        return f"apt-get could not install {' '.join(PACKAGES)}: {result.stderr.strip()[-300:]}"
-    return None
+    return f"{' '.join(PACKAGES)} are not installed (make test-deps installs them)"
 
 
 class LocalCluster:

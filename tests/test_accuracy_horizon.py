@@ -1,5 +1,5 @@
 """postproc.accuracy on runs of unequal length: a comparison reads each dt's runs and the reference's
-up to the strain both reached (synthetic runs of tests/synthetic_study.py, known answers)."""
+up to the strain both reached (synthetic runs of postproc/synthetic_study.py, known answers)."""
 import json
 import os
 import shutil
@@ -10,7 +10,7 @@ os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from synthetic_study import write_synthetic_study  # noqa: E402
+from postproc.synthetic_study import write_synthetic_study  # noqa: E402
 
 from postproc import accuracy  # noqa: E402
 from postproc.base.runfolder import RunFolder  # noqa: E402

@@ -9,14 +9,15 @@ No tolerance: one thread repeats a run bit for bit (the kill -9 test), so any di
 a dependence on the allocator.
 """
 import json
-import subprocess
 
 import numpy as np
 import pytest
 
 from postproc.base import paths
-from yade_scripts.lib.scene import hand_built_scenes
 from yade_scripts.lib.bench import allocator
+from yade_scripts.lib.scene import hand_built_scenes
+
+from shear_processes import SHEAR, run_yade  # tests/
 
 pytestmark = [pytest.mark.yade,
               pytest.mark.skipif(not paths.JEMALLOC.exists(),
@@ -35,9 +36,7 @@ def runs(tmp_path_factory, material):
                 "sync_steps": 200}
         run_file = tmp / f"{name}.toml"
         run_file.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in keys.items()))
-        done = subprocess.run(["yade", "-n", "-x", str(paths.YADE_SCRIPTS / "shear.py"), str(run_file)],
-                              cwd=paths.ROOT, env=allocator.environment(name), capture_output=True, text=True,
-                              timeout=600)
+        done = run_yade(SHEAR, run_file, env=allocator.environment(name), timeout=600)
         assert done.returncode == 0, done.stderr[-2000:]
         folders[name] = tmp / name
     return folders

@@ -1,7 +1,7 @@
 """A study's archive (postproc/archive.py) on a tiny synthetic study: deterministic bytes,
 what it keeps, the figures and report from it, the budget, and unpacking into a sweep.
 
-The study comes from tests/synthetic_study.py: two rates x seeds 0, 1 finished, plus a
+The study comes from postproc/synthetic_study.py: two rates x seeds 0, 1 finished, plus a
 running (partial, usable) run and a failed one, which must not be packed.
 """
 import json
@@ -19,13 +19,13 @@ os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from synthetic_study import write_synthetic_study  # noqa: E402
+from postproc.synthetic_study import write_synthetic_study  # noqa: E402
 from test_readings import ARMS, K_FACTOR, relabel  # noqa: E402
 
 from postproc import archive, cli, report  # noqa: E402
 from postproc.base import paths  # noqa: E402
-from postproc.figures import all as all_figures, fig2_snapshots, fig5_stress_field  # noqa: E402
 from postproc.base.runfolder import FIELD_KEYS, TIMESERIES_ARCHIVED, RunFolder  # noqa: E402
+from postproc.figures import all as all_figures, fig2_snapshots, fig5_stress_field  # noqa: E402
 from postproc.runs import open_study  # noqa: E402
 from postproc.stress_field import smoothed_field  # noqa: E402
 from postproc.studies import readings  # noqa: E402

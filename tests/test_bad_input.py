@@ -4,21 +4,20 @@ the file, exit 2, and no output folder; vtk = true writes files ParaView can rea
 Real `yade -n -x yade_scripts/shear.py` processes, as a user starts them.
 """
 import json
-import subprocess
 
 import numpy as np
 import pytest
 
-from postproc.base import paths
 from postproc.base.runfolder import RunFolder
 from yade_scripts.lib.scene import hand_built_scenes
+
+from shear_processes import SHEAR, run_yade  # tests/
 
 pytestmark = [pytest.mark.yade]
 
 
 def shear(run_file):
-    return subprocess.run(["yade", "-n", "-x", str(paths.YADE_SCRIPTS / "shear.py"), str(run_file)],
-                          cwd=paths.ROOT, capture_output=True, text=True, timeout=300)
+    return run_yade(SHEAR, run_file)
 
 
 def messages(stderr):

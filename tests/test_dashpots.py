@@ -4,12 +4,12 @@ import pytest
 from yade import Omega
 
 from materials import params
+from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.checks import dashpot_pair_checks
 from yade_scripts.lib.law import dashpots
 from yade_scripts.lib.run import shear_state
-from yade_scripts.lib.scene import hand_built_scenes
-from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.run.shear_run import ShearRun
+from yade_scripts.lib.scene import hand_built_scenes
 
 pytestmark = [pytest.mark.yade]
 

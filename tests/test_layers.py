@@ -6,7 +6,7 @@
 - yade_scripts/ and materials/ import of postproc only its base (postproc/base/);
 - inside postproc each layer imports only its own and those below it:
   base -> analysis (postproc's top-level modules) -> studies/ -> figures/ -> report (and the
-  study command, postproc/study.py);
+  study command, postproc/study.py) -> bench/ (the benchmarks, which time all of it);
 - production code (postproc/, yade_scripts/, materials/) never imports tests/
   (neither as `tests.x` nor as a bare module of tests/ put on sys.path);
 - no import cycle among the project's modules, tests/ included.
@@ -142,7 +142,7 @@ def strongly_connected(graph):
 
 # the one module of materials/ that postproc may import: the parameter files' paths (base.paths)
 PARAMS = "materials.params"
-POSTPROC_LAYERS = ("base", "analysis", "studies", "figures", "report")
+POSTPROC_LAYERS = ("base", "analysis", "studies", "figures", "report", "bench")
 
 
 def postproc_layer(module):
@@ -152,7 +152,7 @@ def postproc_layer(module):
         return None
     if module in ("postproc.report", "postproc.study"):     # the report and the study command on top
         return "report"
-    if len(parts) >= 2 and parts[1] in ("base", "studies", "figures"):
+    if len(parts) >= 2 and parts[1] in ("base", "studies", "figures", "bench"):
         return parts[1]
     return "analysis"
 

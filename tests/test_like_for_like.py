@@ -3,7 +3,7 @@
 Time series are built here by hand (a Series has the two things the readings
 use: column(name) and gamma_end), or from chains of disks whose fragments
 postproc.base.fragments counts; the report-level tests use the synthetic studies
-of tests/synthetic_study.py, whose <k> is constant to gamma = 0.5 and then
+of postproc/synthetic_study.py, whose <k> is constant to gamma = 0.5 and then
 exactly <k>(0) 0.5 / gamma, with intact bonds proportional to <k> (400 bonds
 for 200 disks, rounded).
 """
@@ -16,7 +16,7 @@ os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from synthetic_study import write_synthetic_study  # noqa: E402
+from postproc.synthetic_study import write_synthetic_study  # noqa: E402
 
 from postproc import estimates, paper, report  # noqa: E402
 from postproc.base.fragments import fragment_stats  # noqa: E402

@@ -1,6 +1,6 @@
 """The start-of-shear comparison (postproc/studies/onset.py and its figure) on synthetic runs with known answers.
 
-Synthetic runs (tests/synthetic_study.py) keep <k> at <k>(0) up to gamma = 0.5 and
+Synthetic runs (postproc/synthetic_study.py) keep <k> at <k>(0) up to gamma = 0.5 and
 then follow <k>(0) 0.5 / gamma, intact bonds in proportion. Runs relabelled
 `affine` here follow <k>(0) min(1, 0.25 / gamma) instead.
 """
@@ -14,10 +14,10 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from synthetic_study import write_synthetic_study  # noqa: E402
+from postproc.synthetic_study import write_synthetic_study  # noqa: E402
 
-from postproc.figures import onset_by_start as onset_figure  # noqa: E402
 from postproc.base.runfolder import RunFolder  # noqa: E402
+from postproc.figures import onset_by_start as onset_figure  # noqa: E402
 from postproc.runs import open_study  # noqa: E402
 from postproc.studies import onset as onset_by_start  # noqa: E402
 

@@ -16,7 +16,7 @@ os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
 
 import pytest  # noqa: E402
 
-from synthetic_study import write_synthetic_study  # noqa: E402
+from postproc.synthetic_study import write_synthetic_study  # noqa: E402
 from test_readings import K_FACTOR, relabel  # noqa: E402
 
 from postproc.figures import paper_scene as scene_figure  # noqa: E402

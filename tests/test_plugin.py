@@ -33,14 +33,14 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 
 from materials import params
-from yade_scripts.lib.law import contact_law, dashpots
-from yade_scripts.lib.run import shear_run
-from yade_scripts.lib.scene import hand_built_scenes
 from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.checks.pair_checks import KINEMATIC, PairScene
+from yade_scripts.lib.law import contact_law, dashpots
+from yade_scripts.lib.run import shear_run
 from yade_scripts.lib.run.shear_run import ShearRun
+from yade_scripts.lib.scene import hand_built_scenes
 
-from shear_processes import SHEAR, yade_run
+from shear_processes import SHEAR, run_yade, yade_run
 
 pytestmark = [pytest.mark.yade]
 
@@ -232,8 +232,7 @@ def test_a_compiled_variant_without_the_plugin_is_refused_before_it_runs(lattice
     run_file = tmp_path / "run.toml"
     run_file.write_text(f'scene = "{lattice}"\nshear_rate = 0.01\ngamma_max = 0.1\noutput = "{tmp_path / "out"}"\n'
                         f'variant = "paper_dashpots_compiled"\ndt = {LATTICE_DT}\n')
-    done = subprocess.run(["yade", "-n", "-x", str(ROOT / "yade_scripts" / "shear.py"), str(run_file)],
-                          env=_environment(False), capture_output=True, text=True, timeout=300)
+    done = run_yade(SHEAR, run_file, env=_environment(False), cwd=None)
     assert done.returncode == 2, done.stderr
     lines = [line for line in done.stderr.splitlines() if line.startswith("shear:")]
     assert len(lines) == 1, done.stderr
@@ -368,8 +367,7 @@ def test_the_unsheared_trigger_without_the_plugin_is_refused_before_it_runs(latt
     run_file = tmp_path / "run.toml"
     run_file.write_text(f'scene = "{lattice}"\nshear_rate = 0.01\ngamma_max = 0.1\noutput = "{tmp_path / "out"}"\n'
                         'sort_trigger = "unsheared"\n')
-    done = subprocess.run(["yade", "-n", "-x", str(ROOT / "yade_scripts" / "shear.py"), str(run_file)],
-                          env=_environment(False), capture_output=True, text=True, timeout=300)
+    done = run_yade(SHEAR, run_file, env=_environment(False), cwd=None)
     assert done.returncode == 2, done.stderr
     lines = [line for line in done.stderr.splitlines() if line.startswith("shear:")]
     assert len(lines) == 1, done.stderr
@@ -387,8 +385,7 @@ def test_a_folder_that_used_the_plugins_trigger_goes_on_only_with_it(tmp_path):
         run_file = tmp_path / "run.toml"
         run_file.write_text(f'scene = "{scene}"\nshear_rate = 0.01\ngamma_max = {gamma_max}\n'
                             f'output = "{tmp_path / "out"}"\nsort_trigger = "absolute"\n')
-        return subprocess.run(["yade", "-n", "-x", str(ROOT / "yade_scripts" / "shear.py"), str(run_file)],
-                              env=_environment(False), capture_output=True, text=True, timeout=300)
+        return run_yade(SHEAR, run_file, env=_environment(False), cwd=None)
     done = shear(0.02)
     assert done.returncode == 0, done.stderr
     record = json.loads((tmp_path / "out" / "run.json").read_text())

@@ -1,6 +1,6 @@
 """The readings study (postproc/studies/readings.py) on synthetic runs with known answers.
 
-Synthetic runs (tests/synthetic_study.py): <k> = <k>(0) seed_factor(seed) up to gamma 0.5,
+Synthetic runs (postproc/synthetic_study.py): <k> = <k>(0) seed_factor(seed) up to gamma 0.5,
 then <k>(0) 0.5 / gamma, intact bonds in proportion; -Pxy = 1e-3 rate^0.5 seed_factor(seed)
 (1 + noise). An arm here is a copy of the baseline's runs relabelled (variant, start or
 preset) with its <k> and intact bonds multiplied by a known factor, so its effect on
@@ -17,7 +17,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from synthetic_study import write_synthetic_study  # noqa: E402
+from postproc.synthetic_study import write_synthetic_study  # noqa: E402
 
 from postproc import pairing, report  # noqa: E402
 from postproc.base.runfolder import RunFolder  # noqa: E402

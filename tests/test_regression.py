@@ -1,35 +1,37 @@
-"""The run-folder format end to end and a stored reference: a real tiny shear run, read
-back through postproc, against tests/reference/ (regenerate: make reference).
+"""The run-folder format end to end and the stored references: real tiny shear runs, one per
+variant of yade_scripts/lib/checks/reference.py (the default model, the bond dashpots, one
+ablation), read back through postproc, against tests/reference/<variant>.csv (regenerate:
+make reference). Each file states its tolerances, the YADE version and the commit that made it
+(why those tolerances: yade_scripts/lib/checks/reference.py, EXACT and RELATIVE)."""
+import io
 
-Tolerances: integer columns (steps, bonds, fragments) must match exactly; the others
-within 1e-9 relative to the column's largest value. The same Debian YADE on one thread
-repeats a run bit for bit (measured: the kill -9 test); 1e-9 leaves room for another
-libm or CPU summing in another order, far below what a change of the law or of the
-bookkeeping does to a run in which a third of the bonds break.
-"""
 import numpy as np
 import pandas as pd
 import pytest
 
 from postproc import runs
 from postproc.base.runfolder import SNAPSHOT_KEYS, TIMESERIES_COLUMNS
-
-import regression_reference  # tests/ (on sys.path under pytest; 'tests' would be YADE's own package)
+from yade_scripts.lib.checks import reference
 
 pytestmark = [pytest.mark.yade]
 
-EXACT = ("step", "intact_bonds", "fragments", "largest_fragment", "bonds_broken")
-RELATIVE = 1e-9
+
+@pytest.fixture(scope="module", params=reference.VARIANTS)
+def variant_run(request, tmp_path_factory):
+    folder = reference.make_run(tmp_path_factory.mktemp(f"regression_{request.param}"), request.param)
+    return request.param, runs.read_run(folder.path)
 
 
-@pytest.fixture(scope="module")
-def reference_run(tmp_path_factory):
-    folder = regression_reference.make_run(tmp_path_factory.mktemp("regression"))
-    return runs.read_run(folder.path)
+def test_every_variant_has_a_reference_that_says_who_made_it_and_its_tolerances():
+    for variant in reference.VARIANTS:
+        fields, _ = reference.read_reference(reference.reference_file(variant))
+        assert fields["variant"] == variant
+        assert fields["yade_version"] and fields["project_commit"], fields
+        assert set(fields["exact"].split(",")) <= set(TIMESERIES_COLUMNS) and 0 < float(fields["relative"]) < 1e-6
 
 
-def test_a_real_run_reads_back_through_postproc(reference_run):
-    run = reference_run
+def test_a_real_run_reads_back_through_postproc(variant_run):
+    _, run = variant_run
     assert isinstance(run, runs.Run), run
     assert run.status == "finished" and run.timeseries_notes == []
     assert tuple(run.timeseries.columns) == TIMESERIES_COLUMNS
@@ -40,15 +42,18 @@ def test_a_real_run_reads_back_through_postproc(reference_run):
     assert abs(run.column("gamma")[-1] - 0.3) < 1e-9
 
 
-def test_the_run_repeats_the_stored_reference(reference_run):
-    reference = pd.read_csv(regression_reference.TIMESERIES)
-    got = reference_run.timeseries
-    assert list(got.columns) == list(reference.columns) and len(got) == len(reference)
-    for column in reference.columns:
-        want, have = reference[column].to_numpy(float), got[column].to_numpy(float)
-        if column in EXACT:
-            assert np.array_equal(want, have), column
+def test_the_run_repeats_its_stored_reference(variant_run):
+    variant, run = variant_run
+    fields, text = reference.read_reference(reference.reference_file(variant))
+    want_all, got = pd.read_csv(io.StringIO(text)), run.timeseries
+    assert list(got.columns) == list(want_all.columns) and len(got) == len(want_all)
+    exact, relative = fields["exact"].split(","), float(fields["relative"])
+    assert int(got["bonds_broken"].sum()) > 0, "the reference run must break bonds to test the law"
+    for column in want_all.columns:
+        want, have = want_all[column].to_numpy(float), got[column].to_numpy(float)
+        if column in exact:
+            assert np.array_equal(want, have), f"{variant} {column}"
         else:
             scale = max(np.max(np.abs(want)), 1e-300)
             worst = np.max(np.abs(have - want)) / scale
-            assert worst <= RELATIVE, f"{column}: off by {worst:.3g} of its scale (allowed {RELATIVE})"
+            assert worst <= relative, f"{variant} {column}: off by {worst:.3g} of its scale (allowed {relative})"

@@ -1,6 +1,6 @@
 """Run-folder reading, figure scripts and the report on tiny synthetic studies with known answers.
 
-The studies come from tests/synthetic_study.py (write_synthetic_study): <k> is
+The studies come from postproc/synthetic_study.py (write_synthetic_study): <k> is
 constant to gamma = 0.5 and then exactly (n_disks / n_clusters) * c_seed *
 0.5 / gamma, so beta = 1 for every run and for their mean; -Pxy =
 1e-3 rate^0.5 c_seed (noise-free here) so its log-log slope against the rate
@@ -16,11 +16,11 @@ os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from synthetic_study import STRESS_RATE_EXPONENT, write_synthetic_study  # noqa: E402
+from postproc.synthetic_study import STRESS_RATE_EXPONENT, write_synthetic_study  # noqa: E402
 
 from postproc import estimates, paper, report, text  # noqa: E402
-from postproc.figures import fig3_mean_fragment_size, fig6_shear_stress  # noqa: E402
 from postproc.base.runfolder import RunFolder  # noqa: E402
+from postproc.figures import fig3_mean_fragment_size, fig6_shear_stress  # noqa: E402
 from postproc.runs import RunFolderWarning, group_by_rate, load_study, open_study  # noqa: E402
 
 RATES = (-3.0, -2.5)

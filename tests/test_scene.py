@@ -10,7 +10,6 @@ import json
 import math
 import os
 import shutil
-import subprocess
 
 import numpy as np
 import pytest
@@ -19,6 +18,8 @@ from scipy.spatial import cKDTree
 from materials import params
 from postproc.base import paths
 from yade_scripts.lib.scene import cluster_packing, scene_builder
+
+from shear_processes import run_yade  # tests/
 
 pytestmark = [pytest.mark.yade]
 
@@ -241,8 +242,7 @@ def repo_copy(tmp_path_factory):
 
 def run_build_scene(root, *args):
     env = dict(os.environ, OMP_NUM_THREADS="1", MPLCONFIGDIR=str(root / ".mplconfig"))
-    return subprocess.run(["yade", "-n", "-x", str(root / "yade_scripts" / "build_scene.py"), *map(str, args)],
-                          cwd=root, env=env, capture_output=True, text=True, timeout=120)
+    return run_yade(root / "yade_scripts" / "build_scene.py", *args, env=env, cwd=root, timeout=120)
 
 
 @pytest.mark.parametrize("args, message", [

@@ -14,8 +14,8 @@ from materials import params
 from postproc.base import paths
 from postproc.base.fragments import fragment_stats
 from yade_scripts.lib.run import run_config
-from yade_scripts.lib.scene import hand_built_scenes
 from yade_scripts.lib.run.shear_run import RunError, ShearRun
+from yade_scripts.lib.scene import hand_built_scenes
 
 from shear_processes import kill_after_a_checkpoint, yade_run
 

@@ -13,7 +13,7 @@ os.environ.setdefault("MPLCONFIGDIR", tempfile.mkdtemp(prefix="mpl-"))
 
 import pytest  # noqa: E402
 
-from synthetic_study import write_synthetic_study  # noqa: E402
+from postproc.synthetic_study import write_synthetic_study  # noqa: E402
 
 from postproc.accuracy import ADEQUATE_SIGMAS  # noqa: E402
 from postproc.figures import speed_accuracy_scene as scene_figure  # noqa: E402

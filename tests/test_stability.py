@@ -18,9 +18,9 @@ from postproc.figures import stability as stability_figure
 from yade_scripts.lib.checks import stability
 from yade_scripts.lib.law import bond_network
 from yade_scripts.lib.run import run_config
+from yade_scripts.lib.run.shear_run import RunError, ShearRun
 from yade_scripts.lib.scene import hand_built_scenes
 from yade_scripts.lib.scene.scene_builder import Scene
-from yade_scripts.lib.run.shear_run import RunError, ShearRun
 
 pytestmark = [pytest.mark.yade]
 

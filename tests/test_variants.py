@@ -10,14 +10,14 @@ from yade.minieigenHP import Vector3
 from yade.wrapper import InsertionSortCollider
 
 from materials import params
-from yade_scripts.lib.law.contact_law import SIZE_SMALL, ContactModel
 from postproc.accuracy import ADEQUATE_SIGMAS
 from postproc.studies import accuracy_variants as figure
-from yade_scripts.lib.run import run_config
-from yade_scripts.lib.scene import hand_built_scenes
 from yade_scripts.lib.checks.pair_checks import PairScene
+from yade_scripts.lib.law.contact_law import SIZE_SMALL, ContactModel
+from yade_scripts.lib.run import run_config
 from yade_scripts.lib.run.shear_run import ShearRun
 from yade_scripts.lib.run.shear_run import steps as run_steps
+from yade_scripts.lib.scene import hand_built_scenes
 
 pytestmark = [pytest.mark.yade]
 

@@ -40,8 +40,8 @@ import math
 import numpy as np
 
 from postproc import cli, estimates
-from postproc.base import paths
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, compare_row, error_text, observables, transient_mean
+from postproc.base import paths
 from postproc.runs import group_by
 from postproc.studies import onset
 from postproc.text import fmt, fmt_estimate, link, rate_text, table

@@ -16,8 +16,8 @@ import math
 import numpy as np
 
 from postproc import cli
-from postproc.base import paths
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM, OBSERVABLES, TEXT_LABELS, compare_row, error_text, observables
+from postproc.base import paths
 from postproc.runs import group_by
 from postproc.studies import onset
 from postproc.text import fmt, link, rate_text, table

@@ -28,8 +28,8 @@ import numpy as np
 from scipy import stats
 
 from postproc import cli, estimates, pairing
-from postproc.base import paths
 from postproc.accuracy import bond_onset as onset, horizon_of
+from postproc.base import paths
 from postproc.runs import group_by
 from postproc.text import fmt, table
 

@@ -17,8 +17,8 @@ import sys
 import time
 
 from postproc.base import paths
-from yade_scripts.lib.run import provenance
 from yade_scripts.lib.bench import options
+from yade_scripts.lib.run import provenance
 
 ALLOCATORS = ("glibc", "jemalloc")
 ROUNDS = 3

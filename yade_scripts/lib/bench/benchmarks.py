@@ -12,10 +12,10 @@ from pathlib import Path
 from yade import Omega
 
 from postproc.base import paths
-from yade_scripts.lib.run import run_config, shear_run
-from yade_scripts.lib.sweeps import planner
 from yade_scripts.lib.law.bond_registry import cohesive_law
+from yade_scripts.lib.run import run_config, shear_run
 from yade_scripts.lib.run.shear_run import ShearRun
+from yade_scripts.lib.sweeps import planner
 
 O = Omega()
 BENCH_RATE = 10 ** -2.5

@@ -24,11 +24,11 @@ from yade.wrapper import PyRunner
 
 from materials import params
 from postproc.base import paths
+from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.law import dashpots
 from yade_scripts.lib.run import shear_run
-from yade_scripts.lib.scene import scene_builder
-from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.run.shear_run import ShearRun
+from yade_scripts.lib.scene import scene_builder
 
 O = Omega()
 BLOCK_STEPS = {"demo": 200, "lite": 60}

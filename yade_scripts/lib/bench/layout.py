@@ -22,10 +22,10 @@ import yade
 from yade import Omega
 
 from postproc.base import paths
+from yade_scripts.lib.bench import benchmarks, throughput
 from yade_scripts.lib.law import contact_law
 from yade_scripts.lib.run import provenance
 from yade_scripts.lib.scene import scene_builder
-from yade_scripts.lib.bench import benchmarks, throughput
 
 O = Omega()
 SETUPS = ("built", "loaded", "compacted")

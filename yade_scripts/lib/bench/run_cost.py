@@ -5,9 +5,9 @@ from pathlib import Path
 
 from materials import params
 from postproc.base import paths
+from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.scene import scene_builder
 from yade_scripts.lib.sweeps import tables
-from yade_scripts.lib.bench import benchmarks
 
 STEPS = {"demo": 3162, "lite": 1264}  # the start of a run: a few seconds, 0.5 resp. 0.2 in gamma at 10^-2.5
 RATES_FROM = paths.MATERIALS / "sweeps" / "demo.table"

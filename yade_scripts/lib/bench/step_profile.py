@@ -37,11 +37,11 @@ from yade import Omega, timing
 from yade.wrapper import InsertionSortCollider
 
 from materials import params
+from yade_scripts.lib.bench import benchmarks, throughput
 from yade_scripts.lib.law import contact_law
 from yade_scripts.lib.run import shear_run
-from yade_scripts.lib.scene import scene_builder
-from yade_scripts.lib.bench import benchmarks, throughput
 from yade_scripts.lib.run.provenance import project_commit
+from yade_scripts.lib.scene import scene_builder
 
 O = Omega()
 WARM_STEPS = 200

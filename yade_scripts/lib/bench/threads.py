@@ -22,8 +22,8 @@ import time
 from pathlib import Path
 
 from postproc.base import paths
-from yade_scripts.lib.run import provenance
 from yade_scripts.lib.bench import options
+from yade_scripts.lib.run import provenance
 
 THREADS = (1, 2)
 ROUNDS = 3

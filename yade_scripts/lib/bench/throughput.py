@@ -65,10 +65,10 @@ from yade import Omega
 
 from materials import params
 from postproc.base import paths
+from yade_scripts.lib.bench import benchmarks, lammps_peer, options
 from yade_scripts.lib.law import contact_law
 from yade_scripts.lib.run import shear_run
 from yade_scripts.lib.scene import scene_builder
-from yade_scripts.lib.bench import benchmarks, lammps_peer, options
 
 O = Omega()
 RATE = benchmarks.BENCH_RATE

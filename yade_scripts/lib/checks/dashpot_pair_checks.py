@@ -15,11 +15,11 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 
 from materials import params
-from yade_scripts.lib.law.contact_law import SIZE_SMALL
 from postproc.base import reference_contact
+from yade_scripts.lib.checks.pair_checks import PairScene, contact_point_relative_velocity, judge
 from yade_scripts.lib.law import dashpots
 from yade_scripts.lib.law.bond_registry import BondRegistry
-from yade_scripts.lib.checks.pair_checks import PairScene, contact_point_relative_velocity, judge
+from yade_scripts.lib.law.contact_law import SIZE_SMALL
 
 O = Omega()
 

@@ -38,14 +38,14 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 
 from materials import params
-from yade_scripts.lib.law.contact_law import SIZE_SMALL, ContactModel
 from postproc.base import paths, reference_contact
 from yade_scripts.lib.checks import pair_checks
-from yade_scripts.lib.run import run_config
-from yade_scripts.lib.scene import scene_builder
-from yade_scripts.lib.law.bond_network import bond_network_critical_dt, bond_network_dynamical_matrix, damped_critical_dt
 from yade_scripts.lib.checks.pair_checks import PairScene
+from yade_scripts.lib.law.bond_network import bond_network_critical_dt, bond_network_dynamical_matrix, damped_critical_dt
+from yade_scripts.lib.law.contact_law import SIZE_SMALL, ContactModel
+from yade_scripts.lib.run import run_config
 from yade_scripts.lib.run.shear_run import RunError, ShearRun
+from yade_scripts.lib.scene import scene_builder
 
 O = Omega()
 STABILITY_CONFIG = paths.STABILITY_CONFIG

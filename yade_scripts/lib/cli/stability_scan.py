@@ -9,8 +9,8 @@ from materials import params
 from postproc.base import paths
 from yade_scripts.lib.checks import stability
 from yade_scripts.lib.run import run_config
-from yade_scripts.lib.scene import hand_built_scenes, scene_builder
 from yade_scripts.lib.run.provenance import project_commit
+from yade_scripts.lib.scene import hand_built_scenes, scene_builder
 
 LATTICE_SCENE = paths.SCENES / "stability_lattice.npz"
 

@@ -26,16 +26,16 @@ from materials import params
 from postproc.base.files import write_text_atomic
 from postproc.base.fragments import fragment_stats
 from postproc.base.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
-from yade_scripts.lib.run.vtk_files import write_vtk
 from yade_scripts.lib.law import dashpots
-from yade_scripts.lib.run import shear_state
-from yade_scripts.lib.scene import scene_builder
 from yade_scripts.lib.law.bond_registry import BondRegistry, scan_bonds
 from yade_scripts.lib.law.contact_law import (ContactModel, check_dashpot_engine, compact_scene, resolve_sort_trigger,
-                                          sort_trigger_engine)
+                                              sort_trigger_engine)
+from yade_scripts.lib.run import shear_state
 from yade_scripts.lib.run.energy_balance import CHECKED_LAWS, EnergyBalance
 from yade_scripts.lib.run.provenance import allocator, now, project_commit
 from yade_scripts.lib.run.run_config import BEFORE_THE_KEY, BOOKKEEPING_KEYS, identity_hash, load_run_config, resolve, same_run
+from yade_scripts.lib.run.vtk_files import write_vtk
+from yade_scripts.lib.scene import scene_builder
 
 O = Omega()
 CELL_DEPTH = 10.0  # in d: the periodic cell must be deeper than twice the largest Aabb

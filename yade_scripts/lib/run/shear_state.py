@@ -9,9 +9,9 @@ import math
 import numpy as np
 from yade import Omega, utils
 
-from yade_scripts.lib.law.bond_registry import cohesive_law
 from postproc.base.fragments import fragment_labels
 from postproc.base.runfolder import TIMESERIES_COLUMNS
+from yade_scripts.lib.law.bond_registry import cohesive_law
 
 O = Omega()
 

@@ -1,19 +1,19 @@
 """A synthetic study with exactly known values, in the run-folder format (postproc/base/runfolder.py).
 
-write_synthetic_study writes run folders as yade_scripts/shear_run.py does
+write_synthetic_study writes run folders as yade_scripts/lib/run/shear_run.py does
 (run.json, timeseries.csv, snapshots/gamma_<g>.npz, cluster_id.npy), every
 name taken from postproc.base.runfolder, with curves whose beta, stress slope and
 fragment exponent are known (see its docstring). The tests build their small
-studies with it; tests/bench_figures.py (make bench-figures) builds a
-paper-sized one.
+studies with it; postproc/bench/figures.py (make bench-figures) builds a
+paper-sized one. YADE-free.
 """
 import json
 from pathlib import Path
 
 import numpy as np
 
-from postproc.powerlaw import sample_discrete_powerlaw
 from postproc.base.runfolder import SNAPSHOT_KEYS, TIMESERIES_COLUMNS, RunFolder
+from postproc.powerlaw import sample_discrete_powerlaw
 
 MEAN_DISK_AREA = 1.162       # d^2, disks of d and 1.4 d in number ratio 1:1 (materials/paper.toml: the two sizes)
 AREA_FRACTION = 0.64         # disk area / cell area: 0.8 inside clusters x 0.8 of clusters

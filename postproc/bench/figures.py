@@ -1,25 +1,20 @@
 """Benchmark of every figure and the report on a synthetic study of paper-sized runs (make bench-figures).
 
-Run: python3 tests/bench_figures.py [--runs-per-rate 10] [--disks 30000] [--rows 1000] [--keep DIR]
+Run: python3 -m postproc.bench.figures [--runs-per-rate 10] [--disks 30000] [--rows 1000] [--keep DIR]
 Builds, in a temporary folder, 3 rates x 10 seeds = 30 run folders with the
-test fixture tests/synthetic_study.py (run.json, timeseries.csv of 1000 rows
+synthetic study of postproc/synthetic_study.py (run.json, timeseries.csv of 1000 rows
 to gamma = 10, five compressed snapshots of 30 000 disks at gamma = 0, 0.5,
 1, 5 and 10), then times postproc.figures.all and postproc.report on it. The
-target is under 60 s. It lives beside the fixture it runs on: production
-code (postproc/) never imports tests/.
+target is under 60 s.
 """
 import argparse
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))  # the fixture beside it, when run as a script
-
-from synthetic_study import write_synthetic_study  # noqa: E402
-
-from postproc import report  # noqa: E402
-from postproc.figures import all as all_figures  # noqa: E402
+from postproc import report
+from postproc.figures import all as all_figures
+from postproc.synthetic_study import write_synthetic_study
 
 
 def main(argv=None):

@@ -1,6 +1,6 @@
 """Benchmark of fragment_stats on a paper-sized bond graph (30 000 disks, ~60 000 bonds).
 
-Run: python3 -m postproc.bench_fragments [--disks N] [--bonds M] [--repeats R]
+Run: python3 -m postproc.bench.fragments [--disks N] [--bonds M] [--repeats R]
 The graph is a random geometric graph (pairs closer than a radius chosen
 for the requested mean number of bonds), which, like a crushed packing,
 mixes a giant component with many small fragments near percolation.
