@@ -1,8 +1,8 @@
 """Shared fixtures. YADE is imported in-process from its Debian folder (see Makefile).
 
-Markers (pytest.ini): `yade` for a test that runs YADE, in this process or another. `make test-fast`
-(TEST_FAST=1, -m "not yade") runs the rest with YADE out of reach: importing it fails and a `yade`
-command exits at once, so that a test that needs YADE and is not marked fails loudly there; a
+Markers (pytest.ini): `yade` for a test that runs YADE, in this process or another; `slow` for a
+YADE-free one over ~10 s. `make test-fast` (TEST_FAST=1, -m "not yade and not slow") runs the rest with YADE out of reach: importing it fails and a `yade`
+(or `yade-batch`) command exits at once, so that a test that needs YADE and is not marked fails loudly there; a
 module marked as a whole (pytestmark = [pytest.mark.yade, ...]) is not even collected.
 """
 import os
@@ -22,10 +22,12 @@ WHOLE_MODULE_MARK = "pytestmark = [pytest.mark.yade"  # the start of a module's 
 if FAST:
     for module in ("yade", "minieigen", "minieigenHP"):
         sys.modules[module] = None  # import yade raises ImportError
-    _stub = Path(tempfile.mkdtemp(prefix="no_yade_")) / "yade"
-    _stub.write_text("#!/bin/sh\necho 'make test-fast: this test runs yade: mark it pytest.mark.yade' >&2\nexit 97\n")
-    _stub.chmod(_stub.stat().st_mode | stat.S_IEXEC)
-    os.environ["PATH"] = f"{_stub.parent}{os.pathsep}{os.environ['PATH']}"
+    _stubs = Path(tempfile.mkdtemp(prefix="no_yade_"))
+    for command in ("yade", "yade-batch"):       # yade-batch starts its own yade, not the one on PATH
+        stub = _stubs / command
+        stub.write_text("#!/bin/sh\necho 'make test-fast: this test runs yade: mark it pytest.mark.yade' >&2\nexit 97\n")
+        stub.chmod(stub.stat().st_mode | stat.S_IEXEC)
+    os.environ["PATH"] = f"{_stubs}{os.pathsep}{os.environ['PATH']}"
 
 
 def pytest_ignore_collect(collection_path, config):

@@ -152,6 +152,7 @@ def float32_relative_bound(study_dir, archive_dir):
     return worst
 
 
+@pytest.mark.slow
 def test_report_and_figures_from_the_archive_equal_those_from_the_runs(study_dir, archive_dir, tmp_path):
     out = {}
     for kind, source in (("runs", study_dir), ("archive", archive_dir)):

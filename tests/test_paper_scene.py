@@ -45,6 +45,7 @@ def outputs(tmp_path_factory):
     return json.loads(paper_scene.result_file(figures).read_text()), report.read_text(), figures
 
 
+@pytest.mark.slow
 def test_the_dashpot_model_is_an_arm_with_its_known_effect(outputs):
     data, _, _ = outputs
     effects = data["models"]["effects"]
@@ -57,6 +58,7 @@ def test_the_dashpot_model_is_an_arm_with_its_known_effect(outputs):
             assert cell[name][0] == pytest.approx(0.0, abs=EXACT), (scene, name)
 
 
+@pytest.mark.slow
 def test_the_small_scene_is_compared_with_the_paper_scene_in_each_model(outputs):
     data, _, _ = outputs
     assert set(data["scales"]) == {readings.BASELINE, DASHPOTS}
@@ -68,6 +70,7 @@ def test_the_small_scene_is_compared_with_the_paper_scene_in_each_model(outputs)
         assert small[accuracy_scene.NORMALISED]["error"] < EXACT and small["shear_stress"]["error"] < EXACT
 
 
+@pytest.mark.slow
 def test_claims_per_model_and_scene_and_the_report(outputs):
     data, text, figures = outputs
     assert {m: set(p) for m, p in data["claims"].items()} == {readings.BASELINE: {"paper", "small"},

@@ -157,6 +157,7 @@ def test_slurm_array_runs_two_lines(study_table, tmp_path):
         assert executors.run_status(line) == "done", (line.name, list(line.run_dir.iterdir()))
 
 
+@pytest.mark.yade
 def test_yade_batch_runs_the_same_table(study_table, tmp_path):
     """yade-batch passes TABLE:LINE in YADE_BATCH (inside an HTML link); sweep_run reads it."""
     table = study_table(HEADER + "tiny  -2.0  0  0.02\n")
