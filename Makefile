@@ -162,7 +162,7 @@ plugin-clean: ## remove build/plugin/
 	$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin clean
 
 ##@ Studies (long; resumable: run them again to continue)
-.PHONY: ensemble lite paper study-onset study-accuracy study-dt-switch study-impact redraw-impact study-readings redraw-readings study-paper redraw-paper stability verify-contact
+.PHONY: ensemble lite paper study-slow study-onset study-accuracy study-dt-switch study-impact redraw-impact study-readings redraw-readings study-paper redraw-paper stability verify-contact
 ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~20 min on 2 cores) -> reports/ensemble.md
 	@# its committed archive (results/ensemble/) is unpacked first: only what it lacks runs
 	$(call UNPACK_IF_ARCHIVED,ensemble)
@@ -219,6 +219,16 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; done
 	cd $(ROOT) && for study in $(ACCURACY_DT_STUDIES) accuracy_scene accuracy_variants; do \
 	  $(PYTHON) -m postproc.study $$study || exit 1; done
+
+# The paper's slow rates at scale: today's model, and the bond dashpots where the plugin is built.
+SLOW_STUDIES = slow_rates $(if $(PLUGIN_BUILT),slow_rates_dashpots)
+study-slow: have-yade ## the paper's slow rates at scale: lite and the paper scene at 10^-4 and 10^-4.5 (the dashpots with the plugin); plans first, resumes from results/ -> reports/slow_rates*.md
+	for study in $(SLOW_STUDIES); do \
+	  $(call UNPACK_IF_ARCHIVED,$$study); \
+	  $(MAKE) --no-print-directory plan TABLE=materials/sweeps/$$study.table; \
+	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; \
+	  $(MAKE) --no-print-directory archive STUDY=$$study || exit 1; \
+	  $(PYTHON) -m postproc.study $$study --archive || exit 1; done
 
 # The paper-scene study and its scale rungs (the demo and lite scenes on the same lines): today's
 # model, and the bond dashpots where the optional plugin is built.
