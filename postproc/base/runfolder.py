@@ -35,6 +35,11 @@ TIMESERIES_COLUMNS = (
     "mean_fragment_size", "largest_fragment", "kinetic_energy", "contact_number", "bonds_broken",
     "max_overlap",
 )
+# A constant-pressure run's rows (pressure > 0) add these after TIMESERIES_COLUMNS; a constant-volume
+# run's rows are TIMESERIES_COLUMNS alone. mu = -Pxy / Pyy (nan while Pyy <= 0), phi the disks' area
+# over the cell's, height the cell's (d), inertial_number gamma_dot d_mean sqrt(rho / P) of the target
+# P, strain_rate_yy the servo's velGrad[1][1], stiffness its estimate of dPyy/dstrain (kn).
+PRESSURE_COLUMNS = ("mu", "phi", "height", "inertial_number", "strain_rate_yy", "stiffness")
 SNAPSHOT_KEYS = (
     "target_gamma", "gamma", "time", "L", "cell_shear", "positions", "positions_raw", "radii", "masses",
     "cluster_id", "fragment_id", "velocities", "fluctuation_velocities", "angular_velocities",
@@ -45,6 +50,11 @@ ARCHIVED_SCALARS = ("target_gamma", "gamma", "time", "L", "cell_shear")
 FIELD_KEYS = ("positions", "disk_stress")
 ARCHIVED_KEYS = ARCHIVED_SCALARS + ("radii", "bonds", "cluster_id") + FIELD_KEYS
 SNAPSHOT_NAME = re.compile(r"^gamma_(?P<gamma>[0-9.eE+-]+)\.npz$")
+
+
+def timeseries_columns(constant_pressure):
+    """The header of a run's timeseries.csv."""
+    return TIMESERIES_COLUMNS + PRESSURE_COLUMNS if constant_pressure else TIMESERIES_COLUMNS
 
 
 def snapshot_name(gamma):

@@ -373,16 +373,19 @@ class DashpotEnergyBalance:
     counted since the reference), which should stay near 0 rather than only below it.
     Same call protocol as EnergyBalance.step()."""
 
-    def __init__(self, engine, shear_rate, area, dt, flow_energy):
+    def __init__(self, engine, shear_rate, area, dt, flow_energy, servo=False):
         from yade_scripts.lib.run.energy_balance import EnergyBalance
         self.engine = engine
-        self.inner = EnergyBalance(shear_rate, area, dt, flow_energy)
-        self.inner.shear_stress = self.shear_stress
+        self.inner = EnergyBalance(shear_rate, area, dt, flow_energy, servo)
+        self.inner.stress_tensor = self.stress_tensor
         self._dissipation_at_reference = None
 
-    def shear_stress(self):
+    def stress_tensor(self):
         from yade_scripts.lib.run import shear_state
-        return (contact_stress_with_dashpots(self.engine) + shear_state.kinetic_stress_from_yade())[1, 0]
+        return contact_stress_with_dashpots(self.engine) + shear_state.kinetic_stress_from_yade()
+
+    def shear_stress(self):
+        return self.stress_tensor()[1, 0]
 
     def step(self):
         """The closed balance (E - E0 - W + D, relative), the start-up check's gain: a time step past

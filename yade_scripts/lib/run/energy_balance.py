@@ -4,6 +4,9 @@ Energy E = fluctuation kinetic + elastic (springs of bonds and contacts). With
 gamma_dot > 0 the boundary does work W = integral of -Pyx gamma_dot S dt
 (P_ab = (1/S) sum r_a F_b of Eq. 4, compression positive, S = L^2); dashpots, friction and
 breaking bonds only take energy out, so E - E0 - W <= 0 up to round-off.
+At constant pressure (servo = True) the cell's height moves too and S changes: W is the
+integral of -S (gamma_dot Pyx + velGrad[1][1] Pyy) dt, the shear's work and the normal
+stress's -Pyy dS, the velGrad of each step's move (see servo_step).
 Past its stability limit a bond network creates energy within tens of steps,
 then shreds itself and can look calm again (README "Stability"): hence the
 balance is checked step by step at the start, where that happens.
@@ -29,7 +32,7 @@ CHECKED_LAWS = ("frictvisco", "cohfrict")
 class EnergyBalance:
     """Step-by-step E - E0 - W, relative to E0 + |W| + the energy scale of the flow."""
 
-    def __init__(self, shear_rate, area, dt, flow_energy):
+    def __init__(self, shear_rate, area, dt, flow_energy, servo=False):
         self.power_per_stress = -shear_rate * area  # W per unit time is this times Pyx
         self.dt = dt
         # A scene starting with no fluctuation energy (affine start) still has a scale:
@@ -39,27 +42,52 @@ class EnergyBalance:
         self.reference = None
         self.work = 0.0
         self.pyx = None
+        self.servo = servo
+        self.previous = None  # servo: (S, Pyx, Pyy) after the previous step
 
     @staticmethod
     def energy():
         return utils.kineticEnergy() + shear_state.elastic_energy()
 
     @staticmethod
-    def shear_stress():
+    def stress_tensor():
+        """Eq. 4's P (2x2) as the boundary works against it (dashpots.DashpotEnergyBalance adds theirs)."""
+        return shear_state.contact_stress() + shear_state.kinetic_stress_from_yade()
+
+    def shear_stress(self):
         """P_yx: the flow u_x = gamma_dot y does work F_x (gamma_dot r_y) on each contact, i.e.
         gamma_dot sum r_y F_x; it differs from Pxy where torques do not balance (blocked spins)."""
-        return (shear_state.contact_stress() + shear_state.kinetic_stress_from_yade())[1, 0]
+        return self.stress_tensor()[1, 0]
 
     def step(self):
         """Call after each step; returns the relative energy gain so far (0 in the start transient)."""
         self.steps += 1
         if self.steps < START_TRANSIENT_STEPS:
             return 0.0
+        if self.servo:
+            return self.servo_step()
         pyx = self.shear_stress()
         if self.reference is None:
             self.reference, self.pyx = self.energy(), pyx
             return 0.0
         self.work += 0.5 * (self.pyx + pyx) * self.power_per_stress * self.dt
         self.pyx = pyx
+        gain = self.energy() - self.reference - self.work
+        return gain / (self.reference + abs(self.work) + self.floor)
+
+    def servo_step(self):
+        """step() at constant pressure: the trapezoid of -S (L_xy Pyx + L_yy Pyy) between two steps, with
+        the velGrad read after the earlier one: the forces a step reports are those of the positions before
+        it moved them, so the move between two readings is the earlier step's."""
+        stress = self.stress_tensor()
+        h, grad = O.cell.hSize, O.cell.velGrad
+        now = (abs(h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]), stress[1, 0], stress[1, 1], grad[0, 1], grad[1, 1])
+        if self.reference is None:
+            self.reference, self.previous = self.energy(), now
+            return 0.0
+        rate_xy, rate_yy = self.previous[3:]
+        power = [-area * (rate_xy * pyx + rate_yy * pyy) for area, pyx, pyy, _, _ in (self.previous, now)]
+        self.work += 0.5 * (power[0] + power[1]) * self.dt
+        self.previous = now
         gain = self.energy() - self.reference - self.work
         return gain / (self.reference + abs(self.work) + self.floor)

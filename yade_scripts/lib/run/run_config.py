@@ -27,6 +27,13 @@ REQUIRED = ("scene", "shear_rate", "gamma_max", "output")
 DEFAULTS_FILE = paths.RUN_DEFAULTS
 # Keys that change the trajectory (record_interval too: each record makes the bond list exact).
 IDENTITY_KEYS = ("shear_rate", "dt", "start", "record_interval", "seed")
+# Shear at constant pressure (yade_scripts/lib/run/pressure_servo.py): pressure > 0 selects it,
+# CONSTANT_VOLUME (0) keeps today's constant-volume run. These keys are only a constant-pressure
+# run's: a constant-volume run records none of them and its identity holds none, so that its
+# run.json, identity hash and folder name are those of the runs made before the keys existed.
+CONSTANT_VOLUME = 0.0
+PRESSURE_KEYS = ("pressure", "servo_response", "servo_every", "max_height_ratio")
+PRESSURE_IDENTITY_KEYS = ("pressure", "servo_response", "servo_every")
 # Keys that change neither the physics nor what a run records (exact_resume and sync_steps
 # move the reloads and sorted_reloads orders them, which reorders force sums: round-off
 # only; sort_trigger moves the collider's re-sorts, not the contacts it finds: round-off
@@ -36,7 +43,7 @@ IDENTITY_KEYS = ("shear_rate", "dt", "start", "record_interval", "seed")
 # uninterrupted self exactly.
 BOOKKEEPING_KEYS = ("checkpoint_interval_s", "progress_interval_s", "exact_resume", "sync_steps", "sorted_reloads",
                     "sort_trigger", "max_overlap", "max_kinetic_energy_per_disk", "max_energy_gain",
-                    "energy_check_steps", "stability_fraction", "time_step_guard")
+                    "energy_check_steps", "stability_fraction", "time_step_guard", "max_height_ratio")
 # The values of bookkeeping keys added later, for the folders recorded before them.
 BEFORE_THE_KEY = {"sorted_reloads": False, "sort_trigger": "absolute", "exact_resume": True}
 # The collider's re-sort trigger (contact_law.resolve_sort_trigger): auto, YADE's own
@@ -74,13 +81,21 @@ def _material_values(material_dict):
 
 def physics(run_keys, material, variant, scene_metadata):
     """Everything that changes a run's results, as plain data (see the module's note)."""
+    run = {key: run_keys[key] for key in IDENTITY_KEYS}
+    if is_constant_pressure(run_keys):
+        run.update({key: run_keys[key] for key in PRESSURE_IDENTITY_KEYS})
     return {
-        "run": {key: run_keys[key] for key in IDENTITY_KEYS},
+        "run": run,
         "material": _material_values(material.as_dict()),
         "variant": _variant_values(variant.as_dict()),
         "scene": {"spec": scene_metadata.get("spec"), "packing": scene_metadata.get("packing"),
                   "material": _material_values(scene_metadata.get("material", {}))},
     }
+
+
+def is_constant_pressure(run_keys):
+    """Whether these run keys (a run file's, resolved, or a recorded config) shear at constant pressure."""
+    return run_keys.get("pressure", CONSTANT_VOLUME) != CONSTANT_VOLUME
 
 
 def identity_hash(physics_dict):
@@ -123,11 +138,23 @@ class RunConfig:
     stability_fraction: float
     time_step_guard: bool
     vtk: bool
+    pressure: float
+    servo_response: float
+    servo_every: int
+    max_height_ratio: float
 
     def as_dict(self):
+        """The resolved keys as run.json records them; a constant-volume run without PRESSURE_KEYS."""
         data = asdict(self)
         data["snapshot_strains"] = list(self.snapshot_strains)
+        if not self.constant_pressure:
+            for key in PRESSURE_KEYS:
+                del data[key]
         return data
+
+    @property
+    def constant_pressure(self):
+        return is_constant_pressure(asdict(self))
 
     @property
     def output_dir(self):
@@ -280,4 +307,44 @@ def load_run_config(path):
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
         _fail(path, "seed", seed, "must be an integer >= 0")
     merged["seed"] = seed
+    _check_pressure_keys(path, data, merged, material)
     return RunConfig(**merged)
+
+
+def inertial_time(material, pressure):
+    """t_i = d_mean sqrt(rho / P) (2D): rho the disks' mass per disk area (mass_small over the small
+    disk's area: a disk's mass grows with its area), d_mean = (d_small + d_large) / 2 the number mean of
+    the paper's 1:1 mixture. The inertial number is I = gamma_dot t_i."""
+    rho = material.mass_small / (math.pi * (0.5 * material.diameter_small) ** 2)
+    d_mean = 0.5 * (material.diameter_small + material.diameter_large)
+    return d_mean * math.sqrt(rho / pressure)
+
+
+def _check_pressure_keys(path, data, merged, material):
+    """pressure: CONSTANT_VOLUME or > 0; the servo's keys only with a pressure, each in range;
+    the servo's response time longer than its update interval (at least one step)."""
+    pressure = merged["pressure"]
+    if not isinstance(pressure, (int, float)) or isinstance(pressure, bool) or not math.isfinite(pressure) \
+            or pressure < 0:
+        _fail(path, "pressure", pressure, f"must be a positive number (kn), or {CONSTANT_VOLUME:g} for constant volume")
+    merged["pressure"] = float(pressure)
+    if pressure == CONSTANT_VOLUME:
+        given = [key for key in PRESSURE_KEYS if key in data and key != "pressure"]
+        if given:
+            _fail(path, given[0], data[given[0]], "is a key of constant-pressure runs only (set pressure > 0)")
+        return
+    for key in ("servo_response", "max_height_ratio"):
+        value = merged[key]
+        if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value <= 0:
+            _fail(path, key, value, "must be a positive number")
+        merged[key] = float(value)
+    if merged["max_height_ratio"] <= 1:
+        _fail(path, "max_height_ratio", merged["max_height_ratio"], "must be > 1 (a height ratio to the start's)")
+    every = merged["servo_every"]
+    if not isinstance(every, int) or isinstance(every, bool) or every < 1:
+        _fail(path, "servo_every", every, "must be an integer >= 1 (steps between servo updates)")
+    response = merged["servo_response"] * inertial_time(material, merged["pressure"])
+    if response <= every * merged["dt"]:
+        _fail(path, "servo_response", merged["servo_response"],
+              f"gives a response time {response:.3g} t0 (x t_i = {inertial_time(material, merged['pressure']):.3g} t0) "
+              f"not longer than the servo's update interval servo_every x dt = {every * merged['dt']:.3g} t0")

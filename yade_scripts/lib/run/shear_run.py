@@ -3,7 +3,8 @@
 Simple shear at constant volume in a periodic cell (Lees-Edwards equivalent):
 velGrad = [[0, gamma_dot, 0], 0, 0], Cell.homoDeform = 2 (boundary velocities
 are seen by contacts across the cell), flipFlippable keeps the cell close to
-rectangular. gamma is gamma_dot times the time since the start.
+rectangular. gamma is gamma_dot times the time since the start. With pressure > 0
+the cell's height follows a servo on Pyy instead (pressure_servo.PressureServo).
 All events (records, broken-bond checks, end) are counted in steps from the
 start, so that a resumed run takes its rows where an uninterrupted one does, and
 in the exact_resume mode repeats it to the byte (see sync).
@@ -25,7 +26,7 @@ from yade.minieigenHP import Matrix3, Vector3
 from materials import params
 from postproc.base.files import write_text_atomic
 from postproc.base.fragments import fragment_stats
-from postproc.base.runfolder import CHECKPOINT_GLOB, TIMESERIES_COLUMNS, RunFolder
+from postproc.base.runfolder import CHECKPOINT_GLOB, RunFolder, timeseries_columns
 from yade_scripts.lib.run.vtk_files import write_vtk
 from yade_scripts.lib.law import dashpots
 from yade_scripts.lib.run import shear_state
@@ -34,6 +35,7 @@ from yade_scripts.lib.law.bond_registry import BondRegistry, scan_bonds
 from yade_scripts.lib.law.contact_law import (ContactModel, check_dashpot_engine, compact_scene, resolve_sort_trigger,
                                           sort_trigger_engine)
 from yade_scripts.lib.run.energy_balance import CHECKED_LAWS, EnergyBalance
+from yade_scripts.lib.run.pressure_servo import PressureServo
 from yade_scripts.lib.run.provenance import allocator, now, project_commit
 from yade_scripts.lib.run.run_config import BEFORE_THE_KEY, BOOKKEEPING_KEYS, identity_hash, load_run_config, resolve, same_run
 
@@ -89,6 +91,7 @@ class ShearRun:
         self.cluster_id = None
         self.L = None
         self.state = None
+        self.servo = None  # constant pressure: the PressureServo, its numbers in state["servo"]
 
     def sync_points_every(self, sync_steps):
         return self.steps_per_record * max(1, round(sync_steps / self.steps_per_record))
@@ -164,16 +167,24 @@ class ShearRun:
         self.scene_info = {"preset": scene.metadata["spec"]["preset"], "disks": len(scene.radii),
                            "clusters": int(scene.cluster_id.max()) + 1, "L": L, "bonds_in_scene": len(scene.bonds)}
         self.start_shear(scene)
+        servo = self.config.constant_pressure
         if self.config.energy_check_steps > 0 and self.variant.unbonded_law in CHECKED_LAWS:
             # energy scale: every disk moving at gamma_dot d relative to its neighbours
             flow_energy = 0.5 * float(np.sum(scene.masses)) * (self.config.shear_rate * self.material.diameter_small) ** 2
             if self.dashpots is None:
-                self.energy_check = EnergyBalance(self.config.shear_rate, L * L, self.config.dt, flow_energy)
+                self.energy_check = EnergyBalance(self.config.shear_rate, L * L, self.config.dt, flow_energy, servo)
             else:
                 self.energy_check = dashpots.DashpotEnergyBalance(self.dashpots, self.config.shear_rate, L * L,
-                                                                  self.config.dt, flow_energy)
+                                                                  self.config.dt, flow_energy, servo)
         self.state = {"iter_start": O.iter, "time_start": O.time, "rows": 0, "bonds_at_last_row": len(bonds),
                       "snapshots_done": []}
+        if servo:
+            self.state["servo"] = {}
+            self.start_servo()
+            self.servo.refresh_stiffness()
+
+    def start_servo(self):
+        self.servo = PressureServo(self.config, self.material, self.variant, self.dashpots, self.state["servo"])
 
     def set_registry(self, bonds):
         self.registry = BondRegistry(bonds, self.material.Ft0 / self.material.Fn0)
@@ -276,6 +287,8 @@ class ShearRun:
         self.cluster_id = np.load(self.out / state["cluster_id_file"])
         self.L = O.cell.hSize[0, 0]
         self.set_registry(scan_bonds(self.material.Ft0 / self.material.Fn0)[0])
+        if self.config.constant_pressure:
+            self.state["servo"] = state["servo"]  # the servo starts in execute, with the folder's limits
         self.truncate_timeseries(self.state["rows"])
 
     def truncate_timeseries(self, rows):
@@ -305,9 +318,11 @@ class ShearRun:
         row = shear_state.Measurement(self.registry.bonds, self.fragment_stats(), self.gamma(),
                                       O.time - self.state["time_start"], self.steps_done(), broken,
                                       self.material.diameter_small,
-                                      None if self.dashpots is None else self.dashpots.stress())
+                                      None if self.dashpots is None else self.dashpots.stress(), self.servo)
         self.check_health(row.values["gamma"], row.finite(), row.values["max_overlap"], row.values["kinetic_energy"])
         handle.write(row.csv_line() + "\n")
+        if self.servo is not None:  # after the row, so that a checkpoint taken at this record holds it
+            self.servo.refresh_stiffness()
         handle.flush()
         self.state["rows"] += 1
         self.state["bonds_at_last_row"] = len(self.registry.bonds)
@@ -377,7 +392,7 @@ class ShearRun:
                                 steps_total=self.steps_total, scene_info=self.scene_info,
                                 snapshot_strains_kept=list(self.config.kept_snapshot_strains),
                                 steps_per_record=self.steps_per_record, wall_time_s=0.0, resumes=[])
-            self.timeseries.write_text(",".join(TIMESERIES_COLUMNS) + "\n")
+            self.timeseries.write_text(",".join(timeseries_columns(self.config.constant_pressure)) + "\n")
         else:
             self.resume()
             recorded = json.loads(self.run_json.read_text())
@@ -386,6 +401,8 @@ class ShearRun:
                     if k in recorded["config"] or k in BEFORE_THE_KEY}
             self.config = dataclasses.replace(self.config, **kept)
             self.sync_steps = self.sync_points_every(self.config.sync_steps)
+            if self.config.constant_pressure:
+                self.start_servo()
             here = dict(recorded["config"], **kept, output=self.config.as_dict()["output"])
             self.write_run_json(config=here, project_commit_on_resume=project_commit(),
                                 resumes=recorded.get("resumes", []) + [{"at": now(), "step": self.steps_done(),
@@ -446,7 +463,7 @@ class ShearRun:
         """n steps; the first energy_check_steps of a new run one at a time, each checked
         against the energy balance (see EnergyBalance)."""
         while n > 0 and self.energy_check is not None:
-            O.step()
+            self.steps(1)
             n -= 1
             gain = self.energy_check.step()
             if gain > self.config.max_energy_gain:
@@ -456,7 +473,21 @@ class ShearRun:
                                f"contact network")
             if self.energy_check.steps >= self.config.energy_check_steps:
                 self.energy_check = None
-        steps(n)
+        self.steps(n)
+
+    def steps(self, n):
+        """n steps; at constant pressure the servo sets velGrad before each step it is due at
+        (every servo_every steps from the start), and stops the run if it cannot hold."""
+        if self.servo is None:
+            steps(n)
+            return
+        every = self.servo.every
+        for _ in range(n):
+            if self.steps_done() % every == 0:
+                failure = self.servo.update()
+                if failure:
+                    raise RunError(f"constant pressure failed at gamma = {self.gamma():.4f}: {failure}")
+            O.step()
 
     def progress(self, done, since_steps, seconds):
         rate = (done - since_steps) / seconds

@@ -1,6 +1,6 @@
 """Measurements of a running sheared periodic scene: stress, fragments, snapshots.
 
-Stress follows the paper's Eq. 4 with S = L^2 and compression positive:
+Stress follows the paper's Eq. 4 with S the cell's area (L^2 at constant volume) and compression positive:
 P = (1/S) [sum_i m_i v'_i v'_i + sum_contacts r_ij F_ij], v' the velocity
 relative to the affine shear flow velGrad . x.
 """
@@ -11,7 +11,7 @@ from yade import Omega, utils
 
 from yade_scripts.lib.law.bond_registry import cohesive_law
 from postproc.base.fragments import fragment_labels
-from postproc.base.runfolder import TIMESERIES_COLUMNS
+from postproc.base.runfolder import PRESSURE_COLUMNS, TIMESERIES_COLUMNS
 
 O = Omega()
 
@@ -134,15 +134,24 @@ def lees_edwards_square(pos, vel, L):
     return np.column_stack([np.mod(x, L), pos[:, 1] - images * L]), image_vel
 
 
+def stress_tensor(dashpot_stress=None):
+    """(total, kinetic): Eq. 4's tensor (2x2) with its kinetic part, and the dashpot engine's share
+    (its forces, which YADE's getStress does not see) when given."""
+    kinetic = kinetic_stress_from_yade()
+    total = contact_stress() + kinetic
+    if dashpot_stress is not None:
+        total = total + dashpot_stress
+    return total, kinetic
+
+
 class Measurement:
     """One timeseries row from the current state; stats are fragment_stats of the intact bonds."""
 
-    def __init__(self, bonds, stats, gamma, time, step, bonds_broken, diameter_small, dashpot_stress=None):
+    def __init__(self, bonds, stats, gamma, time, step, bonds_broken, diameter_small, dashpot_stress=None,
+                 servo=None):
         # Only YADE's C++ helpers here: a row costs no loop over the bodies in Python.
-        kinetic = kinetic_stress_from_yade()
-        total = contact_stress() + kinetic
-        if dashpot_stress is not None:  # the dashpot engine's forces, which YADE's getStress does not see
-            total = total + dashpot_stress
+        total, kinetic = stress_tensor(dashpot_stress)
+        self.columns = TIMESERIES_COLUMNS if servo is None else TIMESERIES_COLUMNS + PRESSURE_COLUMNS
         self.values = {
             "step": step, "gamma": gamma, "time": time,
             "Pxx": total[0, 0], "Pyy": total[1, 1], "Pxy": total[0, 1], "Pxy_kinetic": kinetic[0, 1],
@@ -152,11 +161,14 @@ class Measurement:
             "contact_number": contact_number(), "bonds_broken": bonds_broken,
             "max_overlap": max_overlap_of_smaller_diameter(diameter_small),
         }
+        self.extra = {} if servo is None else servo.columns(total)
 
     def csv_line(self):
-        return ",".join(_format(self.values[c]) for c in TIMESERIES_COLUMNS)
+        values = dict(self.values, **self.extra)
+        return ",".join(_format(values[c]) for c in self.columns)
 
     def finite(self):
+        """The columns of every run are finite (a constant-pressure row's mu is nan while Pyy <= 0)."""
         return all(math.isfinite(float(v)) for v in self.values.values())
 
 

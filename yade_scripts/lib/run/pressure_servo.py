@@ -1,0 +1,128 @@
+"""Shear at constant pressure: a first-order servo of the cell height on the measured Pyy.
+
+The cell's width stays fixed (velGrad[0][0] = velGrad[2][2] = 0) and the shear
+runs at gamma_dot (velGrad[0][1]); the servo sets the height's strain rate
+
+    velGrad[1][1] = (Pyy - P) / (K tau),   tau = servo_response x t_i,
+
+Pyy the Eq. 4 stress the time series records (compression positive, S the
+current cell area, kinetic part and any dashpot part included:
+shear_state.stress_tensor), t_i = d_mean sqrt(rho / P) (run_config.inertial_time)
+and K = dPyy/d(strain_yy) the packing's stiffness. With dPyy/dt = -K velGrad[1][1]
+the error Pyy - P then decays as exp(-t / tau): tau is the servo's response time.
+K is estimated at every record (and at the start) as the affine stiffness of
+every real interaction, bonds and contacts,
+
+    K = (1/S) sum_c l_y^2 (kn n_y^2 + ks n_x^2),   l = branch, n = l / |l|.
+
+A change of velGrad strains every bond and contact affinely at once (homoDeform),
+so K is the packing's stiffness over the first steps of a change, an upper bound of
+its relaxed (non-affine) one: tau is the response to that instantaneous stiffness,
+and to the relaxed stiffness K_r the servo responds in tau K / K_r, slower.
+Leaving the bonds out (the contacts between clusters only) made a bonded packing
+ring between the clamps (measured: Pyy from 0 to 1.6 P in 4 steps). K is floored at P, so that a
+packing with no contacts (a gas) is compressed at the strain rate
+(Pyy - P) / (P tau), by e per tau at most. The strain rate is clamped so that one update
+(servo_every steps) moves the top of the cell by at most SKIN_FRACTION of the
+collider's skin. With Cell.homoDeform = 2 a change of velGrad shifts every velocity by
+its change times x in the next step, so the whole cell follows at once.
+
+Why not YADE's own controllers. PeriTriaxController's stress is Shop::getStress,
+the contact stress over the 3D volume Lx Ly Lz without the kinetic part (ours is
+the 2D Eq. 4 stress with it; our depth is a dummy 10 d), its update aims to reach
+the goal in one step from the mean contact stiffness and is then smoothed by
+growDamping and prevGrow, with no stated response time; it also sets every
+diagonal velGrad term it controls or holds by strain, fighting the run's own
+velGrad. Peri3dController builds the whole velGrad from a symmetric Voigt strain
+rate (rot * nonrot), so it cannot keep the Lees-Edwards velGrad[0][1] = gamma_dot with
+velGrad[1][0] = 0, and its predictor works from getStress too.
+
+The servo keeps one number between records, K, in the run's state (saved in
+checkpoint.json), and otherwise reads the scene: a resumed run repeats an
+uninterrupted one (exact_resume).
+"""
+import math
+
+from yade import Omega
+from yade.minieigenHP import Matrix3
+
+from yade_scripts.lib.run import shear_state
+from yade_scripts.lib.run.run_config import inertial_time
+
+O = Omega()
+# One update moves the top of the cell by at most this fraction of the collider's skin (verletDist),
+# far below what makes the collider sort again.
+SKIN_FRACTION = 0.1
+# The periodic collider needs a cell longer than this many largest body spans (PeriTriaxController's check).
+COLLIDER_SPANS = 2.1
+
+
+def cell_area():
+    h = O.cell.hSize
+    return abs(h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0])
+
+
+def cell_height():
+    return O.cell.hSize[1, 1]
+
+
+class PressureServo:
+    """The servo of one constant-pressure run; state: the run's dict of the servo's saved numbers."""
+
+    def __init__(self, config, material, variant, dashpots, state):
+        self.target = config.pressure
+        self.shear_rate = config.shear_rate
+        self.inertial_time = inertial_time(material, config.pressure)
+        self.tau = config.servo_response * self.inertial_time
+        self.every = config.servo_every
+        self.dashpots = dashpots
+        self.state = state
+        skin = variant.collider_verlet_dist * material.diameter_small
+        self.max_step = SKIN_FRACTION * skin
+        radii = [b.shape.radius for b in O.bodies]
+        self.disk_area = math.fsum(math.pi * r * r for r in radii)
+        # a disk's Aabb spans its diameter and the skin on either side
+        self.min_height = COLLIDER_SPANS * (2 * max(radii) + 2 * skin)
+        state.setdefault("start_height", cell_height())
+        self.max_height = config.max_height_ratio * state["start_height"]
+        self.strain_rate = O.cell.velGrad[1, 1]
+
+    def pressure(self):
+        return shear_state.stress_tensor(None if self.dashpots is None else self.dashpots.stress())[0][1, 1]
+
+    def refresh_stiffness(self):
+        """K of the module's note over every real interaction, bonds and contacts."""
+        total = 0.0
+        for inter in O.interactions.all(True):
+            geom, phys = inter.geom, inter.phys
+            n = geom.normal
+            branch = geom.refR1 + geom.refR2 - geom.penetrationDepth
+            total += (branch * n[1]) ** 2 * (phys.kn * n[1] ** 2 + phys.ks * n[0] ** 2)
+        self.state["stiffness"] = total / cell_area()
+
+    def update(self):
+        """Set velGrad[1][1] from the current Pyy; returns why the run cannot go on, or None."""
+        height = cell_height()
+        if height < self.min_height:
+            return (f"the cell height {height:.4g} d fell below {COLLIDER_SPANS} x the largest body span "
+                    f"({self.min_height:.4g} d): pressure = {self.target:g} collapses the packing")
+        if height > self.max_height:
+            return (f"the cell height {height:.4g} d exceeds max_height_ratio x its start "
+                    f"({self.max_height:.4g} d): pressure = {self.target:g} cannot hold the packing together")
+        p = self.pressure()
+        if not math.isfinite(p):
+            return f"non-finite stress Pyy = {p} at the servo"
+        stiffness = max(self.state["stiffness"], self.target)
+        rate = (p - self.target) / (stiffness * self.tau)
+        limit = self.max_step / (height * O.dt * self.every)
+        self.strain_rate = max(-limit, min(limit, rate))
+        O.cell.velGrad = Matrix3(0, self.shear_rate, 0, 0, self.strain_rate, 0, 0, 0, 0)
+        return None
+
+    def columns(self, stress):
+        """The constant-pressure columns of a row (runfolder.PRESSURE_COLUMNS) from its stress tensor.
+        mu = -Pxy / Pyy: positive for a forward shear (Pxy < 0, compression positive); nan while Pyy <= 0."""
+        pyy = stress[1, 1]
+        return {"mu": -stress[0, 1] / pyy if pyy > 0 else math.nan, "phi": self.disk_area / cell_area(),
+                "height": cell_height(), "inertial_number": self.shear_rate * self.inertial_time,
+                "strain_rate_yy": O.cell.velGrad[1, 1], "stiffness": self.state["stiffness"]}
