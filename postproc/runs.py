@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from postproc.base import paths
-from postproc.base.runfolder import FIELD_KEYS, RUN_JSON, SNAPSHOT_NAME, TIMESERIES_COLUMNS, RunFolder
+from postproc.base.runfolder import FIELD_KEYS, PRESSURE_COLUMNS, RUN_JSON, SNAPSHOT_NAME, TIMESERIES_COLUMNS, RunFolder
 # a snapshot file is named after its target strain; a request matches it when
 # closer than this (the targets of one run are at least 0.1 apart)
 SNAPSHOT_TOLERANCE = 0.05
@@ -239,8 +239,10 @@ def read_timeseries(path):
     if missing:
         raise ValueError(f"columns {missing} missing")
     notes = []
-    numeric = frame[list(TIMESERIES_COLUMNS)].apply(pd.to_numeric, errors="coerce")
-    complete = numeric.notna().all(axis=1)
+    # a constant-pressure run's columns ride along; its mu is nan while Pyy <= 0, so only today's decide
+    extra = [c for c in PRESSURE_COLUMNS if c in frame.columns]
+    numeric = frame[list(TIMESERIES_COLUMNS) + extra].apply(pd.to_numeric, errors="coerce")
+    complete = numeric[list(TIMESERIES_COLUMNS)].notna().all(axis=1)
     if not complete.all():
         notes.append(f"{int((~complete).sum())} incomplete row(s) dropped")
     numeric = numeric[complete]
