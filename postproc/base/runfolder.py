@@ -38,7 +38,7 @@ TIMESERIES_COLUMNS = (
 # A constant-pressure run's rows (pressure > 0) add these after TIMESERIES_COLUMNS; a constant-volume
 # run's rows are TIMESERIES_COLUMNS alone. mu = -Pxy / Pyy (nan while Pyy <= 0), phi the disks' area
 # over the cell's, height the cell's (d), inertial_number gamma_dot d_mean sqrt(rho / P) of the target
-# P, strain_rate_yy the servo's velGrad[1][1], stiffness its estimate of dPyy/dstrain (kn).
+# P, strain_rate_yy the servo's velGrad[1][1], stiffness the K its gain used (kn; pressure_servo.py).
 PRESSURE_COLUMNS = ("mu", "phi", "height", "inertial_number", "strain_rate_yy", "stiffness")
 SNAPSHOT_KEYS = (
     "target_gamma", "gamma", "time", "L", "cell_shear", "positions", "positions_raw", "radii", "masses",

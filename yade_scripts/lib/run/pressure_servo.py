@@ -10,22 +10,30 @@ current cell area, kinetic part and any dashpot part included:
 shear_state.stress_tensor), t_i = d_mean sqrt(rho / P) (run_config.inertial_time)
 and K = dPyy/d(strain_yy) the packing's stiffness. With dPyy/dt = -K velGrad[1][1]
 the error Pyy - P then decays as exp(-t / tau): tau is the servo's response time.
-K is estimated at every record (and at the start) as the affine stiffness of
-every real interaction, bonds and contacts,
 
-    K = (1/S) sum_c l_y^2 (kn n_y^2 + ks n_x^2),   l = branch, n = l / |l|.
+K is estimated at every record (and at the start) from the interactions, as the
+affine stiffness
 
-A change of velGrad strains every bond and contact affinely at once (homoDeform),
-so K is the packing's stiffness over the first steps of a change, an upper bound of
-its relaxed (non-affine) one: tau is the response to that instantaneous stiffness,
-and to the relaxed stiffness K_r the servo responds in tau K / K_r, slower.
-Leaving the bonds out (the contacts between clusters only) made a bonded packing
-ring between the clamps (measured: Pyy from 0 to 1.6 P in 4 steps). K is floored at P, so that a
-packing with no contacts (a gas) is compressed at the strain rate
-(Pyy - P) / (P tau), by e per tau at most. The strain rate is clamped so that one update
-(servo_every steps) moves the top of the cell by at most SKIN_FRACTION of the
-collider's skin. With Cell.homoDeform = 2 a change of velGrad shifts every velocity by
-its change times x in the next step, so the whole cell follows at once.
+    K(set) = (1/S) sum_c l_y^2 (kn n_y^2 + ks n_x^2),   l = branch, n = l / |l|,
+
+of the unbonded contacts, K_c: a packing of bonded clusters gives way at its
+contacts between clusters, its clusters being many times stiffer (the affine
+K_c is still an upper bound of the relaxed, non-affine stiffness: the servo
+responds in tau or slower). A change of velGrad strains every bond too, at once
+(homoDeform): over the first steps the packing answers with K_a, the affine
+stiffness of all interactions, bonds included, and a servo whose gain is large
+against K_a rings between its clamps (measured with K_c alone on four loose
+lattice clusters: Pyy from 0 to 1.6 P in 4 steps). Hence
+
+    K = max(K_c, STABILITY x K_a x servo_every dt / tau, P),
+
+which keeps one update's change of Pyy, as K_a sees it, below 1/STABILITY of the
+error; P as the floor lets a packing with no contacts (a gas) compress at the
+strain rate (Pyy - P) / (P tau), by e per tau at most. The strain rate is clamped to
+RATE_LIMIT x gamma_dot and so that one update (servo_every steps) moves the top of
+the cell by at most SKIN_FRACTION of the collider's skin. With Cell.homoDeform = 2 a change of velGrad
+shifts every velocity by its change times x in the next step, so the whole cell
+follows at once.
 
 Why not YADE's own controllers. PeriTriaxController's stress is Shop::getStress,
 the contact stress over the 3D volume Lx Ly Lz without the kinetic part (ours is
@@ -37,7 +45,7 @@ velGrad. Peri3dController builds the whole velGrad from a symmetric Voigt strain
 rate (rot * nonrot), so it cannot keep the Lees-Edwards velGrad[0][1] = gamma_dot with
 velGrad[1][0] = 0, and its predictor works from getStress too.
 
-The servo keeps one number between records, K, in the run's state (saved in
+The servo keeps two numbers between records, K_c and K_a, in the run's state (saved in
 checkpoint.json), and otherwise reads the scene: a resumed run repeats an
 uninterrupted one (exact_resume).
 """
@@ -53,6 +61,12 @@ O = Omega()
 # One update moves the top of the cell by at most this fraction of the collider's skin (verletDist),
 # far below what makes the collider sort again.
 SKIN_FRACTION = 0.1
+# The servo never strains the cell faster than this many times the shear does: a loose start is closed
+# at the shear's own velocities (gamma_dot L), not at impacts that would crush clusters the shear would not
+# (measured without it: four lattice clusters met at 0.034 d/t0, their contacts' dashpots storing 7e-3 kn d^2).
+RATE_LIMIT = 1.0
+# K is at least this many times the one that would cancel the error in one update against K_a.
+STABILITY = 2.0
 # The periodic collider needs a cell longer than this many largest body spans (PeriTriaxController's check).
 COLLIDER_SPANS = 2.1
 
@@ -90,15 +104,26 @@ class PressureServo:
     def pressure(self):
         return shear_state.stress_tensor(None if self.dashpots is None else self.dashpots.stress())[0][1, 1]
 
-    def refresh_stiffness(self):
-        """K of the module's note over every real interaction, bonds and contacts."""
-        total = 0.0
+    def refresh_stiffness(self, bonds):
+        """K_c and K_a of the module's note; bonds: the intact bonds' pairs (left out of K_c)."""
+        bonded = {(int(a), int(b)) for a, b in bonds}
+        contacts = everything = 0.0
         for inter in O.interactions.all(True):
             geom, phys = inter.geom, inter.phys
             n = geom.normal
             branch = geom.refR1 + geom.refR2 - geom.penetrationDepth
-            total += (branch * n[1]) ** 2 * (phys.kn * n[1] ** 2 + phys.ks * n[0] ** 2)
-        self.state["stiffness"] = total / cell_area()
+            k = (branch * n[1]) ** 2 * (phys.kn * n[1] ** 2 + phys.ks * n[0] ** 2)
+            everything += k
+            if (min(inter.id1, inter.id2), max(inter.id1, inter.id2)) not in bonded:
+                contacts += k
+        area = cell_area()
+        self.state["stiffness_contacts"] = contacts / area
+        self.state["stiffness_affine"] = everything / area
+
+    def stiffness(self):
+        """K of the module's note."""
+        stable = STABILITY * self.state["stiffness_affine"] * self.every * O.dt / self.tau
+        return max(self.state["stiffness_contacts"], stable, self.target)
 
     def update(self):
         """Set velGrad[1][1] from the current Pyy; returns why the run cannot go on, or None."""
@@ -112,9 +137,8 @@ class PressureServo:
         p = self.pressure()
         if not math.isfinite(p):
             return f"non-finite stress Pyy = {p} at the servo"
-        stiffness = max(self.state["stiffness"], self.target)
-        rate = (p - self.target) / (stiffness * self.tau)
-        limit = self.max_step / (height * O.dt * self.every)
+        rate = (p - self.target) / (self.stiffness() * self.tau)
+        limit = min(self.max_step / (height * O.dt * self.every), RATE_LIMIT * self.shear_rate)
         self.strain_rate = max(-limit, min(limit, rate))
         O.cell.velGrad = Matrix3(0, self.shear_rate, 0, 0, self.strain_rate, 0, 0, 0, 0)
         return None
@@ -125,4 +149,4 @@ class PressureServo:
         pyy = stress[1, 1]
         return {"mu": -stress[0, 1] / pyy if pyy > 0 else math.nan, "phi": self.disk_area / cell_area(),
                 "height": cell_height(), "inertial_number": self.shear_rate * self.inertial_time,
-                "strain_rate_yy": O.cell.velGrad[1, 1], "stiffness": self.state["stiffness"]}
+                "strain_rate_yy": O.cell.velGrad[1, 1], "stiffness": self.stiffness()}

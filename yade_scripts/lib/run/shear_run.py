@@ -181,7 +181,7 @@ class ShearRun:
         if servo:
             self.state["servo"] = {}
             self.start_servo()
-            self.servo.refresh_stiffness()
+            self.servo.refresh_stiffness(self.registry.bonds)
 
     def start_servo(self):
         self.servo = PressureServo(self.config, self.material, self.variant, self.dashpots, self.state["servo"])
@@ -322,7 +322,7 @@ class ShearRun:
         self.check_health(row.values["gamma"], row.finite(), row.values["max_overlap"], row.values["kinetic_energy"])
         handle.write(row.csv_line() + "\n")
         if self.servo is not None:  # after the row, so that a checkpoint taken at this record holds it
-            self.servo.refresh_stiffness()
+            self.servo.refresh_stiffness(self.registry.bonds)
         handle.flush()
         self.state["rows"] += 1
         self.state["bonds_at_last_row"] = len(self.registry.bonds)
