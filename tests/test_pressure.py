@@ -1,11 +1,17 @@
-"""Shear at constant pressure (run key pressure > 0, yade_scripts/lib/run/pressure_servo.py): bad input,
-the identity of constant-volume runs left as it was, a short real run through the servo and its energy check.
+"""Shear at constant pressure (run key pressure > 0, yade_scripts/lib/run/pressure_servo.py): the servo
+holds P, its work closes the energy balance, kill -9 and exact resume repeat the time series byte for
+byte, a constant-volume run keeps its identity, bad input is refused (exit 2) and a pressure the servo
+cannot hold stops the run (exit 3).
 
-Scene: four hand-built lattice clusters (2 x 2, radius 6 d) on a pitch of 11.9 d, at P = 1e-3 kn,
-gamma_dot* = 1e-3, servo_response 0.1 (tau = 4.3 t0).
+Scene: four hand-built lattice clusters (2 x 2, radius 6 d, 436 disks) on a pitch of 11.9 d, loose (no
+contact between clusters); P = 1e-3 kn, gamma_dot* = 1e-3, the default servo (servo_response 0.1:
+tau = 4.3 t0, an update every step). The servo closes the gaps at its clamp (velGrad[1][1] = -gamma_dot),
+the clusters touch at gamma ~ 0.06, and Pyy settles by gamma ~ 0.1.
 """
 import json
+import math
 
+import numpy as np
 import pytest
 
 from materials import params
@@ -14,11 +20,12 @@ from postproc.base.runfolder import PRESSURE_COLUMNS, TIMESERIES_COLUMNS
 from yade_scripts.lib.run import run_config
 from yade_scripts.lib.scene import hand_built_scenes
 
-from shear_processes import yade_run
+from shear_processes import kill_after_a_checkpoint, yade_run
 
 pytestmark = [pytest.mark.yade]
 
 PRESSURE = 1e-3
+RUN = dict(shear_rate=1e-3, pressure=PRESSURE, start="rigid_clusters", snapshot_strains=[0.0])
 
 
 def write_run(tmp_path, name, scene_path, **keys):
@@ -91,3 +98,93 @@ def test_a_constant_pressure_run_passes_its_energy_check_and_records_its_columns
     height = run.column("height")
     assert height[-1] < height[0], "the servo must compress the loose lattice towards P"
     assert run.info["config"]["pressure"] == PRESSURE
+
+
+def run_in_process(path):
+    from yade_scripts.lib.run.shear_run import ShearRun
+    config = run_config.load_run_config(path)
+    ShearRun(config).execute()
+    return runs.read_run(config.output_dir)
+
+
+@pytest.fixture(scope="module")
+def held(tmp_path_factory, lattice):
+    tmp = tmp_path_factory.mktemp("held")
+    return run_in_process(write_run(tmp, "held", lattice, gamma_max=0.5, **RUN))
+
+
+def test_the_servo_holds_the_mean_pressure_after_its_transient(held):
+    """Transient: gamma < 0.2 (the loose start closes by 0.06, then ~30 tau). Window: gamma 0.2-0.5,
+    30 rows, 300 t0 = 70 tau. Measured: mean Pyy 0.9955 P (standard error of the rows 0.002 P),
+    while the cell keeps compacting (phi 0.65 -> 0.72: the square lattice of clusters rearranges)."""
+    rows = held.timeseries
+    window = rows[rows.gamma >= 0.2]
+    assert len(window) >= 30
+    mean = window.Pyy.mean()
+    assert abs(mean - PRESSURE) <= 0.05 * PRESSURE, mean
+    assert window.phi.iloc[-1] > rows.phi.iloc[0], "the servo must have compressed the loose lattice"
+    assert rows.height.iloc[-1] == pytest.approx(held.info["scene_info"]["L"] * rows.phi.iloc[0] / rows.phi.iloc[-1],
+                                                 rel=1e-9), "phi must be the disks' area over the cell's"
+    # 1e-12: pandas reads the csv's repr floats to within an ulp or two
+    inertial = 1e-3 * run_config.inertial_time(params.load_material(), PRESSURE)
+    assert np.allclose(rows.inertial_number, inertial, rtol=1e-12, atol=0)
+    loaded = window.Pyy > 0
+    assert np.allclose(window.mu[loaded], -window.Pxy[loaded] / window.Pyy[loaded], rtol=1e-12, atol=0)
+
+
+def test_the_servo_work_closes_the_energy_balance(tmp_path, lattice):
+    """The energy check of shear_run (EnergyBalance) over the first 3000 steps (to gamma 0.3, through the
+    clusters' first contacts): with the servo's -Pyy dS work the gain stays below 0.01 (measured 0.0060;
+    the run's own limit max_energy_gain is 0.05); the shear's work alone on the start's area (the
+    constant-volume check) misses the compression's work: its gain reaches 3.6 (measured)."""
+    from yade_scripts.lib.run.energy_balance import EnergyBalance
+    from yade_scripts.lib.run.shear_run import ShearRun
+    config = run_config.load_run_config(write_run(tmp_path, "energy", lattice, gamma_max=0.3, **RUN))
+    run = ShearRun(config)
+    run.out.mkdir()
+    run.build()
+    servo = run.energy_check
+    blind = EnergyBalance(config.shear_rate, servo.power_per_stress / -config.shear_rate, config.dt, servo.floor)
+    gains, blind_gains = [], []
+    for _ in range(3000):
+        run.steps(1)
+        gains.append(servo.step())
+        blind_gains.append(blind.step())
+    print(f"energy gain with the servo's work {max(gains):.4g}, without {max(blind_gains):.4g}")
+    assert max(gains) < 0.01, max(gains)
+    assert max(blind_gains) > 0.5, max(blind_gains)
+
+
+def test_kill_9_and_exact_resume_repeat_the_constant_pressure_timeseries(tmp_path, lattice):
+    """exact_resume: killed with SIGKILL after a checkpoint (sync every 200 steps), started again: the
+    time series is byte-identical to the uninterrupted run's (the servo's integral and stiffnesses are in
+    checkpoint.json, the rest in the scene)."""
+    keys = dict(RUN, gamma_max=0.4, exact_resume=True, sync_steps=200, checkpoint_interval_s=1e-6)
+    done = yade_run(write_run(tmp_path, "reference", lattice, **keys))
+    _, err = done.communicate(timeout=300)
+    assert done.returncode == 0, err
+    path = write_run(tmp_path, "killed", lattice, **keys)
+    out = tmp_path / "killed"
+    rows_at_kill = kill_after_a_checkpoint(yade_run(path), out)
+    assert rows_at_kill < 2 + 40, "the run must be killed before it ends"
+    assert "integral" in json.loads((out / "checkpoint.json").read_text())["servo"]
+    resumed = yade_run(path)
+    _, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0 and "resuming at gamma" in err, err
+    assert (out / "timeseries.csv").read_bytes() == (tmp_path / "reference" / "timeseries.csv").read_bytes()
+
+
+def test_a_pressure_the_servo_cannot_hold_stops_the_run_with_exit_3(tmp_path, material):
+    """Clusters on a pitch of 11.2 d overlap by ~0.2 d (their rows of disks reach 5.7 d up and down): Pyy >> P pushes the cell open, past
+    max_height_ratio = 1.002 of its start; the run stops (exit 3) with the reason, its rows kept."""
+    scene = tmp_path / "tight.npz"
+    hand_built_scenes.lattice_cluster_scene(scene, material, 2, 6.0, 11.2)
+    path = write_run(tmp_path, "tight", scene, gamma_max=0.2, max_height_ratio=1.002, energy_check_steps=0, **RUN)
+    process = yade_run(path)
+    _, err = process.communicate(timeout=300)
+    assert process.returncode == 3, err
+    lines = [line for line in err.splitlines() if line.startswith("shear:")]
+    assert len(lines) == 1 and "constant pressure failed" in lines[0] and "max_height_ratio" in lines[0], lines
+    info = json.loads((tmp_path / "tight" / "run.json").read_text())
+    assert info["status"].startswith("failed: constant pressure failed")
+    assert not math.isnan(runs.read_run(tmp_path / "tight").column("height")[0])

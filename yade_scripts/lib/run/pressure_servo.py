@@ -3,13 +3,18 @@
 The cell's width stays fixed (velGrad[0][0] = velGrad[2][2] = 0) and the shear
 runs at gamma_dot (velGrad[0][1]); the servo sets the height's strain rate
 
-    velGrad[1][1] = (Pyy - P) / (K tau),   tau = servo_response x t_i,
+    velGrad[1][1] = [(Pyy - P) + (1 / (4 tau)) int (Pyy - P) dt] / (K tau),   tau = servo_response x t_i,
 
 Pyy the Eq. 4 stress the time series records (compression positive, S the
 current cell area, kinetic part and any dashpot part included:
 shear_state.stress_tensor), t_i = d_mean sqrt(rho / P) (run_config.inertial_time)
 and K = dPyy/d(strain_yy) the packing's stiffness. With dPyy/dt = -K velGrad[1][1]
-the error Pyy - P then decays as exp(-t / tau): tau is the servo's response time.
+the error Pyy - P then obeys x'' + x' / tau + x / (4 tau^2) = 0, critically damped: it
+decays as (1 + t / (2 tau)) exp(-t / (2 tau)), tau setting the response. The integral
+term removes the offset a proportional servo keeps while the packing compacts (or
+dilates) under shear at a steady rate (measured on four lattice clusters: Pyy 9 %
+below P with the proportional term alone); it is not integrated while the strain
+rate is clamped.
 
 K is estimated at every record (and at the start) from the interactions, as the
 affine stiffness
@@ -45,8 +50,8 @@ velGrad. Peri3dController builds the whole velGrad from a symmetric Voigt strain
 rate (rot * nonrot), so it cannot keep the Lees-Edwards velGrad[0][1] = gamma_dot with
 velGrad[1][0] = 0, and its predictor works from getStress too.
 
-The servo keeps two numbers between records, K_c and K_a, in the run's state (saved in
-checkpoint.json), and otherwise reads the scene: a resumed run repeats an
+The servo keeps its integral (updated at every update) and K_c and K_a (at every
+record) in the run's state (saved in checkpoint.json, whose floats json writes exactly), and otherwise reads the scene: a resumed run repeats an
 uninterrupted one (exact_resume).
 """
 import math
@@ -65,6 +70,8 @@ SKIN_FRACTION = 0.1
 # at the shear's own velocities (gamma_dot L), not at impacts that would crush clusters the shear would not
 # (measured without it: four lattice clusters met at 0.034 d/t0, their contacts' dashpots storing 7e-3 kn d^2).
 RATE_LIMIT = 1.0
+# The integral term's time in tau: 4 makes the loop on a stiffness K critically damped (both roots -1/(2 tau)).
+INTEGRAL_TIMES = 4.0
 # K is at least this many times the one that would cancel the error in one update against K_a.
 STABILITY = 2.0
 # The periodic collider needs a cell longer than this many largest body spans (PeriTriaxController's check).
@@ -137,9 +144,13 @@ class PressureServo:
         p = self.pressure()
         if not math.isfinite(p):
             return f"non-finite stress Pyy = {p} at the servo"
-        rate = (p - self.target) / (self.stiffness() * self.tau)
+        error = p - self.target
+        integral = self.state.get("integral", 0.0)
+        rate = (error + integral / (INTEGRAL_TIMES * self.tau)) / (self.stiffness() * self.tau)
         limit = min(self.max_step / (height * O.dt * self.every), RATE_LIMIT * self.shear_rate)
         self.strain_rate = max(-limit, min(limit, rate))
+        if self.strain_rate == rate:  # no wind-up while clamped
+            self.state["integral"] = integral + error * self.every * O.dt
         O.cell.velGrad = Matrix3(0, self.shear_rate, 0, 0, self.strain_rate, 0, 0, 0, 0)
         return None
 
