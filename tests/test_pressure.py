@@ -158,7 +158,8 @@ def test_the_servo_work_closes_the_energy_balance(tmp_path, lattice):
 def test_kill_9_and_exact_resume_repeat_the_constant_pressure_timeseries(tmp_path, lattice):
     """exact_resume: killed with SIGKILL after a checkpoint (sync every 200 steps), started again: the
     time series is byte-identical to the uninterrupted run's (the servo's integral and stiffnesses are in
-    checkpoint.json, the rest in the scene)."""
+    checkpoint.json, the rest in the scene). Then extended to gamma 0.45: it goes on from its final
+    checkpoint and still holds P."""
     keys = dict(RUN, gamma_max=0.4, exact_resume=True, sync_steps=200, checkpoint_interval_s=1e-6)
     done = yade_run(write_run(tmp_path, "reference", lattice, **keys))
     _, err = done.communicate(timeout=300)
@@ -172,6 +173,13 @@ def test_kill_9_and_exact_resume_repeat_the_constant_pressure_timeseries(tmp_pat
     _, err = resumed.communicate(timeout=300)
     assert resumed.returncode == 0 and "resuming at gamma" in err, err
     assert (out / "timeseries.csv").read_bytes() == (tmp_path / "reference" / "timeseries.csv").read_bytes()
+    # a finished constant-pressure run extends from its final checkpoint, the servo's state with it
+    extended = yade_run(write_run(tmp_path, "killed", lattice, **dict(keys, gamma_max=0.45)))
+    _, err = extended.communicate(timeout=300)
+    assert extended.returncode == 0 and "extending at gamma" in err, err
+    rows = runs.read_run(out).timeseries
+    assert rows.gamma.iloc[-1] == pytest.approx(0.45) and len(rows) == 46
+    assert abs(rows.Pyy.iloc[-5:].mean() - PRESSURE) <= 0.05 * PRESSURE
 
 
 def test_a_pressure_the_servo_cannot_hold_stops_the_run_with_exit_3(tmp_path, material):
