@@ -1,4 +1,4 @@
-"""Shear at constant pressure: a first-order servo of the cell height on the measured Pyy.
+"""Shear at constant pressure: a proportional-integral servo of the cell height on the measured Pyy.
 
 The cell's width stays fixed (velGrad[0][0] = velGrad[2][2] = 0) and the shear
 runs at gamma_dot (velGrad[0][1]); the servo sets the height's strain rate
@@ -36,9 +36,9 @@ which keeps one update's change of Pyy, as K_a sees it, below 1/STABILITY of the
 error; P as the floor lets a packing with no contacts (a gas) compress at the
 strain rate (Pyy - P) / (P tau), by e per tau at most. The strain rate is clamped to
 RATE_LIMIT x gamma_dot and so that one update (servo_every steps) moves the top of
-the cell by at most SKIN_FRACTION of the collider's skin. With Cell.homoDeform = 2 a change of velGrad
-shifts every velocity by its change times x in the next step, so the whole cell
-follows at once.
+the cell by at most SKIN_FRACTION of the collider's skin. With Cell.homoDeform = 2 a
+change of velGrad shifts every velocity by its change times x in the next step, so
+the whole cell follows at once.
 
 Why not YADE's own controllers. PeriTriaxController's stress is Shop::getStress,
 the contact stress over the 3D volume Lx Ly Lz without the kinetic part (ours is
@@ -51,8 +51,8 @@ rate (rot * nonrot), so it cannot keep the Lees-Edwards velGrad[0][1] = gamma_do
 velGrad[1][0] = 0, and its predictor works from getStress too.
 
 The servo keeps its integral (updated at every update) and K_c and K_a (at every
-record) in the run's state (saved in checkpoint.json, whose floats json writes exactly), and otherwise reads the scene: a resumed run repeats an
-uninterrupted one (exact_resume).
+record) in the run's state, saved in checkpoint.json (json writes floats exactly), and
+otherwise reads the scene: a resumed run repeats an uninterrupted one (exact_resume).
 """
 import math
 
