@@ -1,0 +1,198 @@
+"""Shear at constant pressure (run key pressure > 0, yade_scripts/lib/run/pressure_servo.py): the servo
+holds P, its work closes the energy balance, kill -9 and exact resume repeat the time series byte for
+byte, a constant-volume run keeps its identity, bad input is refused (exit 2) and a pressure the servo
+cannot hold stops the run (exit 3).
+
+Scene: four hand-built lattice clusters (2 x 2, radius 6 d, 436 disks) on a pitch of 11.9 d, loose (no
+contact between clusters); P = 1e-3 kn, gamma_dot* = 1e-3, the default servo (servo_response 0.1:
+tau = 4.3 t0, an update every step). The servo closes the gaps at its clamp (velGrad[1][1] = -gamma_dot),
+the clusters touch at gamma ~ 0.06, and Pyy settles by gamma ~ 0.1.
+"""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from materials import params
+from postproc import runs
+from postproc.base.runfolder import PRESSURE_COLUMNS, TIMESERIES_COLUMNS
+from yade_scripts.lib.run import run_config
+from yade_scripts.lib.scene import hand_built_scenes
+
+from shear_processes import kill_after_a_checkpoint, yade_run
+
+pytestmark = [pytest.mark.yade]
+
+PRESSURE = 1e-3
+RUN = dict(shear_rate=1e-3, pressure=PRESSURE, start="rigid_clusters", snapshot_strains=[0.0])
+
+
+def write_run(tmp_path, name, scene_path, **keys):
+    keys = dict({"scene": str(scene_path), "output": str(tmp_path / name)}, **keys)
+    path = tmp_path / f"{name}.toml"
+    path.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in keys.items()))
+    return path
+
+
+@pytest.fixture(scope="module")
+def lattice(tmp_path_factory, material):
+    path = tmp_path_factory.mktemp("scenes") / "lattice.npz"
+    hand_built_scenes.lattice_cluster_scene(path, material, 2, 6.0, 11.9)
+    return path
+
+
+@pytest.mark.parametrize("keys, message", [
+    ({"pressure": -1e-3}, "'pressure' = -0.001 must be a positive number (kn), or 0 for constant volume"),
+    ({"pressure": "high"}, "'pressure' = 'high' must be a positive number"),
+    ({"servo_response": 0.5}, "'servo_response' = 0.5 is a key of constant-pressure runs only"),
+    ({"pressure": PRESSURE, "servo_response": 0.0}, "'servo_response' = 0.0 must be a positive number"),
+    ({"pressure": PRESSURE, "servo_response": -1.0}, "'servo_response' = -1.0 must be a positive number"),
+    # t_i = 1.2 sqrt((4 / pi) / 1e-3) = 42.8 t0: 1e-3 t_i is below dt = 0.1
+    ({"pressure": PRESSURE, "servo_response": 1e-3}, "not longer than the servo's update interval"),
+    ({"pressure": PRESSURE, "servo_every": 0}, "'servo_every' = 0 must be an integer >= 1"),
+    ({"pressure": PRESSURE, "max_height_ratio": 0.5}, "'max_height_ratio' = 0.5 must be > 1"),
+])
+def test_bad_pressure_input_is_one_line_naming_file_and_key(tmp_path, lattice, keys, message):
+    path = write_run(tmp_path, "bad", lattice, shear_rate=1e-3, gamma_max=0.1, **keys)
+    with pytest.raises(params.ParameterError) as error:
+        run_config.load_run_config(path)
+    text = str(error.value)
+    assert message in text and str(path) in text and "\n" not in text, text
+    assert not (tmp_path / "bad").exists()
+
+
+def test_bad_pressure_exits_2_before_anything_runs(tmp_path, lattice):
+    path = write_run(tmp_path, "bad", lattice, shear_rate=1e-3, gamma_max=0.1, pressure=-1.0)
+    process = yade_run(path)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 2
+    assert [line for line in err.splitlines() if line.startswith("shear:")] == [
+        f"shear: {path}: key 'pressure' = -1.0 must be a positive number (kn), or 0 for constant volume"]
+    assert not (tmp_path / "bad").exists()
+
+
+def test_constant_volume_keeps_its_identity_and_records_no_pressure_key(tmp_path, lattice):
+    """A constant-volume run's physics (hence its identity hash and sweep folder name) and run.json
+    config hold no pressure key; a constant-pressure run's identity holds its servo keys."""
+    volume = run_config.load_run_config(write_run(tmp_path, "v", lattice, shear_rate=1e-3, gamma_max=0.1))
+    pressure = run_config.load_run_config(write_run(tmp_path, "p", lattice, shear_rate=1e-3, gamma_max=0.1,
+                                                    pressure=PRESSURE))
+    assert set(volume.physics()["run"]) == set(run_config.IDENTITY_KEYS)
+    assert not set(run_config.PRESSURE_KEYS) & set(volume.as_dict())
+    assert set(pressure.physics()["run"]) == set(run_config.IDENTITY_KEYS) | set(run_config.PRESSURE_IDENTITY_KEYS)
+    assert run_config.identity_hash(volume.physics()) != run_config.identity_hash(pressure.physics())
+
+
+def test_a_constant_pressure_run_passes_its_energy_check_and_records_its_columns(tmp_path, lattice):
+    """300 steps of energy check (run_defaults' energy_check_steps) at max_energy_gain 0.05 with the
+    servo's -Pyy dS work in the balance: the run finishes (a gain beyond it would stop it, exit 3),
+    its rows carry the constant-pressure columns and postproc reads them."""
+    path = write_run(tmp_path, "run", lattice, shear_rate=1e-3, gamma_max=0.05, pressure=PRESSURE,
+                     servo_response=0.1, start="rigid_clusters", snapshot_strains=[0.0])
+    process = yade_run(path)
+    _, err = process.communicate(timeout=300)
+    assert process.returncode == 0, err
+    run = runs.read_run(tmp_path / "run")
+    assert tuple(run.timeseries.columns) == TIMESERIES_COLUMNS + PRESSURE_COLUMNS
+    height = run.column("height")
+    assert height[-1] < height[0], "the servo must compress the loose lattice towards P"
+    assert run.info["config"]["pressure"] == PRESSURE
+
+
+def run_in_process(path):
+    from yade_scripts.lib.run.shear_run import ShearRun
+    config = run_config.load_run_config(path)
+    ShearRun(config).execute()
+    return runs.read_run(config.output_dir)
+
+
+@pytest.fixture(scope="module")
+def held(tmp_path_factory, lattice):
+    tmp = tmp_path_factory.mktemp("held")
+    return run_in_process(write_run(tmp, "held", lattice, gamma_max=0.5, **RUN))
+
+
+def test_the_servo_holds_the_mean_pressure_after_its_transient(held):
+    """Transient: gamma < 0.2 (the loose start closes by 0.06, then ~30 tau). Window: gamma 0.2-0.5,
+    30 rows, 300 t0 = 70 tau. Measured: mean Pyy 0.9955 P (standard error of the rows 0.002 P),
+    while the cell keeps compacting (phi 0.65 -> 0.72: the square lattice of clusters rearranges)."""
+    rows = held.timeseries
+    window = rows[rows.gamma >= 0.2]
+    assert len(window) >= 30
+    mean = window.Pyy.mean()
+    assert abs(mean - PRESSURE) <= 0.05 * PRESSURE, mean
+    assert window.phi.iloc[-1] > rows.phi.iloc[0], "the servo must have compressed the loose lattice"
+    assert rows.height.iloc[-1] == pytest.approx(held.info["scene_info"]["L"] * rows.phi.iloc[0] / rows.phi.iloc[-1],
+                                                 rel=1e-9), "phi must be the disks' area over the cell's"
+    # 1e-12: pandas reads the csv's repr floats to within an ulp or two
+    inertial = 1e-3 * run_config.inertial_time(params.load_material(), PRESSURE)
+    assert np.allclose(rows.inertial_number, inertial, rtol=1e-12, atol=0)
+    loaded = window.Pyy > 0
+    assert np.allclose(window.mu[loaded], -window.Pxy[loaded] / window.Pyy[loaded], rtol=1e-12, atol=0)
+
+
+def test_the_servo_work_closes_the_energy_balance(tmp_path, lattice):
+    """The energy check of shear_run (EnergyBalance) over the first 3000 steps (to gamma 0.3, through the
+    clusters' first contacts): with the servo's -Pyy dS work the gain stays below 0.01 (measured 0.0060;
+    the run's own limit max_energy_gain is 0.05); the shear's work alone on the start's area (the
+    constant-volume check) misses the compression's work: its gain reaches 3.6 (measured)."""
+    from yade_scripts.lib.run.energy_balance import EnergyBalance
+    from yade_scripts.lib.run.shear_run import ShearRun
+    config = run_config.load_run_config(write_run(tmp_path, "energy", lattice, gamma_max=0.3, **RUN))
+    run = ShearRun(config)
+    run.out.mkdir()
+    run.build()
+    servo = run.energy_check
+    blind = EnergyBalance(config.shear_rate, servo.power_per_stress / -config.shear_rate, config.dt, servo.floor)
+    gains, blind_gains = [], []
+    for _ in range(3000):
+        run.steps(1)
+        gains.append(servo.step())
+        blind_gains.append(blind.step())
+    print(f"energy gain with the servo's work {max(gains):.4g}, without {max(blind_gains):.4g}")
+    assert max(gains) < 0.01, max(gains)
+    assert max(blind_gains) > 0.5, max(blind_gains)
+
+
+def test_kill_9_and_exact_resume_repeat_the_constant_pressure_timeseries(tmp_path, lattice):
+    """exact_resume: killed with SIGKILL after a checkpoint (sync every 200 steps), started again: the
+    time series is byte-identical to the uninterrupted run's (the servo's integral and stiffnesses are in
+    checkpoint.json, the rest in the scene). Then extended to gamma 0.45: it goes on from its final
+    checkpoint and still holds P."""
+    keys = dict(RUN, gamma_max=0.4, exact_resume=True, sync_steps=200, checkpoint_interval_s=1e-6)
+    done = yade_run(write_run(tmp_path, "reference", lattice, **keys))
+    _, err = done.communicate(timeout=300)
+    assert done.returncode == 0, err
+    path = write_run(tmp_path, "killed", lattice, **keys)
+    out = tmp_path / "killed"
+    rows_at_kill = kill_after_a_checkpoint(yade_run(path), out)
+    assert rows_at_kill < 2 + 40, "the run must be killed before it ends"
+    assert "integral" in json.loads((out / "checkpoint.json").read_text())["servo"]
+    resumed = yade_run(path)
+    _, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0 and "resuming at gamma" in err, err
+    assert (out / "timeseries.csv").read_bytes() == (tmp_path / "reference" / "timeseries.csv").read_bytes()
+    # a finished constant-pressure run extends from its final checkpoint, the servo's state with it
+    extended = yade_run(write_run(tmp_path, "killed", lattice, **dict(keys, gamma_max=0.45)))
+    _, err = extended.communicate(timeout=300)
+    assert extended.returncode == 0 and "extending at gamma" in err, err
+    rows = runs.read_run(out).timeseries
+    assert rows.gamma.iloc[-1] == pytest.approx(0.45) and len(rows) == 46
+    assert abs(rows.Pyy.iloc[-5:].mean() - PRESSURE) <= 0.05 * PRESSURE
+
+
+def test_a_pressure_the_servo_cannot_hold_stops_the_run_with_exit_3(tmp_path, material):
+    """Clusters on a pitch of 11.2 d overlap by ~0.2 d (their rows of disks reach 5.7 d up and down): Pyy >> P pushes the cell open, past
+    max_height_ratio = 1.002 of its start; the run stops (exit 3) with the reason, its rows kept."""
+    scene = tmp_path / "tight.npz"
+    hand_built_scenes.lattice_cluster_scene(scene, material, 2, 6.0, 11.2)
+    path = write_run(tmp_path, "tight", scene, gamma_max=0.2, max_height_ratio=1.002, energy_check_steps=0, **RUN)
+    process = yade_run(path)
+    _, err = process.communicate(timeout=300)
+    assert process.returncode == 3, err
+    lines = [line for line in err.splitlines() if line.startswith("shear:")]
+    assert len(lines) == 1 and "constant pressure failed" in lines[0] and "max_height_ratio" in lines[0], lines
+    info = json.loads((tmp_path / "tight" / "run.json").read_text())
+    assert info["status"].startswith("failed: constant pressure failed")
+    assert not math.isnan(runs.read_run(tmp_path / "tight").column("height")[0])
