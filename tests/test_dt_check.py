@@ -62,7 +62,6 @@ def test_a_time_step_comparison_and_another_variant_are_not_flagged(tmp_path, ve
 
 def test_plan_and_the_sweep_name_the_line_before_anything_runs(tmp_path, verdicts, monkeypatch, capsys):
     monkeypatch.setattr(dt_check, "VERDICTS", verdicts)
-    monkeypatch.setattr(dt_check.flags, "__defaults__", (verdicts,))
     table = tmp_path / "t.table"
     table.write_text("preset  log_rate  seed  gamma_max  dt\ndemo -2.5 0 0.01 0.1\n")
     assert sweep.main(["plan", str(table), "1e6"]) == 0

@@ -28,12 +28,14 @@ KINDS = {
     "readings": Kind("postproc.studies.readings", ()),
     "impact": Kind("postproc.studies.impact", (), report=False, runs=False),
     # across the paper-scene studies' archives (paper_study*, paper_rungs*), not one folder
+    "onset_rate": Kind("postproc.studies.onset_rate", ("postproc.figures.onset_rate",), report=False, runs=False),
     "paper_scene": Kind("postproc.studies.paper_scene", ("postproc.figures.paper_scene",), report=False, runs=False),
 }
 
 # (study name pattern, kind), first match wins
 STUDIES = (
     ("onset_start", "onset"),
+    ("onset_rate", "onset_rate"),
     ("accuracy_dt*", "accuracy_dt"),
     ("accuracy_scene", "accuracy_scene"),
     ("accuracy_variants", "accuracy_variants"),

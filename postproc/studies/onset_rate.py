@@ -1,0 +1,168 @@
+"""The onset of fragmentation against the shear rate, from every committed archive:
+python3 -m postproc.study onset_rate   (make redraw-onset-rate) -> reports/onset_rate.md
+
+Reads the committed study archives of results/ (ARCHIVES), keeps the runs that start as rigid
+clusters with today's model (frictvisco) or the bond dashpots (bond_dashpots, or its compiled twin:
+the same physics), and per scene preset (demo, lite, paper), model and rate takes the runs at the
+smallest dt any archive holds for that cell (a run found in two archives counts once). Two readings
+per run: the strain where 5 % of the bonds are broken and the strain where <k> falls below 90 % of
+<k>(0), each censored at the strain the run reached (a run that never gets there reads as where it
+stopped, and the cell says how many did). The paper puts the onset near gamma 0.5 (postproc/paper.py).
+Writes figures/onset_rate/onset_rate.json and reports/onset_rate.md; the chart is
+postproc/figures/onset_rate.py. YADE-free.
+"""
+import argparse
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from postproc import accuracy, cli
+from postproc.base import paths, verdicts
+from postproc.paper import PAPER
+from postproc.runs import open_study
+from postproc.text import fmt, link, rate_text, table
+
+NAME = "onset_rate"
+# the committed archives that hold runs of a scene at a rate (a study of the time step included)
+ARCHIVES = ("ensemble", "paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_dashpots",
+            "readings_compiled", "accuracy_dt_onset", "accuracy_dt_slow", "accuracy_dt_demo_slow",
+            "accuracy_dt_slowest", "accuracy_dt_dashpots", "accuracy_dt_dashpots_lite")
+MODELS = {"frictvisco": "today's model", "bond_dashpots": "bond dashpots"}
+PRESETS = ("demo", "lite", "paper")
+START = "rigid_clusters"
+READINGS = {"bond_onset": "5 % of the bonds broken", "k_onset": "<k> below 90 % of <k>(0)"}
+
+
+def result_file(figures_dir=None):
+    return cli.result_file(NAME, figures_dir, NAME)
+
+
+def model_of(variant):
+    """today's model or the bond dashpots (a compiled twin as its Python one); None for the others."""
+    family = variant.removesuffix("_compiled")
+    return family if family in MODELS else None
+
+
+def collect(sources):
+    """{(preset, model, log_rate): {dt: {run name: run}}} over the archives, each run once."""
+    cells, seen = {}, set()
+    for source in sources:
+        for run in open_study(source, finished_only=True).used:
+            model = model_of(run.config["variant"])
+            if run.name in seen or model is None or run.preset not in PRESETS or run.config.get("start") != START:
+                continue
+            seen.add(run.name)
+            cells.setdefault((run.preset, model, run.log_rate), {}).setdefault(float(run.config["dt"]), {})[run.name] = (
+                run, source.name)
+    return cells
+
+
+def reading(runs, key):
+    """Mean, standard error, runs and how many never got there (censored at their end)."""
+    values, censored = [], 0
+    for run in runs:
+        value = accuracy.PER_RUN.get(key, accuracy.K_PER_RUN.get(key))(run, math.inf)
+        values.append(value)
+        censored += int(value >= run.gamma_end - 0.5 * run.record_interval)
+    values = np.asarray(values)
+    se = float(values.std(ddof=1) / math.sqrt(len(values))) if len(values) > 1 else float("nan")
+    return {"mean": float(values.mean()), "se": se, "runs": len(values), "censored": censored}
+
+
+def disks_of(preset):
+    """A preset's disk count (materials/scenes.toml)."""
+    with open(paths.SCENE_PRESETS, "rb") as f:
+        p = tomllib.load(f)[preset]
+    return p["n_small"] * p["N_small"] + p["n_large"] * p["N_large"]
+
+
+def inadequate_readings(preset, model, log_rate, dt, known):
+    """The readings of READINGS that the time-step verdicts find this cell's dt gets wrong, and the study."""
+    if known is None:
+        return [], None
+    v = verdicts.verdict_for(preset, log_rate, dt, model, known["verdicts"], disks_of)
+    if v is None:     # the dt a time-step study compares the others with, at this cell
+        reference = [w["study"] for w in known["verdicts"] if w["preset"] == preset and verdicts.family(w["variant"])
+                     == model and abs(w["log_rate"] - log_rate) < verdicts.SAME and abs(w["reference_dt"] - dt) < verdicts.SAME]
+        return [], (f"the reference dt of {reference[0]}" if reference else None)
+    return [k for k in READINGS if k in v["inadequate"]], v["study"]
+
+
+def measure(sources, known=None):
+    """One row per scene, model and rate; known: the verdicts file's content (None: unmarked)."""
+    rows = []
+    for (preset, model, log_rate), by_dt in sorted(collect(sources).items()):
+        dt = min(by_dt)
+        runs = [r for r, _ in by_dt[dt].values()]
+        wrong, study = inadequate_readings(preset, model, log_rate, dt, known)
+        rows.append({"preset": preset, "model": model, "log_rate": log_rate, "dt": dt,
+                     "seeds": sorted(r.seed for r in runs), "gamma_reached": min(r.gamma_end for r in runs),
+                     "archives": sorted({s for _, s in by_dt[dt].values()}),
+                     "dt_inadequate_for": wrong, "verdict_study": study,
+                     **{key: reading(runs, key) for key in READINGS}})
+    return {"sources": [s.name for s in sources], "paper_onset": PAPER["onset"]["value"], "rows": rows}
+
+
+def cell_text(entry, wrong=False):
+    """'0.052 +- 0.004 (5 runs)', with the runs that never got there; '(dt!)' where the dt reads it wrong."""
+    if entry["censored"] == entry["runs"]:
+        text = f"> {fmt(entry['mean'], 2)} ({entry['runs']} runs, none reached it)"
+    else:
+        text = f"{fmt(entry['mean'], 2)} +- {fmt(entry['se'], 1)}" if entry["runs"] > 1 else fmt(entry["mean"], 2)
+        text += f" ({entry['runs']} runs" + (f", {entry['censored']} not reached: a lower bound)" if entry["censored"]
+                                              else ")")
+    return text + (" (dt!)" if wrong else "")
+
+
+def verdict_text(row):
+    """What the time-step studies say of the cell's dt for these readings."""
+    if row["verdict_study"] is None:
+        return "untested"
+    if row["verdict_study"].startswith("the reference dt"):
+        return row["verdict_study"]
+    wrong = [READINGS[k] for k in row["dt_inadequate_for"]]
+    return (f"inadequate for {', '.join(wrong)}" if wrong else "adequate") + f" ({row['verdict_study']})"
+
+
+def report_text(data, figures, output):
+    rows = [[r["preset"], MODELS[r["model"]], rate_text(r["log_rate"]), fmt(r["dt"]),
+             *(cell_text(r[k], k in r["dt_inadequate_for"]) for k in READINGS), verdict_text(r),
+             fmt(r["gamma_reached"], 2), ", ".join(r["archives"])] for r in data["rows"]]
+    png = figures / f"{NAME}.png"
+    return "\n".join([
+        "# The onset of fragmentation against the shear rate", "",
+        f"Every committed archive that holds runs of a scene at a rate ({', '.join(data['sources'])}), "
+        f"rigid-cluster start, per scene, model and rate the runs at the smallest dt of the cell; "
+        f"the paper puts the onset near gamma {fmt(data['paper_onset'])} (\"{PAPER['onset']['quote']}\"). "
+        "Mean +- standard error over seeds; a run that never reaches a reading counts at the strain it "
+        "reached, so a cell with such runs is a lower bound. (dt!): the time-step studies find the cell's dt "
+        "inadequate for that reading (results/dt_verdicts.json, `make dt-verdicts`). A rate no committed archive "
+        "holds for a scene is not here. Rebuilt from the archives by `make redraw-onset-rate` "
+        "(postproc/studies/onset_rate.py).", "",
+        table(["scene", "model", "gamma_dot*", "dt", *READINGS.values(), "time-step verdict", "read to gamma",
+               "archives"], rows), "",
+        f"![onset against rate]({link(png, output)})", ""])
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--figures", default=None, help=f"where the json goes (default figures/{NAME})")
+    p.add_argument("--output", default=None, help=f"the report (default reports/{NAME}.md)")
+    args = p.parse_args(argv)
+    sources = [paths.RESULTS / s for s in ARCHIVES if (paths.RESULTS / s).is_dir()]
+    if not sources:
+        raise SystemExit(f"{NAME}: none of the archives {', '.join(ARCHIVES)} is in results/")
+    data = measure(sources, verdicts.read())
+    figures = cli.figures_dir(NAME, args.figures)
+    cli.write_result(result_file(figures), data)
+    output = Path(args.output) if args.output else paths.report_file(NAME)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    output.write_text(report_text(data, figures, output))
+    print(f"wrote {output}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
