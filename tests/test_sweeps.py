@@ -498,3 +498,21 @@ def test_plan_ignores_a_folder_of_another_identity(tmp_path, monkeypatch, capsys
     (line.run_dir / "run.json").write_text(json.dumps({"identity": "other", "steps_done": 5, "wall_time_s": 9.0}))
     planner.plan(table, 2.0e6)
     assert "runs measured" not in capsys.readouterr().out
+
+
+def test_a_pressure_column_makes_a_constant_pressure_run_of_its_own(tmp_path):
+    """A line with pressure > 0 is another run (identity and folder name), its run file says so; 0 (or
+    no column) is today's constant-volume run, whose run file has no pressure key."""
+    table = tmp_path / "p.table"
+    table.write_text("preset log_rate seed gamma_max pressure\ndemo -3.0 0 1 0\ndemo -3.0 0 1 0.001\n")
+    volume, pressure = tables.parse_table(table)
+    plain = tmp_path / "v.table"
+    plain.write_text("preset log_rate seed gamma_max\ndemo -3.0 0 1\n")
+    (today,) = tables.parse_table(plain)
+    assert volume.identity == today.identity and volume.name == today.name and "pressure" not in volume.run_config()
+    assert pressure.identity != volume.identity and "_p0.001_" in pressure.name
+    assert pressure.run_config()["pressure"] == 0.001
+    bad = tmp_path / "b.table"
+    bad.write_text("preset log_rate seed gamma_max pressure\ndemo -3.0 0 1 -1\n")
+    with pytest.raises(tables.TableError, match=r"b.table:2: pressure -1 must be >= 0"):
+        tables.parse_table(bad)

@@ -21,7 +21,7 @@ from yade_scripts.lib.run import run_config
 from yade_scripts.lib.scene import scene_builder
 
 REQUIRED = ("preset", "log_rate", "seed", "gamma_max")
-OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem", "local")
+OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem", "local", "pressure")
 # local = no: a line meant for a cluster (sweep.sbatch runs it; make sweep leaves it out of `all`)
 LOCAL_VALUES = ("yes", "no")
 SLURM_DEFAULTS = {"cpus": "1", "time": "1-00:00:00", "mem": "2G"}
@@ -48,6 +48,8 @@ class SweepLine:
     time: str
     mem: str
     local: bool = True
+    # the normal stress a constant-pressure run holds (run_config's pressure); 0: constant volume
+    pressure: float = run_config.CONSTANT_VOLUME
 
     @property
     def study(self):
@@ -62,7 +64,8 @@ class SweepLine:
         """The identity of this line's run, as the run will compute it from its files."""
         defaults = run_defaults()
         keys = {"shear_rate": self.shear_rate, "dt": self.dt, "start": self.start,
-                "record_interval": defaults["record_interval"], "seed": self.seed}
+                "record_interval": defaults["record_interval"], "seed": self.seed,
+                **{k: defaults[k] for k in run_config.PRESSURE_IDENTITY_KEYS}, "pressure": self.pressure}
         material = params.load_material(run_config.resolve(defaults["material"]))
         return run_config.physics(keys, material, params.load_variant(self.variant),
                                   scene_builder.preset_scene_parameters(self.preset, self.seed))
@@ -73,8 +76,9 @@ class SweepLine:
 
     @property
     def name(self):
+        pressure = "" if self.pressure == run_config.CONSTANT_VOLUME else f"_p{self.pressure:g}"
         return (f"{self.preset}_rate{self.log_rate:+.1f}_seed{self.seed:02d}_{self.variant}_dt{self.dt:g}"
-                f"_{self.start}_{self.identity}")
+                f"{pressure}_{self.start}_{self.identity}")
 
     @property
     def run_dir(self):
@@ -107,6 +111,8 @@ class SweepLine:
             "gamma_max": self.gamma_max, "dt": self.dt, "variant": self.variant, "start": self.start,
             "seed": self.seed, "output": str(self.run_dir.relative_to(paths.ROOT)),
             "snapshot_strains": [g for g in run_defaults()["snapshot_strains"] if g <= self.gamma_max],
+            # constant-volume lines write no pressure key: their run files stay as they were
+            **({} if self.pressure == run_config.CONSTANT_VOLUME else {"pressure": self.pressure}),
         }
 
 
@@ -181,11 +187,14 @@ def parse_table(table):
             cpus=_number(values.get("cpus", SLURM_DEFAULTS["cpus"]), int, where, "cpus"),
             time=values.get("time", SLURM_DEFAULTS["time"]), mem=values.get("mem", SLURM_DEFAULTS["mem"]),
             local=values.get("local", "yes") == "yes",
+            pressure=_number(values.get("pressure", str(run_config.CONSTANT_VOLUME)), float, where, "pressure"),
         )
         if line.preset not in known_presets:
             raise TableError(f"{where}: unknown preset '{line.preset}' (known: {', '.join(known_presets)})")
         if line.seed < 0 or line.gamma_max <= 0 or line.dt <= 0 or line.cpus < 1 or not math.isfinite(line.log_rate):
             raise TableError(f"{where}: seed must be >= 0, gamma_max and dt > 0, cpus >= 1")
+        if not math.isfinite(line.pressure) or line.pressure < 0:
+            raise TableError(f"{where}: pressure {line.pressure:g} must be >= 0 (0: constant volume)")
         if not SLURM_TIME.match(line.time) or not SLURM_MEM.match(line.mem):
             raise TableError(f"{where}: time {line.time!r} or mem {line.mem!r} is not in SLURM's format")
         if line.name in names:
