@@ -61,8 +61,14 @@ def place_without_overlap(radii, container_radius, rng, attempts):
     return positions
 
 
-def compact_in_ring(positions, radii, container_radius, gen):
-    """Grow the disks inside a ring and press them with a central gravity (YADE)."""
+def compact_in_ring(positions, radii, container_radius, gen, observe=None):
+    """Grow the disks inside a ring and press them with a central gravity (YADE).
+
+    Optional generator keys, whose absence is the packer as it was (the cache is keyed by them):
+    release_ring_before_stage = k erases the ring before gravity stage k (0-based), or widens it
+    by the fraction ring_release_widening if that is given. observe(stage, positions), if given,
+    sees the disks after the growth (stage -1) and after every gravity stage.
+    """
     from yade import CentralConstantAccelerationEngine, Omega, geom, utils
     from yade.wrapper import (Bo1_Facet_Aabb, Bo1_Sphere_Aabb, ForceResetter, FrictMat,
                               Ig2_Facet_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom, InsertionSortCollider,
@@ -74,9 +80,14 @@ def compact_in_ring(positions, radii, container_radius, gen):
     # young = 1/(2 r) would give kn = 1 for equal disks; any stiffness of order kn works for packing
     O.materials.append(FrictMat(young=1.0, poisson=1.0, frictionAngle=0.0, density=1.0, label=PACKING_MATERIAL_LABEL))
     ring_height = 4.0 * float(radii.max())
-    O.bodies.append(geom.facetCylinder((0, 0, 0), radius=container_radius, height=ring_height,
-                                       segmentsNumber=gen["wall_segments"], wallMask=4, material=PACKING_MATERIAL_LABEL,
-                                       fixed=True))  # wallMask 4: the side wall only, no caps
+
+    def add_ring(radius):
+        return O.bodies.append(geom.facetCylinder((0, 0, 0), radius=radius, height=ring_height,
+                                                  segmentsNumber=gen["wall_segments"], wallMask=4,
+                                                  material=PACKING_MATERIAL_LABEL,
+                                                  fixed=True))  # wallMask 4: the side wall only, no caps
+
+    ring_ids = add_ring(container_radius)
     scale = gen["initial_scale"]
     ids = []
     for (x, y), radius in zip(positions, radii):
@@ -104,14 +115,29 @@ def compact_in_ring(positions, radii, container_radius, gen):
             inertia = 0.5 * mass * (s * radius) ** 2
             body.state.inertia = (inertia, inertia, inertia)
 
+    def positions_now():
+        return np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in ids])
+
+    def release_ring():
+        for facet_id in ring_ids:
+            O.bodies.erase(facet_id)
+        if "ring_release_widening" in gen:  # a new ring: moving the fixed facets would not re-bound them
+            add_ring(container_radius * (1.0 + gen["ring_release_widening"]))
+
     stages = gen["growth_stages"]
     for k in range(1, stages + 1):
         set_scale(scale + (1.0 - scale) * k / stages)
         O.run(gen["steps_per_growth_stage"], True)
-    for accel in gen["gravity_stages"]:
+    if observe is not None:
+        observe(-1, positions_now())
+    for stage, accel in enumerate(gen["gravity_stages"]):
+        if stage == gen.get("release_ring_before_stage"):
+            release_ring()
         gravity.accel = accel
         O.run(gen["steps_per_gravity_stage"], True)
-    packed = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in ids])
+        if observe is not None:
+            observe(stage, positions_now())
+    packed = positions_now()
     O.reset()
     return packed
 
@@ -198,7 +224,13 @@ def finish_cluster(packed, radii, u, isolated_disks="attach"):
 
 
 def pack_cluster(n_disks, seed, material, packing):
-    """Pack one cluster of n_disks; deterministic in (n_disks, seed, parameters).
+    """Pack one cluster of n_disks; deterministic in (n_disks, seed, parameters)."""
+    packed, radii, diameter = compact_cluster(n_disks, seed, material, packing)
+    return Cluster(finish_cluster(packed, radii, material.u, isolated_disks_mode(packing)), radii, diameter, seed)
+
+
+def compact_cluster(n_disks, seed, material, packing, observe=None):
+    """The compacted disks (positions, radii) and D(N), before finish_cluster.
 
     A compaction that jams with overlaps above the bound is retried from
     another random start (a fixed sequence per seed), up to compaction_attempts.
@@ -212,12 +244,11 @@ def pack_cluster(n_disks, seed, material, packing):
         rng = np.random.default_rng([seed, attempt])
         radii = 0.5 * disk_diameters(n_disks, material, rng)
         start = place_without_overlap(gen["initial_scale"] * radii, 0.5 * diameter, rng, gen["placement_attempts"])
-        packed = compact_in_ring(start, radii, 0.5 * diameter, gen)
+        packed = compact_in_ring(start, radii, 0.5 * diameter, gen, observe)
         _, gaps = neighbour_gaps(packed, radii, 2 * radii.max())
         overlap = -gaps.min()
         if overlap <= cl["max_overlap_after_compaction"]:
-            packed = finish_cluster(packed, radii, material.u, isolated_disks_mode(packing))
-            return Cluster(packed, radii, diameter, seed)
+            return packed, radii, diameter
         worst = max(worst, overlap)
     raise ValueError(
         f"packing fraction {cl['packing_fraction']} cannot be reached for N = {n_disks}: every one of "
