@@ -30,6 +30,7 @@ VARIANTS = {
     "final_gravity_1e-6": {"gravity_stages": [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]},
     "two_more_stages_1e-5_1e-6": {"gravity_stages": [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-5, 1.0e-6,
                                                      1.0e-7, 1.0e-8]},
+    "one_more_stage_1e-6": {"gravity_stages": [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-6, 1.0e-7, 1.0e-8]},
     "stages_x4_steps": {"steps_per_gravity_stage": 8000},
 }
 
