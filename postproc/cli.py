@@ -57,3 +57,15 @@ def read_result(source, study_module, study_dir):
     if not source.exists():
         raise SystemExit(f"{source}: not found (run python3 -m {study_module} {study_dir} first)")
     return json.loads(source.read_text())
+
+
+def write_result_and_report(name, data, figures_override, output_override, report_text):
+    """A cross-study's json (figures/<name>/<name>.json) and its report (reports/<name>.md, or the
+    override), report_text(data, figures, output) giving the text; returns the report's path."""
+    figures = figures_dir(name, figures_override)
+    write_result(result_file(name, figures), data)
+    output = Path(output_override) if output_override else paths.report_file(name)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    output.write_text(report_text(data, figures, output))
+    print(f"wrote {output}")
+    return output

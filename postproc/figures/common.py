@@ -4,6 +4,7 @@ A figure script only draws: its numbers come from postproc.estimates (run
 folders) or from a study's json (postproc/studies/), its words from
 postproc.text.
 """
+import argparse
 import textwrap
 import time
 
@@ -34,3 +35,15 @@ class Timer:
     def __exit__(self, *exc):
         self.seconds = time.perf_counter() - self._start
         return False
+
+
+def json_figure_main(argv, description, name, result_file, study_module, draw):
+    """The command of a figure drawn from a cross-study's json: --figures, read, draw, say what it wrote."""
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--figures", default=None, help=f"the json's folder and the output (default figures/{name})")
+    args = p.parse_args(argv)
+    figures = figures_dir(name, args.figures)
+    written = draw(read_result(result_file(figures), study_module, ""), figures)
+    for path in written:
+        print(f"wrote {path}")
+    return written

@@ -7,9 +7,7 @@ runs never reached the reading is drawn as a lower bound (an arrow up), one whos
 studies find inadequate for the reading open; the paper's onset (~0.5) dashed.
 Writes figures/onset_rate/onset_rate.png|pdf.
 """
-import argparse
-
-from postproc import cli, plotting
+from postproc import plotting
 from postproc.figures import common
 from postproc.studies.onset_rate import MODELS, NAME, PRESETS, READINGS, result_file
 
@@ -47,15 +45,7 @@ def draw(data, figures):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--figures", default=None, help=f"the json's folder and the output (default figures/{NAME})")
-    args = p.parse_args(argv)
-    figures = cli.figures_dir(NAME, args.figures)
-    data = cli.read_result(result_file(figures), "postproc.studies.onset_rate", "")
-    written = draw(data, figures)
-    for path in written:
-        print(f"wrote {path}")
-    return written
+    return common.json_figure_main(argv, __doc__.splitlines()[0], NAME, result_file, "postproc.studies.onset_rate", draw)
 
 
 if __name__ == "__main__":

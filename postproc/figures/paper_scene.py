@@ -6,9 +6,7 @@ one row per model, per observable each smaller scene's error against the paper
 scene over its wall time per unit strain, then the cost against the disk
 count. Writes figures/paper_scene/paper_scene.png|pdf.
 """
-import argparse
-
-from postproc import cli, plotting
+from postproc import plotting
 from postproc.accuracy import ADEQUATE_SIGMAS, GAMMA_FROM
 from postproc.figures import common
 from postproc.figures.speed_accuracy_scene import LABELS, plot_cost, plot_errors
@@ -37,15 +35,7 @@ def draw(data, figures):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--figures", default=None, help=f"the json's folder and the output (default figures/{NAME})")
-    args = p.parse_args(argv)
-    figures = cli.figures_dir(NAME, args.figures)
-    data = cli.read_result(result_file(figures), "postproc.studies.paper_scene", "")
-    written = draw(data, figures)
-    for path in written:
-        print(f"wrote {path}")
-    return written
+    return common.json_figure_main(argv, __doc__.splitlines()[0], NAME, result_file, "postproc.studies.paper_scene", draw)
 
 
 if __name__ == "__main__":

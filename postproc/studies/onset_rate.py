@@ -14,7 +14,6 @@ postproc/figures/onset_rate.py. YADE-free.
 import argparse
 import math
 import tomllib
-from pathlib import Path
 
 import numpy as np
 
@@ -155,12 +154,7 @@ def main(argv=None):
     if not sources:
         raise SystemExit(f"{NAME}: none of the archives {', '.join(ARCHIVES)} is in results/")
     data = measure(sources, verdicts.read())
-    figures = cli.figures_dir(NAME, args.figures)
-    cli.write_result(result_file(figures), data)
-    output = Path(args.output) if args.output else paths.report_file(NAME)
-    output.parent.mkdir(parents=True, exist_ok=True)
-    output.write_text(report_text(data, figures, output))
-    print(f"wrote {output}")
+    cli.write_result_and_report(NAME, data, args.figures, args.output, report_text)
     return 0
 
 

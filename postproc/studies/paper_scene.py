@@ -314,12 +314,7 @@ def main(argv=None):
     if not study.used:
         raise SystemExit(f"paper_scene: no usable run in {', '.join(map(str, sources))}")
     data = measure(study, sources, args.n_boot)
-    figures = cli.figures_dir(NAME, args.figures)
-    cli.write_result(result_file(figures), data)
-    output = Path(args.output) if args.output else paths.report_file(NAME)
-    output.parent.mkdir(parents=True, exist_ok=True)
-    output.write_text(report_text(data, figures, output))
-    print(f"wrote {output}")
+    output = cli.write_result_and_report(NAME, data, args.figures, args.output, report_text)
     return output
 
 
