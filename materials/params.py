@@ -244,6 +244,12 @@ def load_material(path=PAPER_MATERIAL):
     return Material(source=str(path), **values)
 
 
+def preset_disks(preset, path=SCENE_PRESETS):
+    """The disk count of a scene preset of materials/scenes.toml."""
+    p = read_toml(path)[preset]
+    return p["n_small"] * p["N_small"] + p["n_large"] * p["N_large"]
+
+
 def default_dt():
     """run_defaults.toml's dt: the time step of a run whose variant, table line and run file set none."""
     return float(read_toml(RUN_DEFAULTS)["dt"])

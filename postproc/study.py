@@ -10,25 +10,20 @@ the pipeline with its exit status. YADE-free.
 import argparse
 import subprocess
 import sys
-import tomllib
 
+from materials import params
 from postproc.base import paths
 from postproc.studies import registry
 
 STEPS = ("measure", "figures", "report")
 
 
-def read_toml(path):
-    with open(path, "rb") as f:
-        return tomllib.load(f)
-
-
 def options(module):
     """What a step needs from the parameter files beyond the study folder."""
     if module == "postproc.figures.speed_accuracy_dt":
-        return ["--default-dt", str(read_toml(paths.RUN_DEFAULTS)["dt"])]
+        return ["--default-dt", str(params.default_dt())]
     if module == "postproc.studies.accuracy_variants":
-        return ["--default-variant", str(read_toml(paths.VARIANTS)["default"])]
+        return ["--default-variant", params.load_variant().name]
     return []
 
 

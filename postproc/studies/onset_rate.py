@@ -13,10 +13,10 @@ postproc/figures/onset_rate.py. YADE-free.
 """
 import argparse
 import math
-import tomllib
 
 import numpy as np
 
+from materials import params
 from postproc import accuracy, cli
 from postproc.base import paths, verdicts
 from postproc.paper import PAPER
@@ -70,18 +70,11 @@ def reading(runs, key):
     return {"mean": float(values.mean()), "se": se, "runs": len(values), "censored": censored}
 
 
-def disks_of(preset):
-    """A preset's disk count (materials/scenes.toml)."""
-    with open(paths.SCENE_PRESETS, "rb") as f:
-        p = tomllib.load(f)[preset]
-    return p["n_small"] * p["N_small"] + p["n_large"] * p["N_large"]
-
-
 def inadequate_readings(preset, model, log_rate, dt, known):
     """The readings of READINGS that the time-step verdicts find this cell's dt gets wrong, and the study."""
     if known is None:
         return [], None
-    v = verdicts.verdict_for(preset, log_rate, dt, model, known["verdicts"], disks_of)
+    v = verdicts.verdict_for(preset, log_rate, dt, model, known["verdicts"], params.preset_disks)
     if v is None:     # the dt a time-step study compares the others with, at this cell
         reference = [w["study"] for w in known["verdicts"] if w["preset"] == preset and verdicts.family(w["variant"])
                      == model and abs(w["log_rate"] - log_rate) < verdicts.SAME and abs(w["reference_dt"] - dt) < verdicts.SAME]

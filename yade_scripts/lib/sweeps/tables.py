@@ -214,8 +214,7 @@ def line_by_number(table, lineno):
 
 
 def disks_of(preset):
-    p = presets()[preset]
-    return p["n_small"] * p["N_small"] + p["n_large"] * p["N_large"]
+    return params.preset_disks(preset)
 
 
 def nearest_by_disks(preset, candidates, disks=None):
