@@ -40,7 +40,7 @@ def result_file(figures_dir=None):
 
 def model_of(variant):
     """today's model or the bond dashpots (a compiled twin as its Python one); None for the others."""
-    family = variant.removesuffix("_compiled")
+    family = verdicts.family(variant)
     return family if family in MODELS else None
 
 
