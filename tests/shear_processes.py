@@ -18,6 +18,11 @@ def run_yade(entry, *args, env=None, cwd=paths.ROOT, timeout=300):
                           capture_output=True, text=True, timeout=timeout)
 
 
+def shear_lines(stderr):
+    """What yade_scripts/shear.py says of itself on stderr: its 'shear: ...' lines."""
+    return [line for line in stderr.splitlines() if line.startswith("shear:")]
+
+
 def yade_run(path, entry=SHEAR, **kwargs):
     """yade -n -x ENTRY RUN.toml, one thread: two threads sum forces in a varying order."""
     return subprocess.Popen(["yade", "-n", "-x", str(entry), str(path)],

@@ -11,17 +11,13 @@ import pytest
 from postproc.base.runfolder import RunFolder
 from yade_scripts.lib.scene import hand_built_scenes
 
-from shear_processes import SHEAR, run_yade  # tests/
+from shear_processes import SHEAR, run_yade, shear_lines  # tests/
 
 pytestmark = [pytest.mark.yade]
 
 
 def shear(run_file):
     return run_yade(SHEAR, run_file)
-
-
-def messages(stderr):
-    return [line for line in stderr.splitlines() if line.startswith("shear:")]
 
 
 @pytest.fixture(scope="module")
@@ -69,7 +65,7 @@ def test_a_bad_file_is_one_line_exit_2_and_writes_nothing(tmp_path, lattice_scen
     result = shear(run_file)
     assert result.returncode == 2, result.stderr
     assert "Traceback" not in result.stderr, result.stderr
-    (line,) = messages(result.stderr)
+    (line,) = shear_lines(result.stderr)
     assert str(named) in line, line
     assert not (tmp_path / "out").exists()
 

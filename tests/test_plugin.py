@@ -40,7 +40,7 @@ from yade_scripts.lib.run import shear_run
 from yade_scripts.lib.run.shear_run import ShearRun
 from yade_scripts.lib.scene import hand_built_scenes
 
-from shear_processes import SHEAR, run_yade, yade_run
+from shear_processes import SHEAR, run_yade, shear_lines, yade_run
 
 pytestmark = [pytest.mark.yade]
 
@@ -234,7 +234,7 @@ def test_a_compiled_variant_without_the_plugin_is_refused_before_it_runs(lattice
                         f'variant = "paper_dashpots_compiled"\ndt = {LATTICE_DT}\n')
     done = run_yade(SHEAR, run_file, env=_environment(False), cwd=None)
     assert done.returncode == 2, done.stderr
-    lines = [line for line in done.stderr.splitlines() if line.startswith("shear:")]
+    lines = shear_lines(done.stderr)
     assert len(lines) == 1, done.stderr
     assert "paper_dashpots_compiled" in lines[0] and "needs the compiled dashpot law" in lines[0]
     # not built: "make plugin YADE_SRC=..."; built (this machine) but started without the prefix: "YADE_PREFIX=..."
@@ -369,7 +369,7 @@ def test_the_unsheared_trigger_without_the_plugin_is_refused_before_it_runs(latt
                         'sort_trigger = "unsheared"\n')
     done = run_yade(SHEAR, run_file, env=_environment(False), cwd=None)
     assert done.returncode == 2, done.stderr
-    lines = [line for line in done.stderr.splitlines() if line.startswith("shear:")]
+    lines = shear_lines(done.stderr)
     assert len(lines) == 1, done.stderr
     assert "sort_trigger = 'unsheared' needs the plugin's ShearFrameSortTrigger" in lines[0], lines[0]
     assert not (tmp_path / "out").exists()
@@ -396,7 +396,7 @@ def test_a_folder_that_used_the_plugins_trigger_goes_on_only_with_it(tmp_path):
     assert again.returncode == 0 and "already finished" in again.stderr, again.stderr
     further = shear(0.04)
     assert further.returncode == 2, further.stderr
-    lines = [line for line in further.stderr.splitlines() if line.startswith("shear:")]
+    lines = shear_lines(further.stderr)
     assert len(lines) == 1 and "sort_trigger = 'unsheared' needs the plugin's ShearFrameSortTrigger" in lines[0], \
         further.stderr
     assert (tmp_path / "out" / "timeseries.csv").read_bytes() == before

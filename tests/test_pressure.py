@@ -20,7 +20,7 @@ from postproc.base.runfolder import PRESSURE_COLUMNS, TIMESERIES_COLUMNS
 from yade_scripts.lib.run import run_config
 from yade_scripts.lib.scene import hand_built_scenes
 
-from shear_processes import kill_after_a_checkpoint, yade_run
+from shear_processes import kill_after_a_checkpoint, shear_lines, yade_run
 
 pytestmark = [pytest.mark.yade]
 
@@ -67,7 +67,7 @@ def test_bad_pressure_exits_2_before_anything_runs(tmp_path, lattice):
     process = yade_run(path)
     _, err = process.communicate(timeout=120)
     assert process.returncode == 2
-    assert [line for line in err.splitlines() if line.startswith("shear:")] == [
+    assert shear_lines(err) == [
         f"shear: {path}: key 'pressure' = -1.0 must be a positive number (kn), or 0 for constant volume"]
     assert not (tmp_path / "bad").exists()
 
@@ -191,7 +191,7 @@ def test_a_pressure_the_servo_cannot_hold_stops_the_run_with_exit_3(tmp_path, ma
     process = yade_run(path)
     _, err = process.communicate(timeout=300)
     assert process.returncode == 3, err
-    lines = [line for line in err.splitlines() if line.startswith("shear:")]
+    lines = shear_lines(err)
     assert len(lines) == 1 and "constant pressure failed" in lines[0] and "max_height_ratio" in lines[0], lines
     info = json.loads((tmp_path / "tight" / "run.json").read_text())
     assert info["status"].startswith("failed: constant pressure failed")

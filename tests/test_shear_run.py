@@ -17,7 +17,7 @@ from yade_scripts.lib.run import run_config
 from yade_scripts.lib.run.shear_run import RunError, ShearRun
 from yade_scripts.lib.scene import hand_built_scenes
 
-from shear_processes import kill_after_a_checkpoint, yade_run
+from shear_processes import kill_after_a_checkpoint, shear_lines, yade_run
 
 pytestmark = [pytest.mark.yade]
 
@@ -296,7 +296,7 @@ def test_missing_required_key_and_bad_input_exit_code(tmp_path, scenes):
     process = yade_run(path)
     _, err = process.communicate(timeout=120)
     assert process.returncode == 2
-    assert [line for line in err.splitlines() if line.startswith("shear:")] == [
+    assert shear_lines(err) == [
         f"shear: {path}: missing key 'gamma_max'"]
     assert not (tmp_path / "x").exists()
 
