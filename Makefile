@@ -282,8 +282,8 @@ bench-threads: have-yade ## yade -j 1 against -j 2: wall speed-up, core efficien
 bench-alloc: have-yade deps ## glibc's malloc against jemalloc, run-loop blocks in processes of each (PRESETS=demo lite paper) -> results/allocator.json
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_alloc.py $(PRESETS) $(ALLOC_ARGS)
 
-bench-run: have-yade ## cost of recording/fragments/checkpoints over the bare engine loop (demo, lite) -> results/bench_run.json
-	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_run.py $(PRESETS)
+bench-run: have-yade ## cost of recording/fragments/checkpoints over the bare engine loop (demo, lite) -> results/bench_run.json; RUN_ARGS="--dt 0.05 --log-rates -2.5 --no-whole-run" for one case
+	cd $(ROOT) && $(YADE) -n -x yade_scripts/bench_run.py $(PRESETS) $(RUN_ARGS)
 
 bench-sweep: have-yade ## make -j2 sweep of four demo runs against the same one after another -> results/bench_sweep.json
 	cd $(ROOT) && $(PYTHON) yade_scripts/bench_sweep.py

@@ -1,4 +1,5 @@
-"""Cost of recording, fragment counting and checkpointing: yade -n -x yade_scripts/bench_run.py [PRESET ...]
+"""Cost of recording, fragment counting and checkpointing:
+yade -n -x yade_scripts/bench_run.py [PRESET ...] [--dt DT] [--log-rates A,B] [--no-whole-run]
 
 For each preset (default: demo lite; scene seed 0, built if missing) and each
 rate of the default study (materials/sweeps/demo.table), times side by side,

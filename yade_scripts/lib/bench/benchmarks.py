@@ -164,10 +164,15 @@ def measure(scene, gamma_max, repeats=1, rate=BENCH_RATE, **keys):
 
 def pop_int_option(args, flag, default):
     """The integer after flag in args (removed from args with it), or default."""
+    return pop_option(args, flag, default, int)
+
+
+def pop_option(args, flag, default, kind=str):
+    """kind(the word after flag in args) (both removed from args), or default."""
     if flag not in args:
         return default
     k = args.index(flag)
-    value = int(args[k + 1])
+    value = kind(args[k + 1])
     del args[k:k + 2]
     return value
 

@@ -9,7 +9,7 @@ from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.scene import scene_builder
 from yade_scripts.lib.sweeps import tables
 
-STEPS = {"demo": 3162, "lite": 1264}  # the start of a run: a few seconds, 0.5 resp. 0.2 in gamma at 10^-2.5
+STEPS = {"demo": 3162, "lite": 1264}  # the start of a run: a few seconds, 0.5 resp. 0.2 in gamma at 10^-2.5 and dt 0.05
 RATES_FROM = paths.MATERIALS / "sweeps" / "demo.table"
 STUDIES = ("demo", "paper")  # tables whose whole-study overhead is reported
 
@@ -21,9 +21,9 @@ def scheduled_event_costs(scene):
 
 
 def measure_at(scene, gamma, log_rate, defaults, repeats, event_seconds):
-    """Loop times to gamma and the scheduled events' shares at one rate."""
+    """Loop times to gamma and the scheduled events' shares at one rate (defaults: the run keys, dt included)."""
     rate = 10.0 ** log_rate
-    results = benchmarks.measure(scene, gamma, repeats=repeats, rate=rate)
+    results = benchmarks.measure(scene, gamma, repeats=repeats, rate=rate, dt=defaults["dt"])
     engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
     events = dict(event_seconds, startup_energy_check=results["full_run"]["seconds_in_energy_check"])
     shares = benchmarks.amortized_overhead(model / results["model"]["steps"], events, defaults, rate)
@@ -54,7 +54,8 @@ def measure_whole_run(scene, log_rate, defaults, event_seconds):
     checkpoint_interval_s of wall time) are charged as a share."""
     rate = 10.0 ** log_rate
     gamma = max(defaults["snapshot_strains"])
-    results = benchmarks.measure(scene, gamma, repeats=1, rate=rate, snapshot_strains=defaults["snapshot_strains"])
+    results = benchmarks.measure(scene, gamma, repeats=1, rate=rate, snapshot_strains=defaults["snapshot_strains"],
+                                 dt=defaults["dt"])
     engine, model, full = (results[k]["seconds"] for k in ("engine_only", "model", "full_run"))
     inside = results["full_run"]
     seconds = {"rows": inside["seconds_in_rows"] - inside["seconds_in_snapshots"],
@@ -104,10 +105,18 @@ def describe(preset, label, r):
 
 
 def main(argv):
-    presets = argv or ["demo", "lite"]
+    """argv: presets, --dt DT (default: run_defaults.toml's), --log-rates A,B (default: the demo table's),
+    --no-whole-run (only the starts of runs)."""
+    argv = list(argv)
     defaults = params.read_toml(paths.RUN_DEFAULTS)
-    log_rates = sorted({line.log_rate for line in tables.parse_table(RATES_FROM)}, reverse=True)
-    report = {}
+    defaults["dt"] = benchmarks.pop_option(argv, "--dt", defaults["dt"], float)
+    chosen = benchmarks.pop_option(argv, "--log-rates", None)
+    whole_run = "--no-whole-run" not in argv
+    argv = [a for a in argv if a != "--no-whole-run"]
+    presets = argv or ["demo", "lite"]
+    log_rates = sorted({line.log_rate for line in tables.parse_table(RATES_FROM)} if chosen is None
+                       else {float(x) for x in chosen.split(",")}, reverse=True)
+    report = {"dt": defaults["dt"]}
     for preset in presets:
         scene = scene_builder.ensure_scene(preset, 0)
         report[preset] = {}
@@ -118,10 +127,10 @@ def main(argv):
             report[preset][f"{log_rate:g}"] = r
             describe(preset, "start of a run", r)
         measured = list(report[preset].values())
-        # a whole run once (minutes): every share is counted inside the run, free of load changes
-        r = measure_whole_run(scene, log_rates[0], defaults, events)
-        report[preset][f"whole_run_{log_rates[0]:g}"] = r
-        describe_whole_run(preset, r)
+        if whole_run:  # a whole run once (minutes): every share is counted inside the run, free of load changes
+            r = measure_whole_run(scene, log_rates[0], defaults, events)
+            report[preset][f"whole_run_{log_rates[0]:g}"] = r
+            describe_whole_run(preset, r)
         for study in STUDIES:
             lines = tables.parse_table(paths.MATERIALS / "sweeps" / f"{study}.table")
             share = benchmarks.study_overhead(lines, measured, defaults)

@@ -43,7 +43,8 @@ O = Omega()
 CELL_DEPTH = 10.0  # in d: the periodic cell must be deeper than twice the largest Aabb
 # Between records the blow-up check runs at every this many broken-bond checks:
 # a record checks anyway and writes nothing non-finite, so this only stops a
-# failing run early, before it wastes the time to the next record.
+# failing run early, before it wastes the time to the next record. Where records
+# come more often than that (fast rates) the records alone check.
 HEALTH_CHECK_EVERY = 10
 KICK_STEP_FRACTION = 1e-9  # length of the step that switches the shear on, relative to dt
 SYNC_SLOT = "shear_run_sync"
@@ -432,6 +433,8 @@ class ShearRun:
     def loop(self):
         last_checkpoint = last_progress = time.time()
         progress_steps = self.steps_done()
+        quick_every = HEALTH_CHECK_EVERY * self.check_steps
+        quick_checks = self.steps_per_record > quick_every
         with open(self.timeseries, "a") as handle:
             if self.state["rows"] == 0:
                 self.record(handle)
@@ -445,7 +448,7 @@ class ShearRun:
                 record_due = done % self.steps_per_record == 0 or done == self.steps_total
                 if done % self.check_steps == 0 and not record_due:  # a record scans and checks anyway
                     self.registry.update_if_sheared()
-                    if done % (HEALTH_CHECK_EVERY * self.check_steps) == 0:
+                    if quick_checks and done % quick_every == 0:
                         self.quick_health_check()
                 if record_due:
                     self.record(handle)
