@@ -52,6 +52,15 @@ def lattice(tmp_path_factory, material):
     ({"pressure": PRESSURE, "servo_response": 1e-3}, "not longer than the servo's update interval"),
     ({"pressure": PRESSURE, "servo_every": 0}, "'servo_every' = 0 must be an integer >= 1"),
     ({"pressure": PRESSURE, "max_height_ratio": 0.5}, "'max_height_ratio' = 0.5 must be > 1"),
+    ({"consolidation_rate": 1e-4}, "'consolidation_rate' = 0.0001 is a key of constant-pressure runs only"),
+    ({"pressure": PRESSURE, "consolidation_rate": -1e-4}, "'consolidation_rate' = -0.0001 must be a positive strain"),
+    ({"pressure": PRESSURE, "consolidation_hold": 5.0}, "'consolidation_hold' = 5.0 is a key of consolidated runs only"),
+    ({"pressure": PRESSURE, "consolidation_rate": 1e-4, "start": "affine", "consolidation_hold": 0.5},
+     "'consolidation_hold' = 0.5 must be a number >= 1"),
+    ({"pressure": PRESSURE, "consolidation_rate": 1e-4, "start": "affine", "consolidation_tolerance": 1.5},
+     "'consolidation_tolerance' = 1.5 must be a number in (0, 1)"),
+    ({"pressure": PRESSURE, "consolidation_rate": 1e-4, "start": "rigid_clusters"},
+     "'start' = 'rigid_clusters' cannot follow a consolidation"),
 ])
 def test_bad_pressure_input_is_one_line_naming_file_and_key(tmp_path, lattice, keys, message):
     path = write_run(tmp_path, "bad", lattice, shear_rate=1e-3, gamma_max=0.1, **keys)
@@ -82,6 +91,54 @@ def test_constant_volume_keeps_its_identity_and_records_no_pressure_key(tmp_path
     assert not set(run_config.PRESSURE_KEYS) & set(volume.as_dict())
     assert set(run_config.physics_of(pressure)["run"]) == set(run_config.IDENTITY_KEYS) | set(run_config.PRESSURE_IDENTITY_KEYS)
     assert run_config.identity_hash(run_config.physics_of(volume)) != run_config.identity_hash(run_config.physics_of(pressure))
+
+
+def test_a_consolidation_is_in_the_identity_only_when_asked_for(tmp_path, lattice):
+    """consolidation_rate = 0 (the default): the constant-pressure run of before, no consolidation key in
+    its run.json config or identity; > 0: its three keys in both, another identity."""
+    plain = run_config.load_run_config(write_run(tmp_path, "p", lattice, shear_rate=1e-3, gamma_max=0.1,
+                                                 pressure=PRESSURE))
+    consolidated = run_config.load_run_config(write_run(tmp_path, "c", lattice, shear_rate=1e-3, gamma_max=0.1,
+                                                        pressure=PRESSURE, start="affine", consolidation_rate=1e-4))
+    assert not set(run_config.CONSOLIDATION_KEYS) & set(plain.as_dict())
+    assert not set(run_config.CONSOLIDATION_KEYS) & set(run_config.physics_of(plain)["run"])
+    assert set(run_config.CONSOLIDATION_KEYS) <= set(consolidated.as_dict())
+    assert set(run_config.CONSOLIDATION_KEYS) <= set(run_config.physics_of(consolidated)["run"])
+    assert run_config.identity_hash(run_config.physics_of(plain)) != \
+        run_config.identity_hash(run_config.physics_of(consolidated))
+
+
+CONSOLIDATED = dict(RUN, start="affine", consolidation_rate=1e-4)
+
+
+@pytest.fixture(scope="module")
+def consolidated(tmp_path_factory, lattice):
+    tmp = tmp_path_factory.mktemp("consolidated")
+    return run_in_process(write_run(tmp, "consolidated", lattice, gamma_max=0.1, **CONSOLIDATED))
+
+
+def test_a_consolidation_closes_the_cell_at_its_clamp_holds_p_and_the_shear_starts_from_it(consolidated):
+    """consolidation_rate 1e-4: the servo closes the loose lattice with no shear, never faster than the
+    clamp; the last consolidation_hold rows (one per t_i = 42.8 t0) are within consolidation_tolerance of P
+    (that ends it); clusters 12 d across then meet at ~1e-4 x 12 d = 1.2e-3 d/t0, below the 2e-3 d/t0
+    below which an impact breaks no bond (reports/impact.md), and no bond breaks (measured: 0 of 1152).
+    The time series starts there: gamma and time 0, the consolidated height and Pyy within tolerance."""
+    record = consolidated.info["consolidation"]
+    rows = np.array(record["rows"])
+    columns = record["columns"]
+    pyy, height, rate = (rows[:, columns.index(c)] for c in ("Pyy", "height", "strain_rate_yy"))
+    assert np.all(np.abs(rate) <= CONSOLIDATED["consolidation_rate"] * (1 + 1e-12))
+    config = consolidated.info["config"]
+    hold, tolerance = math.ceil(config["consolidation_hold"]), config["consolidation_tolerance"]
+    assert np.all(np.abs(pyy[-hold:] - PRESSURE) <= tolerance * PRESSURE), pyy[-hold:]
+    assert abs(pyy[-hold - 1] - PRESSURE) > tolerance * PRESSURE, "it must end once it has held, not later"
+    start = consolidated.info["scene_info"]["L"]  # the scene's square cell
+    assert height[-1] < height[0] < start and record["strain_yy"] == pytest.approx(math.log(height[-1] / start))
+    assert record["bonds_after"] == record["bonds_before"] == 1152
+    series = consolidated.timeseries
+    assert series.gamma.iloc[0] == 0.0 and series.time.iloc[0] == 0.0
+    assert series.height.iloc[0] == pytest.approx(height[-1], rel=1e-6)
+    assert abs(series.Pyy.iloc[0] - PRESSURE) <= tolerance * PRESSURE
 
 
 def test_a_constant_pressure_run_passes_its_energy_check_and_records_its_columns(tmp_path, lattice):
@@ -161,12 +218,13 @@ def test_the_servo_work_closes_the_energy_balance(tmp_path, lattice):
     assert max(blind_gains) > 0.5, max(blind_gains)
 
 
-def test_kill_9_and_exact_resume_repeat_the_constant_pressure_timeseries(tmp_path, lattice):
+@pytest.mark.parametrize("start", [RUN, CONSOLIDATED], ids=["closed_while_sheared", "consolidated"])
+def test_kill_9_and_exact_resume_repeat_the_constant_pressure_timeseries(tmp_path, lattice, start):
     """exact_resume: killed with SIGKILL after a checkpoint (sync every 200 steps), started again: the
     time series is byte-identical to the uninterrupted run's (the servo's integral and stiffnesses are in
-    checkpoint.json, the rest in the scene). Then extended to gamma 0.45: it goes on from its final
-    checkpoint and still holds P."""
-    keys = dict(RUN, gamma_max=0.4, exact_resume=True, sync_steps=200, checkpoint_interval_s=1e-6)
+    checkpoint.json, the rest in the scene; a consolidated run's first checkpoint comes after its
+    consolidation). Then extended to gamma 0.45: it goes on from its final checkpoint and still holds P."""
+    keys = dict(start, gamma_max=0.4, exact_resume=True, sync_steps=200, checkpoint_interval_s=1e-6)
     done = yade_run(write_run(tmp_path, "reference", lattice, **keys))
     _, err = done.communicate(timeout=300)
     assert done.returncode == 0, err
@@ -179,6 +237,8 @@ def test_kill_9_and_exact_resume_repeat_the_constant_pressure_timeseries(tmp_pat
     _, err = resumed.communicate(timeout=300)
     assert resumed.returncode == 0 and "resuming at gamma" in err, err
     assert (out / "timeseries.csv").read_bytes() == (tmp_path / "reference" / "timeseries.csv").read_bytes()
+    assert json.loads((out / "run.json").read_text()).get("consolidation") == \
+        json.loads((tmp_path / "reference" / "run.json").read_text()).get("consolidation")
     # a finished constant-pressure run extends from its final checkpoint, the servo's state with it
     extended = yade_run(write_run(tmp_path, "killed", lattice, **dict(keys, gamma_max=0.45)))
     _, err = extended.communicate(timeout=300)

@@ -516,3 +516,20 @@ def test_a_pressure_column_makes_a_constant_pressure_run_of_its_own(tmp_path):
     bad.write_text("preset log_rate seed gamma_max pressure\ndemo -3.0 0 1 -1\n")
     with pytest.raises(tables.TableError, match=r"b.table:2: pressure -1 must be >= 0"):
         tables.parse_table(bad)
+
+
+def test_a_consolidation_column_makes_a_run_of_its_own_and_needs_a_pressure(tmp_path):
+    """consolidation > 0 on a constant-pressure line: another identity, _c<rate> in the folder name, the
+    consolidation_rate key in its run file; 0 keeps the constant-pressure run it was; without a
+    pressure it is refused."""
+    table = tmp_path / "c.table"
+    table.write_text("preset log_rate seed gamma_max pressure start consolidation\n"
+                     "demo -3.0 0 1 0.001 affine 0\ndemo -3.0 0 1 0.001 affine 1e-4\n")
+    plain, consolidated = tables.parse_table(table)
+    assert "consolidation_rate" not in plain.run_config() and "_c" not in plain.name.split("_p0.001")[1][:3]
+    assert consolidated.identity != plain.identity and "_p0.001_c0.0001_" in consolidated.name
+    assert consolidated.run_config()["consolidation_rate"] == 1e-4
+    bad = tmp_path / "b.table"
+    bad.write_text("preset log_rate seed gamma_max consolidation\ndemo -3.0 0 1 1e-4\n")
+    with pytest.raises(tables.TableError, match=r"b.table:2: consolidation 0.0001 must be >= 0 .*only with a pressure"):
+        tables.parse_table(bad)

@@ -70,7 +70,7 @@ SKIN_FRACTION = 0.1
 # at the shear's own velocities (gamma_dot L), not at impacts that would crush clusters the shear would not
 # (measured without it: four lattice clusters met at 0.034 d/t0, their contacts' dashpots storing 7e-3 kn d^2).
 # Not gentle enough for the demo scene's clusters: closed at this clamp they lose 70 % of their bonds before
-# Pyy reaches P (docs/findings.md, constant pressure).
+# Pyy reaches P (docs/findings.md, constant pressure): consolidation_rate consolidates them first (consolidation.py).
 RATE_LIMIT = 1.0
 # The integral term's time in tau: 4 makes the loop on a stiffness K critically damped (both roots -1/(2 tau)).
 INTEGRAL_TIMES = 4.0
@@ -104,6 +104,17 @@ class PressureServo:
         state.setdefault("start_height", cell_height(self.width))
         self.max_height = config.max_height_ratio * state["start_height"]
         self.strain_rate = O.cell.velGrad[1, 1]
+        self.rate_cap = RATE_LIMIT * self.shear_rate
+
+    def set_mode(self, shear_rate, rate_cap):
+        """The shear rate the servo keeps in velGrad[0][1] and its clamp on |velGrad[1][1]| (the
+        consolidation runs it with no shear at its own clamp)."""
+        self.shear_rate = shear_rate
+        self.rate_cap = rate_cap
+
+    def shearing(self, config):
+        """Back to the run's shear at its clamp, RATE_LIMIT x gamma_dot."""
+        self.set_mode(config.shear_rate, RATE_LIMIT * config.shear_rate)
 
     def pressure(self):
         return shear_state.stress_tensor(None if self.dashpots is None else self.dashpots.stress())[0][1, 1]
@@ -144,7 +155,7 @@ class PressureServo:
         error = p - self.target
         integral = self.state.get("integral", 0.0)
         rate = (error + integral / (INTEGRAL_TIMES * self.tau)) / (self.stiffness() * self.tau)
-        limit = min(self.max_step / (height * O.dt * self.every), RATE_LIMIT * self.shear_rate)
+        limit = min(self.max_step / (height * O.dt * self.every), self.rate_cap)
         self.strain_rate = max(-limit, min(limit, rate))
         if self.strain_rate == rate:  # no wind-up while clamped
             self.state["integral"] = integral + error * self.every * O.dt

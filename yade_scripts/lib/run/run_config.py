@@ -33,8 +33,14 @@ IDENTITY_KEYS = ("shear_rate", "dt", "start", "record_interval", "seed")
 # run's: a constant-volume run records none of them and its identity holds none, so that its
 # run.json, identity hash and folder name are those of the runs made before the keys existed.
 CONSTANT_VOLUME = 0.0
-PRESSURE_KEYS = ("pressure", "servo_response", "servo_every", "max_height_ratio")
+PRESSURE_KEYS = ("pressure", "servo_response", "servo_every", "max_height_ratio", "consolidation_rate",
+                 "consolidation_hold", "consolidation_tolerance")
 PRESSURE_IDENTITY_KEYS = ("pressure", "servo_response", "servo_every")
+# Consolidation before the shear (yade_scripts/lib/run/consolidation.py): consolidation_rate > 0 selects it.
+# Without it (NO_CONSOLIDATION) a constant-pressure run records none of these keys and its identity
+# holds none: the runs made before them keep their run.json, identity and folder.
+NO_CONSOLIDATION = 0.0
+CONSOLIDATION_KEYS = ("consolidation_rate", "consolidation_hold", "consolidation_tolerance")
 # Keys that change neither the physics nor what a run records (exact_resume and sync_steps
 # move the reloads and sorted_reloads orders them, which reorders force sums: round-off
 # only; sort_trigger moves the collider's re-sorts, not the contacts it finds: round-off
@@ -86,6 +92,8 @@ def physics(run_keys, material, variant, scene_metadata):
     run = {key: run_keys[key] for key in IDENTITY_KEYS}
     if is_constant_pressure(run_keys):
         run.update({key: run_keys[key] for key in PRESSURE_IDENTITY_KEYS})
+        if is_consolidated(run_keys):
+            run.update({key: run_keys[key] for key in CONSOLIDATION_KEYS})
     return {
         "run": run,
         "material": _material_values(material.as_dict()),
@@ -98,6 +106,11 @@ def physics(run_keys, material, variant, scene_metadata):
 def is_constant_pressure(run_keys):
     """Whether these run keys (a run file's, resolved, or a recorded config) shear at constant pressure."""
     return run_keys.get("pressure", CONSTANT_VOLUME) != CONSTANT_VOLUME
+
+
+def is_consolidated(run_keys):
+    """Whether these run keys consolidate the packing at constant pressure before the shear."""
+    return run_keys.get("consolidation_rate", NO_CONSOLIDATION) != NO_CONSOLIDATION
 
 
 def identity_hash(physics_dict):
@@ -144,15 +157,23 @@ class RunConfig:
     servo_response: float
     servo_every: int
     max_height_ratio: float
+    consolidation_rate: float
+    consolidation_hold: float
+    consolidation_tolerance: float
 
     def as_dict(self):
-        """The resolved keys as run.json records them; a constant-volume run without PRESSURE_KEYS."""
+        """The resolved keys as run.json records them; a constant-volume run without PRESSURE_KEYS,
+        an unconsolidated one without CONSOLIDATION_KEYS."""
         data = asdict(self)
         data["snapshot_strains"] = list(self.snapshot_strains)
-        if not self.constant_pressure:
-            for key in PRESSURE_KEYS:
-                del data[key]
+        unused = PRESSURE_KEYS if not self.constant_pressure else () if self.consolidated else CONSOLIDATION_KEYS
+        for key in unused:
+            del data[key]
         return data
+
+    @property
+    def consolidated(self):
+        return self.constant_pressure and is_consolidated(asdict(self))
 
     @property
     def constant_pressure(self):
@@ -424,3 +445,31 @@ def _check_pressure_keys(path, data, merged, material):
         _fail(path, "servo_response", merged["servo_response"],
               f"gives a response time {response:.3g} t0 (x t_i = {inertial:.3g} t0) "
               f"not longer than the servo's update interval servo_every x dt = {every * merged['dt']:.3g} t0")
+    _check_consolidation_keys(path, data, merged)
+
+
+def _check_consolidation_keys(path, data, merged):
+    """consolidation_rate: NO_CONSOLIDATION or > 0; its two other keys only with it, each in range; its
+    packing starts at rest or affine (a rigid-cluster start reads the scene's cluster centres, which the
+    consolidation has moved)."""
+    rate = merged["consolidation_rate"]
+    if not isinstance(rate, (int, float)) or isinstance(rate, bool) or not math.isfinite(rate) or rate < 0:
+        _fail(path, "consolidation_rate", rate,
+              f"must be a positive strain rate (1/t0), or {NO_CONSOLIDATION:g} for none")
+    merged["consolidation_rate"] = float(rate)
+    if rate == NO_CONSOLIDATION:
+        given = [key for key in CONSOLIDATION_KEYS if key in data and key != "consolidation_rate"]
+        if given:
+            _fail(path, given[0], data[given[0]], "is a key of consolidated runs only (set consolidation_rate > 0)")
+        return
+    hold = merged["consolidation_hold"]
+    if not isinstance(hold, (int, float)) or isinstance(hold, bool) or not math.isfinite(hold) or hold < 1:
+        _fail(path, "consolidation_hold", hold, "must be a number >= 1 (inertial times)")
+    merged["consolidation_hold"] = float(hold)
+    tolerance = merged["consolidation_tolerance"]
+    if not isinstance(tolerance, (int, float)) or isinstance(tolerance, bool) or not 0 < tolerance < 1:
+        _fail(path, "consolidation_tolerance", tolerance, "must be a number in (0, 1) (a fraction of pressure)")
+    merged["consolidation_tolerance"] = float(tolerance)
+    if merged["start"] == "rigid_clusters":
+        _fail(path, "start", merged["start"], "cannot follow a consolidation (use affine or rest): the "
+                                              "consolidation moves the clusters from the scene's centres")

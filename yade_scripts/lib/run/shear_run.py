@@ -32,6 +32,7 @@ from yade_scripts.lib.law.contact_law import (ContactModel, check_dashpot_engine
                                               sort_trigger_engine)
 from yade_scripts.lib.run import shear_state
 from yade_scripts.lib.run.energy_balance import CHECKED_LAWS, EnergyBalance
+from yade_scripts.lib.run.consolidation import ConsolidationError, consolidate
 from yade_scripts.lib.run.pressure_servo import PressureServo
 from yade_scripts.lib.run.provenance import allocator, now, project_commit
 from yade_scripts.lib.run.run_config import (BEFORE_THE_KEY, ResolvedRun, load_run_config, resolve_run,
@@ -82,6 +83,7 @@ class ShearRun:
         self.L = None
         self.state = None
         self.servo = None  # constant pressure: the PressureServo, its numbers in state["servo"]
+        self.consolidation = None  # a consolidated run's record of its consolidation (consolidation.py)
 
     # the resolved run's parts, read-only: a changed part is another run (resolve it again)
     config = property(lambda self: self.run.config)
@@ -166,6 +168,8 @@ class ShearRun:
         self.L = L
         self.scene_info = {"preset": scene.metadata["spec"]["preset"], "disks": len(scene.radii),
                            "clusters": int(scene.cluster_id.max()) + 1, "L": L, "bonds_in_scene": len(scene.bonds)}
+        if self.config.consolidated:
+            self.consolidate()
         self.start_shear(scene)
         servo = self.config.constant_pressure
         # The check guards the bond network's stability limit. Plain disks have none, and their start reads
@@ -180,15 +184,29 @@ class ShearRun:
             else:
                 self.energy_check = dashpots.DashpotEnergyBalance(self.dashpots, self.config.shear_rate, L * L,
                                                                   self.config.dt, flow_energy, servo)
-        self.state = {"iter_start": O.iter, "time_start": O.time, "rows": 0, "bonds_at_last_row": len(bonds),
-                      "snapshots_done": []}
+        consolidated = self.servo is not None  # its servo goes on, its numbers kept
+        self.state = {"iter_start": O.iter, "time_start": O.time, "rows": 0,
+                      "bonds_at_last_row": len(self.registry.bonds), "snapshots_done": [],
+                      **({"servo": self.state["servo"]} if consolidated else {})}
         if servo:
-            self.state["servo"] = {}
-            self.start_servo()
+            if not consolidated:
+                self.state["servo"] = {}
+                self.start_servo()
             self.servo.refresh_stiffness(self.registry.bonds)
 
     def start_servo(self):
         self.servo = PressureServo(self.config, self.material, self.variant, self.dashpots, self.state["servo"])
+
+    def consolidate(self):
+        """The consolidation before the shear (consolidation.py): its servo starts here and goes on into
+        the shear; its steps are counted from its own start (the servo's update phase)."""
+        self.state = {"iter_start": O.iter, "servo": {}}
+        self.start_servo()
+        self.servo.refresh_stiffness(self.registry.bonds)
+        try:
+            self.consolidation = consolidate(self)
+        except ConsolidationError as error:
+            raise RunError(f"consolidation failed: {error}") from None
 
     def set_registry(self, bonds):
         self.registry = BondRegistry(bonds, self.material.Ft0 / self.material.Fn0)
@@ -397,7 +415,8 @@ class ShearRun:
                                 allocator=allocator(), started=now(), threads=O.numThreads,
                                 steps_total=self.steps_total, scene_info=self.scene_info,
                                 snapshot_strains_kept=list(self.config.kept_snapshot_strains),
-                                steps_per_record=self.steps_per_record, wall_time_s=0.0, resumes=[])
+                                steps_per_record=self.steps_per_record, wall_time_s=0.0, resumes=[],
+                                **({} if self.consolidation is None else {"consolidation": self.consolidation}))
             self.timeseries.write_text(",".join(timeseries_columns(self.config.constant_pressure)) + "\n")
         else:
             self.resume()
@@ -480,18 +499,25 @@ class ShearRun:
         self.steps(n)
 
     def steps(self, n):
-        """n steps; at constant pressure the servo sets velGrad before each step it is due at
-        (every servo_every steps from the start), and stops the run if it cannot hold."""
+        """n steps; at constant pressure the servo's steps, stopping the run if it cannot hold."""
         if self.servo is None:
             steps(n)
             return
+        failure = self.servo_steps(n)
+        if failure:
+            raise RunError(f"constant pressure failed at gamma = {self.gamma():.4f}: {failure}")
+
+    def servo_steps(self, n):
+        """n steps, the servo setting velGrad before each step it is due at (every servo_every steps
+        from the start); returns why it cannot hold the cell (the steps stop there), or None."""
         every = self.servo.every
         for _ in range(n):
             if self.steps_done() % every == 0:
                 failure = self.servo.update()
                 if failure:
-                    raise RunError(f"constant pressure failed at gamma = {self.gamma():.4f}: {failure}")
+                    return failure
             O.step()
+        return None
 
     def progress(self, done, since_steps, seconds):
         rate = (done - since_steps) / seconds

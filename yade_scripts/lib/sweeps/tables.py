@@ -21,7 +21,7 @@ from yade_scripts.lib.run import run_config
 from yade_scripts.lib.scene import scene_builder
 
 REQUIRED = ("preset", "log_rate", "seed", "gamma_max")
-OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem", "local", "pressure")
+OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem", "local", "pressure", "consolidation")
 # local = no: a line meant for a cluster (sweep.sbatch runs it; make sweep leaves it out of `all`)
 LOCAL_VALUES = ("yes", "no")
 SLURM_DEFAULTS = {"cpus": "1", "time": "1-00:00:00", "mem": "2G"}
@@ -50,6 +50,8 @@ class SweepLine:
     local: bool = True
     # the normal stress a constant-pressure run holds (run_config's pressure); 0: constant volume
     pressure: float = run_config.CONSTANT_VOLUME
+    # a constant-pressure line's consolidation_rate (run_config's); 0: none
+    consolidation: float = run_config.NO_CONSOLIDATION
 
     @property
     def study(self):
@@ -65,7 +67,8 @@ class SweepLine:
         defaults = run_defaults()
         keys = {"shear_rate": self.shear_rate, "dt": self.dt, "start": self.start,
                 "record_interval": defaults["record_interval"], "seed": self.seed,
-                **{k: defaults[k] for k in run_config.PRESSURE_IDENTITY_KEYS}, "pressure": self.pressure}
+                **{k: defaults[k] for k in run_config.PRESSURE_IDENTITY_KEYS + run_config.CONSOLIDATION_KEYS},
+                "pressure": self.pressure, "consolidation_rate": self.consolidation}
         material = params.load_material(run_config.resolve(defaults["material"]))
         return run_config.physics(keys, material, params.load_variant(self.variant),
                                   scene_builder.preset_scene_parameters(self.preset, self.seed))
@@ -77,6 +80,8 @@ class SweepLine:
     @property
     def name(self):
         pressure = "" if self.pressure == run_config.CONSTANT_VOLUME else f"_p{self.pressure:g}"
+        if self.consolidation != run_config.NO_CONSOLIDATION:
+            pressure += f"_c{self.consolidation:g}"
         return (f"{self.preset}_rate{self.log_rate:+.1f}_seed{self.seed:02d}_{self.variant}_dt{self.dt:g}"
                 f"{pressure}_{self.start}_{self.identity}")
 
@@ -113,6 +118,7 @@ class SweepLine:
             "snapshot_strains": [g for g in run_defaults()["snapshot_strains"] if g <= self.gamma_max],
             # constant-volume lines write no pressure key: their run files stay as they were
             **({} if self.pressure == run_config.CONSTANT_VOLUME else {"pressure": self.pressure}),
+            **({} if self.consolidation == run_config.NO_CONSOLIDATION else {"consolidation_rate": self.consolidation}),
         }
 
 
@@ -188,6 +194,8 @@ def parse_table(table):
             time=values.get("time", SLURM_DEFAULTS["time"]), mem=values.get("mem", SLURM_DEFAULTS["mem"]),
             local=values.get("local", "yes") == "yes",
             pressure=_number(values.get("pressure", str(run_config.CONSTANT_VOLUME)), float, where, "pressure"),
+            consolidation=_number(values.get("consolidation", str(run_config.NO_CONSOLIDATION)), float, where,
+                                  "consolidation"),
         )
         if line.preset not in known_presets:
             raise TableError(f"{where}: unknown preset '{line.preset}' (known: {', '.join(known_presets)})")
@@ -195,6 +203,10 @@ def parse_table(table):
             raise TableError(f"{where}: seed must be >= 0, gamma_max and dt > 0, cpus >= 1")
         if not math.isfinite(line.pressure) or line.pressure < 0:
             raise TableError(f"{where}: pressure {line.pressure:g} must be >= 0 (0: constant volume)")
+        if not math.isfinite(line.consolidation) or line.consolidation < 0 \
+                or (line.consolidation and line.pressure == run_config.CONSTANT_VOLUME):
+            raise TableError(f"{where}: consolidation {line.consolidation:g} must be >= 0 (0: none), and only "
+                             f"with a pressure")
         if not SLURM_TIME.match(line.time) or not SLURM_MEM.match(line.mem):
             raise TableError(f"{where}: time {line.time!r} or mem {line.mem!r} is not in SLURM's format")
         if line.name in names:
