@@ -533,3 +533,23 @@ def test_a_consolidation_column_makes_a_run_of_its_own_and_needs_a_pressure(tmp_
     bad.write_text("preset log_rate seed gamma_max consolidation\ndemo -3.0 0 1 1e-4\n")
     with pytest.raises(tables.TableError, match=r"b.table:2: consolidation 0.0001 must be >= 0 .*only with a pressure"):
         tables.parse_table(bad)
+
+
+def test_a_material_column_names_another_material_file_and_the_default_is_the_default(tmp_path):
+    """material = a file stem of materials/: another identity, _m<stem> in the folder name, the material
+    key in the run file; the default material's own stem is the line without the column (one run, one
+    folder); a stem with no file is refused."""
+    table = tmp_path / "m.table"
+    table.write_text("preset log_rate seed gamma_max pressure material\n"
+                     "demo -3.0 0 1 0.001 paper\ndemo -3.0 0 1 0.001 anchor_mu04\n")
+    default, other = tables.parse_table(table)
+    plain = tmp_path / "p.table"
+    plain.write_text("preset log_rate seed gamma_max pressure\ndemo -3.0 0 1 0.001\n")
+    (today,) = tables.parse_table(plain)
+    assert default.name == today.name and "material" not in default.run_config()
+    assert other.identity != today.identity
+    assert "_p0.001_manchor_mu04_" in other.name and other.run_config()["material"] == "materials/anchor_mu04.toml"
+    bad = tmp_path / "b.table"
+    bad.write_text("preset log_rate seed gamma_max material\ndemo -3.0 0 1 nothing\n")
+    with pytest.raises(tables.TableError, match=r"b.table:2: material 'nothing': no file materials/nothing.toml"):
+        tables.parse_table(bad)

@@ -21,7 +21,8 @@ from yade_scripts.lib.run import run_config
 from yade_scripts.lib.scene import scene_builder
 
 REQUIRED = ("preset", "log_rate", "seed", "gamma_max")
-OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem", "local", "pressure", "consolidation")
+OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem", "local", "pressure", "consolidation",
+            "material")
 # local = no: a line meant for a cluster (sweep.sbatch runs it; make sweep leaves it out of `all`)
 LOCAL_VALUES = ("yes", "no")
 SLURM_DEFAULTS = {"cpus": "1", "time": "1-00:00:00", "mem": "2G"}
@@ -52,6 +53,8 @@ class SweepLine:
     pressure: float = run_config.CONSTANT_VOLUME
     # a constant-pressure line's consolidation_rate (run_config's); 0: none
     consolidation: float = run_config.NO_CONSOLIDATION
+    # a material file's stem in materials/ ("paper": materials/paper.toml); None: run_defaults' material
+    material: str = None
 
     @property
     def study(self):
@@ -69,9 +72,14 @@ class SweepLine:
                 "record_interval": defaults["record_interval"], "seed": self.seed,
                 **{k: defaults[k] for k in run_config.PRESSURE_IDENTITY_KEYS + run_config.CONSOLIDATION_KEYS},
                 "pressure": self.pressure, "consolidation_rate": self.consolidation}
-        material = params.load_material(run_config.resolve(defaults["material"]))
+        material = params.load_material(self.material_path)
         return run_config.physics(keys, material, params.load_variant(self.variant),
                                   scene_builder.preset_scene_parameters(self.preset, self.seed))
+
+    @property
+    def material_path(self):
+        return run_config.resolve(run_defaults()["material"]) if self.material is None \
+            else paths.MATERIALS / f"{self.material}.toml"
 
     @cached_property
     def identity(self):
@@ -82,6 +90,8 @@ class SweepLine:
         pressure = "" if self.pressure == run_config.CONSTANT_VOLUME else f"_p{self.pressure:g}"
         if self.consolidation != run_config.NO_CONSOLIDATION:
             pressure += f"_c{self.consolidation:g}"
+        if self.material is not None:
+            pressure += f"_m{self.material}"
         return (f"{self.preset}_rate{self.log_rate:+.1f}_seed{self.seed:02d}_{self.variant}_dt{self.dt:g}"
                 f"{pressure}_{self.start}_{self.identity}")
 
@@ -119,6 +129,7 @@ class SweepLine:
             # constant-volume lines write no pressure key: their run files stay as they were
             **({} if self.pressure == run_config.CONSTANT_VOLUME else {"pressure": self.pressure}),
             **({} if self.consolidation == run_config.NO_CONSOLIDATION else {"consolidation_rate": self.consolidation}),
+            **({} if self.material is None else {"material": str(self.material_path.relative_to(paths.ROOT))}),
         }
 
 
@@ -196,6 +207,7 @@ def parse_table(table):
             pressure=_number(values.get("pressure", str(run_config.CONSTANT_VOLUME)), float, where, "pressure"),
             consolidation=_number(values.get("consolidation", str(run_config.NO_CONSOLIDATION)), float, where,
                                   "consolidation"),
+            material=_material_stem(values.get("material"), defaults),
         )
         if line.preset not in known_presets:
             raise TableError(f"{where}: unknown preset '{line.preset}' (known: {', '.join(known_presets)})")
@@ -207,6 +219,8 @@ def parse_table(table):
                 or (line.consolidation and line.pressure == run_config.CONSTANT_VOLUME):
             raise TableError(f"{where}: consolidation {line.consolidation:g} must be >= 0 (0: none), and only "
                              f"with a pressure")
+        if line.material is not None and not line.material_path.is_file():
+            raise TableError(f"{where}: material '{line.material}': no file {line.material_path.relative_to(paths.ROOT)}")
         if not SLURM_TIME.match(line.time) or not SLURM_MEM.match(line.mem):
             raise TableError(f"{where}: time {line.time!r} or mem {line.mem!r} is not in SLURM's format")
         if line.name in names:
@@ -216,6 +230,13 @@ def parse_table(table):
     if not lines:
         raise TableError(f"{table}: the table has a header but no run")
     return lines
+
+
+def _material_stem(stem, defaults):
+    """A material column's stem; None for run_defaults' own (one run, one folder)."""
+    if stem is None or (paths.MATERIALS / f"{stem}.toml").resolve() == run_config.resolve(defaults["material"]).resolve():
+        return None
+    return stem
 
 
 def line_by_number(table, lineno):
