@@ -3,6 +3,7 @@ known mu(I) and phi(I): the fit gives back the line's constants, a drifting wind
 the servo missed is not held, and the report and chart are written. YADE-free."""
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,23 +19,25 @@ LOG_RATES = (-4.5, -4.0, -3.5, -3.0, -2.75, -2.5, -2.25)
 ROWS = 201
 
 
-def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01, gamma_max=5.0):
+def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01, gamma_max=5.0, mu_offset=0.0,
+              material_file="materials/paper.toml", dt=0.1):
     """A finished plain-disk run at constant pressure whose mu and phi follow the known lines at its I
-    (times a per-row noise), with -Pxy drifting by `drift` x mu over the run and <Pyy> = pressure_factor x P."""
+    (times a per-row noise), with -Pxy drifting by `drift` x mu over the run and <Pyy> = pressure_factor x P;
+    mu_offset shifts mu (an arm's change), material_file and dt are what its run.json says."""
     material = params.load_material()
     rate = 10.0 ** log_rate
     pyy = pressure_factor * P
     inertial = rate * material.inertial_time(pyy)
     rng = np.random.default_rng([seed, int(-100 * log_rate)])
     gamma = np.linspace(0.0, gamma_max, ROWS)
-    mu = (MU_MIN + B * inertial) * (1 + drift * gamma / gamma_max) * (1 + noise * rng.standard_normal(ROWS))
+    mu = (MU_MIN + mu_offset + B * inertial) * (1 + drift * gamma / gamma_max) * (1 + noise * rng.standard_normal(ROWS))
     phi = (PHI_MAX - A * inertial) * (1 + 0.1 * noise * rng.standard_normal(ROWS))
     columns = {name: np.zeros(ROWS) for name in TIMESERIES_COLUMNS + PRESSURE_COLUMNS}
     columns.update(step=np.arange(ROWS), gamma=gamma, time=gamma / rate, Pxx=pyy * np.ones(ROWS),
                    Pyy=pyy * np.ones(ROWS), Pxy=-mu * pyy, fragments=1500 * np.ones(ROWS),
                    mean_fragment_size=np.ones(ROWS), largest_fragment=np.ones(ROWS), mu=mu, phi=phi,
                    inertial_number=rate * material.inertial_time(P) * np.ones(ROWS))
-    folder = study / f"demo_rate{log_rate:g}_seed{seed:02d}_plain_disks_dt0.1_p0.001_affine"
+    folder = study / f"demo_rate{log_rate:g}_seed{seed:02d}_plain_disks_dt{dt:g}_p0.001_{Path(material_file).stem}_affine"
     files = RunFolder(folder)
     folder.mkdir(parents=True)
     lines = [",".join(columns)] + [",".join(repr(float(columns[c][i])) for c in columns) for i in range(ROWS)]
@@ -42,8 +45,8 @@ def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01,
     values = {k: v for k, v in material.as_dict().items() if k != "source"}
     files.run_json.write_text(json.dumps({
         "config": {"scene": f"scenes/demo_seed{seed:02d}.npz", "shear_rate": rate, "gamma_max": gamma_max,
-                   "output": str(folder), "seed": seed, "material": "materials/paper.toml", "variant": "plain_disks",
-                   "dt": 0.1, "start": "affine", "record_interval": gamma_max / (ROWS - 1), "snapshot_strains": [],
+                   "output": str(folder), "seed": seed, "material": material_file, "variant": "plain_disks",
+                   "dt": dt, "start": "affine", "record_interval": gamma_max / (ROWS - 1), "snapshot_strains": [],
                    "pressure": P},
         "physics": {"material": values}, "seed": seed, "status": "finished", "steps_total": ROWS - 1,
         "steps_done": ROWS - 1, "gamma_reached": gamma_max, "wall_time_s": 1.0}))
@@ -101,3 +104,29 @@ def test_the_report_and_the_chart_are_written(anchor, tmp_path):
 def test_no_anchor_folder_is_one_clear_message(tmp_path):
     with pytest.raises(SystemExit, match="no pressure_anchor folder"):
         pressure.main([str(tmp_path / "elsewhere")])
+
+
+def test_an_arm_that_shifts_mu_is_found_and_one_that_does_not_is_not(anchor, tmp_path):
+    """Two arms at the anchor's cells 10^-3 and 10^-2.5, three seeds: a material whose mu is 0.03 higher
+    at every I, and dt 0.05 with nothing changed. The first's cells and its two-cell mu_min are 0.03
+    above the anchor's (within 3 combined SE), the second's within 3 SE of them; the report says which
+    moved."""
+    arms = tmp_path / pressure.ARMS
+    for log_rate in (-3.0, -2.5):
+        for seed in range(3):
+            write_run(arms, log_rate, seed, mu_offset=0.03, material_file="materials/anchor_mu04.toml")
+            write_run(arms, log_rate, seed, dt=0.05)
+    data = pressure.measure(anchor, arms)
+    found = {arm["arm"]: arm for arm in data["arms"]["arms"]}
+    assert set(found) == {"material anchor_mu04", "dt 0.05"}
+    shifted, same = found["material anchor_mu04"], found["dt 0.05"]
+    for row in shifted["rows"]:
+        assert abs(row["dmu"]["mean"] - 0.03) <= 3 * row["dmu"]["se"], row["dmu"]
+    change = pressure.difference(shifted["mu_min"], shifted["anchor_mu_min"])
+    assert abs(change["mean"] - 0.03) <= 3 * change["se"], change
+    for row in same["rows"]:
+        assert abs(row["dmu"]["mean"]) <= 3 * row["dmu"]["se"], row["dmu"]
+    text = pressure.report_text(data, tmp_path, tmp_path / "pressure.md")
+    verdicts = [line for line in text.splitlines() if line.startswith("- ")]
+    assert any(line.startswith("- material anchor_mu04:") and "moves it by" in line for line in verdicts), verdicts
+    assert any(line.startswith("- dt 0.05:") and "no change beyond" in line for line in verdicts), verdicts

@@ -33,6 +33,7 @@ from postproc.text import fmt, link, rate_text, table
 
 NAME = "pressure"
 ANCHOR = "pressure_anchor"
+ARMS = "pressure_anchor_arms"
 PLAIN = "plain_disks"
 WINDOW = 0.5          # the steady window: the last half of each run's strain
 # Steady: the window's two halves differ by less than the 95 % two-sided t interval of the difference over
@@ -120,7 +121,7 @@ def published_value(name, key):
     return entry["value"]
 
 
-def measure(anchor_dir):
+def measure(anchor_dir, arms_dir=None):
     study = open_study(anchor_dir, finished_only=True)
     plain = [r for r in study.used if r.config.get("variant") == PLAIN and float(r.config.get("pressure", 0)) > 0]
     by_rate = {}
@@ -135,7 +136,56 @@ def measure(anchor_dir):
                         if k in PUBLISHED[name]} for name in (MU_REFERENCE, FRICTIONLESS, *PHI_REFERENCES)}
     return {"study": anchor_dir.name, "cells": cells, "fits": fits, "mu_p": mu_p, "published": published,
             "sources": {k: SOURCES[k]["citation"] for k in (DA_CRUZ, GDR_MIDI)},
-            "window": WINDOW, "steady_level": STEADY_LEVEL, "steady_tolerance": STEADY_TOLERANCE, "held": HELD}
+            "window": WINDOW, "steady_level": STEADY_LEVEL, "steady_tolerance": STEADY_TOLERANCE, "held": HELD,
+            "arms": measure_arms(arms_dir, cells, settings(plain[0])) if arms_dir is not None and plain else None}
+
+
+def settings(run):
+    """What an arm may change from the anchor: material file, dt, pressure, scene."""
+    return {"material": Path(run.config["material"]).stem, "dt": run.config["dt"],
+            "P": run.config["pressure"], "scene": run.preset}
+
+
+def arm_of(run, anchor):
+    """An arm run's label: what its settings change from the anchor's (settings(anchor run))."""
+    return ", ".join(f"{key} {fmt(value) if isinstance(value, float) else value}"
+                     for key, value in settings(run).items() if value != anchor[key])
+
+
+def difference(a, b):
+    """a - b of two mean_se records, with the combined standard error."""
+    return {"mean": a["mean"] - b["mean"], "se": math.hypot(a["se"], b["se"])}
+
+
+def intercept(cells):
+    """mu_min of the line through two cells (mean and SE propagated; the two cells independent)."""
+    (x1, m1), (x2, m2) = ((c["I"]["mean"], c["mu"]) for c in cells)
+    w1, w2 = x2 / (x2 - x1), -x1 / (x2 - x1)
+    return {"mean": w1 * m1["mean"] + w2 * m2["mean"], "se": math.hypot(w1 * m1["se"], w2 * m2["se"])}
+
+
+def measure_arms(arms_dir, anchor_cells, anchor):
+    """Per arm and per cell: mu and phi beside the anchor's cell at the same target I, their
+    differences, and each arm's two-cell mu_min beside the anchor's through the same two I.
+    anchor: settings() of the anchor's runs."""
+    study = open_study(arms_dir, finished_only=True)
+    groups = {}
+    for run in study.used:
+        groups.setdefault(arm_of(run, anchor), {}).setdefault(run.log_rate, []).append(run)
+    by_target = {round(math.log10(c["I_target"]["mean"]), 3): c for c in anchor_cells}
+    arms = []
+    for label, by_rate in sorted(groups.items()):
+        cells = [cell(lr, runs) for lr, runs in sorted(by_rate.items())]
+        rows = []
+        for c in cells:
+            base = by_target.get(round(math.log10(c["I_target"]["mean"]), 3))
+            rows.append({"cell": c, "anchor": base,
+                         "dmu": difference(c["mu"], base["mu"]) if base else None,
+                         "dphi": difference(c["phi"], base["phi"]) if base else None})
+        two = len(cells) == 2 and all(r["anchor"] for r in rows)
+        arms.append({"arm": label, "rows": rows, "mu_min": intercept(cells) if two else None,
+                     "anchor_mu_min": intercept([r["anchor"] for r in rows]) if two else None})
+    return {"study": arms_dir.name, "arms": arms}
 
 
 def estimate_text(value, se, digits=3):
@@ -188,6 +238,55 @@ def direction_text(data):
             "what each should do); a periodic cell compares with their thick-layer values.")
 
 
+SIGNIFICANT = 2.0  # an arm moves a reading where the change exceeds this many combined standard errors
+
+
+def arm_rows(arms):
+    rows = []
+    for arm in arms["arms"]:
+        for r in arm["rows"]:
+            c = r["cell"]
+            change = [estimate_text(r[k]["mean"], r[k]["se"]) if r[k] else "no anchor cell" for k in ("dmu", "dphi")]
+            rows.append([arm["arm"], estimate_text(c["I"]["mean"], c["I"]["se"]), estimate_text(c["mu"]["mean"], c["mu"]["se"]),
+                         change[0], estimate_text(c["phi"]["mean"], c["phi"]["se"]), change[1], str(c["runs"])])
+    return rows
+
+
+def arm_verdicts(data):
+    """Each arm's two-cell mu_min against the anchor's through the same two I, and what it does to the gap
+    between the anchor's mu_min and da Cruz et al.'s."""
+    published = data["published"][MU_REFERENCE]["mu_min"]
+    lines = []
+    for arm in data["arms"]["arms"]:
+        if arm["mu_min"] is None:
+            lines.append(f"- {arm['arm']}: not both cells, no mu_min.")
+            continue
+        change = difference(arm["mu_min"], arm["anchor_mu_min"])
+        moved = abs(change["mean"]) > SIGNIFICANT * change["se"]
+        gap = arm["anchor_mu_min"]["mean"] - published
+        lines.append(f"- {arm['arm']}: mu_min {estimate_text(arm['mu_min']['mean'], arm['mu_min']['se'])} against the "
+                     f"anchor's {estimate_text(arm['anchor_mu_min']['mean'], arm['anchor_mu_min']['se'])} through the same "
+                     f"two I: {'moves it by' if moved else 'no change beyond ' + fmt(SIGNIFICANT) + ' SE:'} "
+                     f"{estimate_text(change['mean'], change['se'])}, "
+                     f"{fmt(100 * change['mean'] / gap, 2) if gap else '-'} % of the anchor's gap to da Cruz et al.'s "
+                     f"{fmt(published)} ({fmt(gap)}).")
+    return lines
+
+
+def arms_text(data):
+    arms = data.get("arms")
+    if not arms:
+        return []
+    return ["## What sets mu_min: one change at a time", "",
+            f"Study {arms['study']}: the anchor's plain disks at two of its cells inside da Cruz et al.'s range, "
+            "with one setting changed per arm (a material file, dt, the pressure at the same I, the scene). "
+            "Each cell beside the anchor's at the same target I; changes are arm minus anchor, +- their combined "
+            "standard error. mu_min: the line through the arm's two cells, beside the anchor's line through "
+            "the same two I.", "",
+            table(["arm", "I", "mu", "mu - anchor", "phi", "phi - anchor", "runs"], arm_rows(arms)), "",
+            *arm_verdicts(data), ""]
+
+
 def report_text(data, figures, output):
     png = figures / f"{NAME}.png"
     cells = data["cells"]
@@ -210,13 +309,14 @@ def report_text(data, figures, output):
         "published values are quoted with their places in postproc/published_rheology.py.", "",
         table(["law", "set", "mu_min or phi_max", "b or a", "published I range"], fit_rows(data)), "",
         direction_text(data), "",
-        f"![mu(I) and phi(I)]({link(png, output)})", ""])
+        f"![mu(I) and phi(I)]({link(png, output)})", "", *arms_text(data)])
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("folders", nargs="*", type=Path,
-                   help=f"the study folders (default: runs/{ANCHOR}); the anchor is the one named {ANCHOR}")
+                   help=f"the study folders (default: runs/{ANCHOR}); the anchor is the one named {ANCHOR}, "
+                        f"its arms (optional) {ARMS}")
     p.add_argument("--figures", default=None, help=f"where the json goes (default figures/{NAME})")
     p.add_argument("--output", default=None, help=f"the report (default reports/{NAME}.md)")
     args = p.parse_args(argv)
@@ -224,7 +324,8 @@ def main(argv=None):
     anchor = next((f for f in folders if f.name == ANCHOR), None)
     if anchor is None or not anchor.is_dir():
         raise SystemExit(f"{NAME}: no {ANCHOR} folder among {', '.join(map(str, folders))} (make study-pressure)")
-    cli.write_result_and_report(NAME, measure(anchor), args.figures, args.output, report_text)
+    arms = next((f for f in folders if f.name == ARMS and f.is_dir()), None)
+    cli.write_result_and_report(NAME, measure(anchor, arms), args.figures, args.output, report_text)
     return 0
 
 
