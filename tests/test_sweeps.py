@@ -7,6 +7,7 @@ import uuid
 import pytest
 
 import slurm_cluster
+from materials import params
 from postproc.base import paths
 from postproc.base.runfolder import RunFolder
 from yade_scripts.lib.cli import sweep
@@ -529,6 +530,11 @@ def test_a_consolidation_column_makes_a_run_of_its_own_and_needs_a_pressure(tmp_
     assert "consolidation_rate" not in plain.run_config() and "_c" not in plain.name.split("_p0.001")[1][:3]
     assert consolidated.identity != plain.identity and "_p0.001_c0.0001_" in consolidated.name
     assert consolidated.run_config()["consolidation_rate"] == 1e-4
+    # the plan's consolidation: CONSOLIDATION_STRAIN at the clamp, then the hold of consolidation_hold t_i
+    inertial = params.load_material().inertial_time(0.001)
+    hold = tables.run_defaults()["consolidation_hold"]
+    assert consolidated.consolidation_steps == round((tables.CONSOLIDATION_STRAIN / 1e-4 + hold * inertial) / 0.1)
+    assert plain.consolidation_steps == 0
     bad = tmp_path / "b.table"
     bad.write_text("preset log_rate seed gamma_max consolidation\ndemo -3.0 0 1 1e-4\n")
     with pytest.raises(tables.TableError, match=r"b.table:2: consolidation 0.0001 must be >= 0 .*only with a pressure"):

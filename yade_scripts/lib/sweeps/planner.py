@@ -224,8 +224,9 @@ def plan(table, throughput):
         factor = factors[line.preset, line.variant][0]
         fresh, reloaded = used[line.preset][0] * factor, used[line.preset][3] * factor
         efficiency = threads[line.preset, line.cpus][0]
-        hours = planned_seconds(line.steps, disks, fresh, reloaded, sync) / 3600 / efficiency
-        rate = line.steps * disks / (hours * 3600)  # the line's mean
+        planned = line.steps + line.consolidation_steps
+        hours = planned_seconds(planned, disks, fresh, reloaded, sync) / 3600 / efficiency
+        rate = planned * disks / (hours * 3600)  # the line's mean
         snapshots = sum(1 for g in defaults["snapshot_strains"] if g <= line.gamma_max)
         rows = line.gamma_max / defaults["record_interval"]
         size = disks * (snapshots * SNAPSHOT_BYTES_PER_DISK + CHECKPOINT_BYTES_PER_DISK) + rows * ROW_BYTES
@@ -234,13 +235,13 @@ def plan(table, throughput):
         local_hours += hours if line.local else 0.0
         run = timed[line]
         steps_done, core_s = run if run is not None else (0, 0.0)
-        steps_left = max(line.steps - steps_done, 0)
+        steps_left = max(line.steps - steps_done, 0) + (line.consolidation_steps if run is None else 0)
         line_left = steps_left * disks / cell_rates.get(cell_of(line), rate) / 3600
         if run is not None:
             spent += core_s / 3600
             planned_spent += planned_seconds(min(steps_done, line.steps), disks, fresh, reloaded, sync) / 3600 / efficiency
         left += line_left if line.local else 0.0
-        print(f"{line.name:40s} {disks:6d} {line.steps:10d} {rate:12.3g} {hours:8.2f} {size / 1e6:8.1f}"
+        print(f"{line.name:40s} {disks:6d} {planned:10d} {rate:12.3g} {hours:8.2f} {size / 1e6:8.1f}"
               f" {(f'{core_s / 3600:.2f}' if run else '-'):>9s} {line_left:8.2f}"
               + ("" if line.local else "  (cluster)"))
     rates = ", ".join(f"{p} {r:.3g}" + (f" ({a:.3g} after a reload)" if a != r and sync is not None else "")

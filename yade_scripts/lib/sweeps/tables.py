@@ -28,6 +28,9 @@ LOCAL_VALUES = ("yes", "no")
 SLURM_DEFAULTS = {"cpus": "1", "time": "1-00:00:00", "mem": "2G"}
 SLURM_TIME = re.compile(r"^(\d+-)?\d{1,2}:\d{2}:\d{2}$|^\d+$")
 SLURM_MEM = re.compile(r"^\d+[KMGT]?$")
+# The plan's height strain of a consolidation: the demo scene closed by 0.03 (clusters that stay whole,
+# P d / Fn0 = 0.01) to 0.235 (crushed, P d / Fn0 = 0.5; docs/findings.md, constant pressure).
+CONSOLIDATION_STRAIN = 0.25
 
 
 class TableError(ValueError):
@@ -118,6 +121,16 @@ class SweepLine:
     @property
     def steps(self):
         return int(round(self.gamma_max / (self.shear_rate * self.dt)))
+
+    @property
+    def consolidation_steps(self):
+        """A consolidated line's steps before the shear, estimated for the plan: CONSOLIDATION_STRAIN at
+        its clamp, then the hold (consolidation.py)."""
+        if self.consolidation == run_config.NO_CONSOLIDATION:
+            return 0
+        inertial = params.load_material(self.material_path).inertial_time(self.pressure)
+        seconds = CONSOLIDATION_STRAIN / self.consolidation + run_defaults()["consolidation_hold"] * inertial
+        return int(round(seconds / self.dt))
 
     def run_config(self):
         """The run file's keys for this line (paths relative to the repository root)."""
