@@ -15,6 +15,9 @@ from yade_scripts.lib.law.contact_law import is_bond_law
 O = Omega()
 _MADE_REAL = attrgetter("iterMadeReal")
 _COHESION_BROKEN = attrgetter("cohesionBroken")
+# refresh deletes the lost bonds from its lists in place while they are fewer than 1 / this of them
+# (each deletion moves the list's tail), else rebuilds the lists
+IN_PLACE_FRACTION = 64
 
 
 def bond_is_intact(interaction):
@@ -146,19 +149,25 @@ class BondRegistry:
         made = np.fromiter(map(_MADE_REAL, self._interactions), dtype=np.int64, count=count)
         flagged = np.fromiter(map(_COHESION_BROKEN, self._phys), dtype=bool, count=count)
         gone = (made < 0) | (made >= self.made_before)  # reset by the law, or an ordinary contact since
-        sheared = flagged & ~gone  # broken in shear, still touching
-        lost = gone | sheared
-        broken = int(np.count_nonzero(lost))
-        if broken == 0:
+        lost = np.flatnonzero(gone | flagged)  # flagged and not gone: broken in shear, still touching
+        if len(lost) == 0:
             return 0
-        for id1, id2 in self.bonds[sheared].tolist():
+        for id1, id2 in self.bonds[lost[~gone[lost]]].tolist():
             O.interactions.erase(id1, id2)
-        kept = (~lost).tolist()
-        self.bonds = self.bonds[~lost]
-        self._interactions = list(compress(self._interactions, kept))
-        self._phys = list(compress(self._phys, kept))
+        self.bonds = np.delete(self.bonds, lost, axis=0)
+        if len(lost) * IN_PLACE_FRACTION < count:
+            # a few bonds of thousands: deleting in place (from the end) is cheaper than rebuilding the lists
+            for k in lost[::-1].tolist():
+                del self._interactions[k]
+                del self._phys[k]
+        else:
+            kept = np.ones(count, dtype=bool)
+            kept[lost] = False
+            kept = kept.tolist()
+            self._interactions = list(compress(self._interactions, kept))
+            self._phys = list(compress(self._phys, kept))
         self.version += 1
-        return broken
+        return len(lost)
 
     def update(self):
         """Full scan: drop broken bonds, erase those still in contact; return how many broke."""
