@@ -202,20 +202,24 @@ class SlopeFit:
     intercept: float
     n_points: int
     dof: float = None
+    reduced_chi2: float = None  # of a weighted fit through more than two points
 
     def estimate(self):
         return Estimate(self.slope, self.stderr, self.n_points, self.dof)
 
 
-def loglog_slope(x, y, yerr=None, dof=None):
+def loglog_slope(x, y, yerr=None, dof=None, lack_of_fit=False):
     """Least-squares slope of log10 y against log10 x.
 
     With finite positive errors yerr on every y, a weighted fit (weights
     1/sigma^2, sigma = yerr / (y ln 10) the error of log10 y) whose slope
     error follows from those errors; dof is then the caller's (the runs behind
-    each point). Otherwise an ordinary fit with the residual error (n - 2 dof;
-    nan with two points). Points with y <= 0 cannot enter a log fit and are
-    dropped.
+    each point). lack_of_fit: where the points scatter about the line more than
+    their errors allow (reduced chi^2 > 1, more than two points), the error is
+    scaled by sqrt(reduced chi^2) and its dof are the residuals', n - 2: a line
+    that fits badly gets the interval its residuals give. Otherwise an ordinary
+    fit with the residual error (n - 2 dof; nan with two points). Points with
+    y <= 0 cannot enter a log fit and are dropped.
     """
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     yerr = None if yerr is None else np.asarray(yerr, dtype=float)
@@ -230,7 +234,11 @@ def loglog_slope(x, y, yerr=None, dof=None):
         yw = np.sum(weights * ly) / weights.sum()
         sxx = np.sum(weights * (lx - xw) ** 2)
         slope = np.sum(weights * (lx - xw) * (ly - yw)) / sxx
-        return SlopeFit(float(slope), float(np.sqrt(1.0 / sxx)), float(yw - slope * xw), int(n), dof)
+        stderr = np.sqrt(1.0 / sxx)
+        reduced = float(np.sum(weights * (ly - yw - slope * (lx - xw)) ** 2) / (n - 2)) if n > 2 else None
+        if lack_of_fit and reduced is not None and reduced > 1.0:
+            stderr, dof = stderr * np.sqrt(reduced), n - 2
+        return SlopeFit(float(slope), float(stderr), float(yw - slope * xw), int(n), dof, reduced)
     dx = lx - lx.mean()
     sxx = dx @ dx
     slope = dx @ (ly - ly.mean()) / sxx
@@ -244,7 +252,8 @@ def stress_vs_rate(by_rate, centre, width=STRESS_WINDOW):
     """({log_rate: Estimate of -Pxy at centre}, SlopeFit of log -Pxy vs log rate).
 
     Rates none of whose runs reach the centre are left out. The slope's dof is
-    the smallest number of runs behind a point, less one.
+    the smallest number of runs behind a point, less one, unless the points lie
+    off the line beyond their errors (loglog_slope's lack_of_fit).
     """
     points = {lr: stress_at(runs, centre, width) for lr, runs in by_rate.items()}
     points = {lr: e for lr, e in points.items() if e.n > 0}
@@ -254,7 +263,23 @@ def stress_vs_rate(by_rate, centre, width=STRESS_WINDOW):
     values = np.array([e.value for e in points.values()])
     errors = np.array([e.stderr for e in points.values()])
     dof = min(e.n for e in points.values()) - 1
-    return points, loglog_slope(rates, values, errors, dof=dof if dof >= 1 else None)
+    return points, loglog_slope(rates, values, errors, dof=dof if dof >= 1 else None, lack_of_fit=True)
+
+
+def local_slopes(points):
+    """[(log_rate_low, log_rate_high, Estimate)]: the log-log slope of -Pxy between neighbouring rates
+    (points: stress_vs_rate's), its error from the two points' (independent) standard errors."""
+    rates = sorted(points)
+    out = []
+    for low, high in zip(rates, rates[1:]):
+        a, b = points[low], points[high]
+        if a.value <= 0 or b.value <= 0:
+            continue
+        span = high - low
+        slope = (np.log10(b.value) - np.log10(a.value)) / span
+        stderr = np.hypot(a.stderr / a.value, b.stderr / b.value) / np.log(10) / span
+        out.append((low, high, Estimate(float(slope), float(stderr), min(a.n, b.n), min(a.n, b.n) - 1)))
+    return out
 
 
 # ---------------------------------------------------------------- mean fragment size

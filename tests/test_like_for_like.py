@@ -304,3 +304,24 @@ def test_a_table_row_of_another_width_is_refused():
     assert table(["a", "b"], [[1, 2]]).splitlines()[-1] == "| 1 | 2 |"
     with pytest.raises(ValueError, match="3 cells under 2 columns"):
         table(["a", "b"], [[1, 2, 3]])
+
+
+def test_a_weighted_slope_through_points_off_its_line_takes_the_residuals_error():
+    """Three points with 1 % errors on log y = x but the middle one 20 % high: the weighted slope is 1,
+    its error from the errors alone far too small for that scatter; with lack_of_fit the error is
+    scaled by sqrt(reduced chi^2) and the interval uses the residuals' single dof. Points on the line
+    keep their errors' slope error and the caller's dof; the local slopes are each pair's."""
+    x = np.array([1.0, 10.0, 100.0])
+    off = np.array([1.0, 12.0, 100.0])
+    errors = 0.01 * off
+    plain = estimates.loglog_slope(x, off, errors, dof=4)
+    fitted = estimates.loglog_slope(x, off, errors, dof=4, lack_of_fit=True)
+    assert fitted.slope == pytest.approx(plain.slope) and plain.dof == 4 and fitted.dof == 1
+    assert fitted.reduced_chi2 > 1 and fitted.stderr == pytest.approx(plain.stderr * np.sqrt(fitted.reduced_chi2))
+    on = estimates.loglog_slope(x, x, 0.01 * x, dof=4, lack_of_fit=True)
+    assert on.slope == pytest.approx(1.0) and on.dof == 4 and on.reduced_chi2 == pytest.approx(0.0, abs=1e-20)
+    points = {lr: estimates.Estimate(float(v), 0.01 * float(v), 5, 4) for lr, v in zip((0.0, 1.0, 2.0), off)}
+    local = estimates.local_slopes(points)
+    assert [(a, b) for a, b, _ in local] == [(0.0, 1.0), (1.0, 2.0)]
+    assert local[0][2].value == pytest.approx(np.log10(12.0)) and local[1][2].value == pytest.approx(2 - np.log10(12.0))
+    assert local[0][2].stderr == pytest.approx(np.hypot(0.01, 0.01) / np.log(10))

@@ -171,13 +171,30 @@ def claim_stress_rate(study):
         else:
             v = verdict(e.value, interval, allowed)
         values = ", ".join(f"{rate_text(lr)}: {fmt(p.value)} ± {fmt(p.stderr, 2)}" for lr, p in points.items())
+        fit_note = "" if fit.reduced_chi2 is None else (
+            f"; reduced chi^2 {fmt(fit.reduced_chi2)}" + (" (the error scaled by its root, the residuals' dof)"
+                                                          if fit.reduced_chi2 > 1 else ""))
         rows.append(Claim(
             "stress_rate", f"rate dependence of -Pxy much weaker than Bagnold (gamma = {fmt(strain)})",
             f"Bagnold slope {fmt(paper['value'])}; much weaker: {fmt_range(allowed)}", allowed, e.value, interval,
             f"log-log slope {fmt(e.value)} ± {fmt(e.stderr, 2)}, {fmt_interval(interval)} over "
-            f"{len(points)} rates; -Pxy/kn: {values or 'none'}",
+            f"{len(points)} rates{fit_note}; -Pxy/kn: {values or 'none'}{local_slopes_text(points, limit)}",
             runs_text(used), v, strain=strain))
     return rows
+
+
+def local_slopes_text(points, limit):
+    """The slopes between neighbouring rates, and the first pair steeper than the much-weaker limit."""
+    slopes = estimates.local_slopes(points)
+    if len(slopes) < 2:
+        return ""
+    text = "; ".join(f"{rate_text(low)}..{rate_text(high)} {fmt(e.value)} ± {fmt(e.stderr, 2)}"
+                     for low, high, e in slopes)
+    steep = next(((low, high) for low, high, e in slopes if e.interval()[0] > limit), None)
+    where = (f"steeper than {fmt(limit)} (towards Bagnold's {fmt(PAPER['stress_rate']['value'])}) from "
+             f"{rate_text(steep[0])} to {rate_text(steep[1])}" if steep else
+             f"no local slope is steeper than {fmt(limit)} beyond its interval")
+    return f"; local slopes: {text}; {where}"
 
 
 # ---------------------------------------------------------------- like-for-like readings
