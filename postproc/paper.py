@@ -73,6 +73,7 @@ class Claim:
     verdict: str
     log_rate: float = None
     strain: float = None  # the strain the claim is read at, where it names one
+    left_censored: bool = False  # every run there by its first record: the value is that record's strain, an upper bound
 
 
 def verdict(value, interval, allowed):

@@ -325,3 +325,17 @@ def test_a_weighted_slope_through_points_off_its_line_takes_the_residuals_error(
     assert [(a, b) for a, b, _ in local] == [(0.0, 1.0), (1.0, 2.0)]
     assert local[0][2].value == pytest.approx(np.log10(12.0)) and local[1][2].value == pytest.approx(2 - np.log10(12.0))
     assert local[0][2].stderr == pytest.approx(np.hypot(0.01, 0.01) / np.log(10))
+
+
+
+def test_an_onset_every_run_had_crossed_by_its_first_record_is_left_censored():
+    """claims.first_row_crossing: <k> of every run below 90 % of its start at the first record after the
+    start gives that record's strain (the crossing lies before it); one run crossing later gives None."""
+    from types import SimpleNamespace
+    gamma = np.array([0.0, 0.01, 0.02, 0.03])
+    early = [np.array([100.0, 80.0, 60.0, 50.0]), np.array([100.0, 85.0, 70.0, 60.0])]
+    late = early + [np.array([100.0, 95.0, 80.0, 70.0])]
+    def measurement(runs):
+        return SimpleNamespace(curve=SimpleNamespace(gamma=gamma, per_run=np.array(runs)))
+    assert claims.first_row_crossing(measurement(early)) == 0.01
+    assert claims.first_row_crossing(measurement(late)) is None

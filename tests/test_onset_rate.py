@@ -19,6 +19,15 @@ def test_a_cell_no_run_reached_is_a_lower_bound_and_a_wrong_dt_is_marked():
 
 
 @pytest.mark.slow
+def test_a_cell_crossed_by_the_first_record_is_an_upper_bound_or_left_censored():
+    """A run whose reading is at its first record (0.01) crossed somewhere before it: a cell where some
+    runs did is an upper bound; one where every run did says '<= the first record', not '0.01 +- 0'."""
+    every = {"mean": 0.01, "se": 0.0, "runs": 5, "censored": 0, "first_row": 5, "first_strain": 0.01}
+    some = dict(every, mean=0.012, se=0.002, first_row=4)
+    assert onset_rate.cell_text(every) == "<= 0.01 (5 runs, every one by its first record)"
+    assert onset_rate.cell_text(some) == "0.012 +- 0.002 (5 runs, 4 by their first record: an upper bound)"
+
+
 def test_the_committed_report_is_what_the_archives_give(tmp_path):
     """make redraw-onset-rate leaves git status empty: the same text from the same archives."""
     output = tmp_path / "reports" / "onset_rate.md"

@@ -60,6 +60,9 @@ def claim_onset(study, measurements):
         e = m.onset_runs
         interval = e.interval()
         end = float(m.curve.gamma[-1])
+        first = first_row_crossing(m)
+        if first is not None:  # left-censored: every run crossed somewhere before its first record
+            e, interval = estimates.Estimate(first, 0.0, e.n, e.dof), (0.0, first)
         # how far <k> has fallen where the paper sees it start: the 10 % criterion alone
         # fires on one chipped disk when a scene has few clusters (each is a fragment of size 1)
         at_paper = estimates.estimate_over_runs([np.interp(paper["value"], m.curve.gamma, k) / k[0]
@@ -71,14 +74,26 @@ def claim_onset(study, measurements):
             # never fell by 10 %: too early to say, unless the data already pass the allowed range
             v = DISAGREES if end > allowed[1] else NOT_MEASURED
         never = int(m.curve.n_runs - e.n)
+        per_run = (f"every run by its first record, gamma <= {fmt(first)} (left-censored)" if first is not None
+                   else f"per run {fmt(e.value)} ± {fmt(e.stderr, 2)}, {fmt_interval(interval)}")
         rows.append(Claim(
             "onset", f"<k> starts to fall near gamma ~ {fmt(paper['value'])} ({rate_text(log_rate)})",
             paper_text, allowed, e.value, interval,
             f"ensemble <k> below {fmt(estimates.ONSET_FRACTION * 100)} % of <k>(0) from gamma = {fmt(m.onset)}; "
-            f"per run {fmt(e.value)} ± {fmt(e.stderr, 2)}, {fmt_interval(interval)}" + context
-            + (f"; {never} run(s) never fell by that much up to gamma = {fmt(end)}" if never else ""),
-            runs_text(m.curve.runs), v, log_rate))
+            f"{per_run}" + context + (f"; {never} run(s) never fell by that much up to gamma = {fmt(end)}" if never else ""),
+            runs_text(m.curve.runs), v, log_rate, left_censored=first is not None))
     return rows
+
+
+def first_row_crossing(measurement):
+    """The strain of the first record after the start where every run's <k> is already below the onset
+    fraction there (the crossing lies before it: left-censored), else None."""
+    gamma = measurement.curve.gamma
+    if len(gamma) < 2 or len(measurement.curve.per_run) == 0:
+        return None
+    onsets = [estimates.onset_strain(gamma, k) for k in measurement.curve.per_run]
+    first = float(gamma[1])
+    return first if all(np.isfinite(v) and v <= first for v in onsets) else None
 
 
 def claim_beta(study, measurements):

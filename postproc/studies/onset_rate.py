@@ -58,14 +58,17 @@ def collect(sources):
 
 
 def reading(runs, key):
-    """Mean, standard error, runs and how many never got there (censored at their end)."""
-    values, censored = [], 0
+    """Mean, standard error, runs, how many never got there (censored at their end) and how many were
+    there by their first record (left-censored: the crossing lies somewhere before it)."""
+    values, censored, first_row = [], 0, 0
     for run in runs:
         value = accuracy.PER_RUN.get(key, accuracy.K_PER_RUN.get(key))(run, math.inf)
         values.append(value)
         censored += int(value >= run.gamma_end - 0.5 * run.record_interval)
+        first_row += int(value <= 1.5 * run.record_interval)
     mean, se = mean_and_sem(values)
-    return {"mean": float(mean), "se": float(se), "runs": len(values), "censored": censored}
+    return {"mean": float(mean), "se": float(se), "runs": len(values), "censored": censored,
+            "first_row": first_row, "first_strain": float(max(r.record_interval for r in runs))}
 
 
 def inadequate_readings(preset, model, log_rate, dt, known):
@@ -99,6 +102,11 @@ def cell_text(entry, wrong=False):
     """'0.052 +- 0.004 (5 runs)', with the runs that never got there; '(dt!)' where the dt reads it wrong."""
     if entry["censored"] == entry["runs"]:
         text = f"> {fmt(entry['mean'], 2)} ({entry['runs']} runs, none reached it)"
+    elif entry.get("first_row") == entry["runs"]:
+        text = f"<= {fmt(entry['first_strain'], 2)} ({entry['runs']} runs, every one by its first record)"
+    elif entry.get("first_row"):
+        text = (f"{fmt(entry['mean'], 2)} +- {fmt(entry['se'], 1)} ({entry['runs']} runs, {entry['first_row']} by "
+                f"their first record: an upper bound)")
     else:
         text = f"{fmt(entry['mean'], 2)} +- {fmt(entry['se'], 1)}" if entry["runs"] > 1 else fmt(entry["mean"], 2)
         text += f" ({entry['runs']} runs" + (f", {entry['censored']} not reached: a lower bound)" if entry["censored"]
@@ -127,7 +135,9 @@ def report_text(data, figures, output):
         f"rigid-cluster start, per scene, model and rate the runs at the smallest dt of the cell; "
         f"the paper puts the onset near gamma {fmt(data['paper_onset'])} (\"{PAPER['onset']['quote']}\"). "
         "Mean +- standard error over seeds; a run that never reaches a reading counts at the strain it "
-        "reached, so a cell with such runs is a lower bound. (dt!): the time-step studies find the cell's dt "
+        "reached, so a cell with such runs is a lower bound; a run there by its first record (left-censored: "
+        "it crossed somewhere before) counts at that record, so a cell with such runs is an upper bound, and one "
+        "where every run is says '<= the first record'. (dt!): the time-step studies find the cell's dt "
         "inadequate for that reading (results/dt_verdicts.json, `make dt-verdicts`). A rate no committed archive "
         "holds for a scene is not here. Rebuilt from the archives by `make redraw-onset-rate` "
         "(postproc/studies/onset_rate.py).", "",

@@ -161,6 +161,8 @@ def measure(study, sources, n_boot=estimates.N_BOOTSTRAP):
 def value_cell(claim):
     """'0.31 [0.24, 0.38]: agrees' (the value and its interval as the claims table has them)."""
     value = claim["value"]
+    if claim.get("left_censored"):
+        return f"<= {fmt(value)} (every run by its first record): {claim['verdict']}"
     number = f"{fmt(value)} {fmt_interval(claim['interval'])}" if value is not None and math.isfinite(value) else "n/a"
     return f"{number}: {claim['verdict']}"
 
