@@ -31,6 +31,13 @@ PAPER = {
                        "larger ... the exponent in the wide shear rate regime is well fitted by -11/6"},
     "stress_strain": {"value": 0.0,
                       "quote": "the global shear stress is almost independent of the shear strain"},
+    "kinetic": {"quote": "the kinetic contribution of the stress is much smaller than its collisional "
+                         "contribution as far as we have checked"},
+    # Fig. 2: (b) at 10^-4, (c) and (d) at 10^-3; read at gamma 1 (the strain its panels show is not in the text)
+    "fig2": {"strain": 1.0, "large_log_rate": -4.0, "broken_log_rate": -3.0,
+             "quote": "When the shear rate is small (gamma_dot* = 1.0 x 10^-4) ... there exist both large and "
+                      "small particles after a sufficiently large shear strain. On the other hand, when the shear "
+                      "rate is large (gamma_dot* = 1.0 x 10^-3), almost all macroscopic particles are broken"},
     "stress_rate": {"value": 2.0, "strains": (0.5, 5.0),
                     "quote": "When the applied shear strain is small, the shear stress shows a weak "
                              "dependence on the shear rate ..., whose shear rate dependence is much "
@@ -44,6 +51,8 @@ TOLERANCES = {
     "well_fitted": 0.10,     # "well fitted by 11/6": alpha within 0.1 (11/6 and 2 differ by 0.17)
     "almost": 0.20,          # "almost independent": relative change within 20 %
     "much_weaker": 0.5,      # "much weaker than Bagnold": |slope| at most half of 2
+    "much_smaller": 0.2,     # "much smaller than its collisional contribution": kinetic / collisional at most 1/5
+    "broken": 0.5,           # a macroscopic particle "broken": no fragment of it keeps half of a small cluster
 }
 
 AGREES, DISAGREES, INCONCLUSIVE, NOT_MEASURED = "agrees", "disagrees", "inconclusive", "not yet measured"

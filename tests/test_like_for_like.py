@@ -339,3 +339,31 @@ def test_an_onset_every_run_had_crossed_by_its_first_record_is_left_censored():
         return SimpleNamespace(curve=SimpleNamespace(gamma=gamma, per_run=np.array(runs)))
     assert claims.first_row_crossing(measurement(early)) == 0.01
     assert claims.first_row_crossing(measurement(late)) is None
+
+
+class FakeRun:
+    """A run's columns and what the claims read of its record (for the kinetic and Fig. 2 claims)."""
+
+    def __init__(self, seed, kinetic_share, largest, preset="demo"):
+        self.gamma = np.linspace(0.0, 2.0, 201)
+        self.columns = {"gamma": self.gamma, "Pxy": -1e-4 * np.ones(201),
+                        "Pxy_kinetic": -1e-4 * kinetic_share * np.ones(201),
+                        "largest_fragment": largest * np.ones(201)}
+        self.seed, self.preset, self.record_interval, self.info, self.log_rate = seed, preset, 0.01, {}, -3.0
+        self.partial = False
+
+    def column(self, name):
+        return self.columns[name]
+
+
+def test_the_kinetic_and_fig2_claims_read_their_numbers():
+    """kinetic / collisional = share / (1 - share) per run; the largest fragment over the demo scene's
+    small cluster (250 disks, materials/scenes.toml): 400 disks at 10^-3 is 1.6 of one, not 'broken'."""
+    from types import SimpleNamespace
+    study = SimpleNamespace(by_rate={-3.0: [FakeRun(s, 0.1 + 0.001 * s, 400.0) for s in range(4)]})
+    (kinetic,) = claims.claim_kinetic(study)
+    shares = 0.1 + 0.001 * np.arange(4)
+    assert kinetic.value == pytest.approx(np.mean(shares / (1 - shares))) and kinetic.verdict == "agrees"
+    large, broken = claims.claim_fig2(study)
+    assert large.verdict.startswith("not yet measured") and broken.value == pytest.approx(1.6)
+    assert broken.verdict == "disagrees"

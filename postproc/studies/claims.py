@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from materials import params
 from postproc import estimates
 from postproc.estimates import LEVEL_TEXT
 from postproc.paper import DISAGREES, NOT_MEASURED, PAPER, TOLERANCES, Claim, verdict
@@ -212,6 +213,72 @@ def local_slopes_text(points, limit):
     return f"; local slopes: {text}; {where}"
 
 
+def claim_kinetic(study):
+    """Per rate: <-Pxy kinetic> / <-Pxy collisional> over gamma >= 0.5 (the stress claims' start) to the
+    run's end, per run; mean and Student-t interval over runs."""
+    rows = []
+    start = PAPER["stress_rate"]["strains"][0]
+    allowed = (0.0, TOLERANCES["much_smaller"])
+
+    def ratio(run):
+        gamma = run.column("gamma")
+        window = gamma >= start - 1e-9
+        if not window.any():
+            return float("nan")
+        kinetic = np.mean(run.column("Pxy_kinetic")[window])
+        return float(kinetic / (np.mean(run.column("Pxy")[window]) - kinetic))
+
+    for log_rate, runs in study.by_rate.items():
+        e = estimates.estimate_over_runs([ratio(r) for r in runs])
+        interval = e.interval()
+        rows.append(Claim(
+            "kinetic", f"kinetic stress much smaller than the collisional ({rate_text(log_rate)})",
+            f"kinetic / collisional -Pxy {fmt_range(allowed)}", allowed, e.value, interval,
+            f"<Pxy kinetic> / <Pxy - Pxy kinetic> over gamma >= {fmt(start)}: {fmt(e.value)} ± {fmt(e.stderr, 2)} "
+            f"(SE over {e.n} runs), {fmt_interval(interval)}",
+            runs_text(runs), verdict(e.value, interval, allowed) if e.n else NOT_MEASURED, log_rate))
+    return rows
+
+
+def small_cluster(run):
+    """The disks of the scene's smaller cluster: its recorded spec's N_small, else its preset's (None for
+    a scene of neither, e.g. a synthetic study's)."""
+    spec = run.info.get("physics", {}).get("scene", {}).get("spec") or {}
+    return spec.get("N_small") or params.read_toml(params.SCENE_PRESETS).get(run.preset, {}).get("N_small")
+
+
+def claim_fig2(study):
+    """Fig. 2: large particles remain at 10^-4, almost all are broken at 10^-3. Read as the largest
+    fragment at gamma = PAPER['fig2']['strain'] in units of the scene's small cluster, per run."""
+    rows = []
+    paper = PAPER["fig2"]
+    strain = paper["strain"]
+    cut = TOLERANCES["broken"]
+    cases = ((paper["large_log_rate"], (cut, math.inf), "large fragments remain",
+              f"largest fragment >= {fmt(cut)} of a small cluster"),
+             (paper["broken_log_rate"], (0.0, cut), "almost all macroscopic particles broken",
+              f"largest fragment < {fmt(cut)} of a small cluster"))
+    for log_rate, allowed, words, paper_text in cases:
+        runs = next((rs for lr, rs in study.by_rate.items() if abs(lr - log_rate) < 1e-9), [])
+        runs = [r for r in runs if small_cluster(r)]
+        values = [np.interp(strain, r.column("gamma"), r.column("largest_fragment")) / small_cluster(r)
+                  for r in runs if r.column("gamma")[-1] >= strain - 0.5 * r.record_interval]
+        e = estimates.estimate_over_runs(values)
+        interval = e.interval()
+        if not runs:
+            v, ours = NOT_MEASURED + f" (no run at {rate_text(log_rate)})", "no run"
+        elif not values:
+            v, ours = NOT_MEASURED + f" (gamma = {fmt(strain)} not reached)", "not reached"
+        else:
+            v = verdict(e.value, interval, allowed)
+            ours = (f"largest fragment at gamma = {fmt(strain)} over the small cluster's {small_cluster(runs[0])} "
+                    f"disks: {fmt(e.value)} ± {fmt(e.stderr, 2)} (SE over {e.n} runs), {fmt_interval(interval)}")
+        rows.append(Claim("fig2", f"Fig. 2: {words} ({rate_text(log_rate)}, gamma = {fmt(strain)})", paper_text,
+                          allowed, e.value, interval, ours, runs_text(runs) if runs else "-", v, log_rate,
+                          strain=strain))
+    return rows
+
+
 # ---------------------------------------------------------------- like-for-like readings
 
 @dataclass
@@ -331,8 +398,8 @@ def compute_claims(study, n_boot=estimates.N_BOOTSTRAP, readings=None):
     measurements = readings.figures_beta
     alpha_rows, alpha_note = claim_alpha(study, readings)
     rows = (claim_initial_size(study) + claim_onset(study, measurements) + claim_beta(study, measurements)
-            + alpha_rows + claim_stress_strain(study) + claim_stress_rate(study)
-            + claim_onset_like_for_like(study, readings) + claim_beta_like_for_like(study, readings)
+            + alpha_rows + claim_stress_strain(study) + claim_stress_rate(study) + claim_kinetic(study)
+            + claim_fig2(study) + claim_onset_like_for_like(study, readings) + claim_beta_like_for_like(study, readings)
             + claim_alpha_like_for_like(study, readings))
     return rows, [n for n in (alpha_note,) if n]
 
