@@ -38,6 +38,7 @@ PAPER = {
              "quote": "When the shear rate is small (gamma_dot* = 1.0 x 10^-4) ... there exist both large and "
                       "small particles after a sufficiently large shear strain. On the other hand, when the shear "
                       "rate is large (gamma_dot* = 1.0 x 10^-3), almost all macroscopic particles are broken"},
+    "non_crushable": {"quote": "After large shear strain, the system behaves as non-crushable granular materials."},
     "stress_rate": {"value": 2.0, "strains": (0.5, 5.0),
                     "quote": "When the applied shear strain is small, the shear stress shows a weak "
                              "dependence on the shear rate ..., whose shear rate dependence is much "
@@ -53,6 +54,11 @@ TOLERANCES = {
     "much_weaker": 0.5,      # "much weaker than Bagnold": |slope| at most half of 2
     "much_smaller": 0.2,     # "much smaller than its collisional contribution": kinetic / collisional at most 1/5
     "broken": 0.5,           # a macroscopic particle "broken": no fragment of it keeps half of a small cluster
+    # "behaves as non-crushable granular materials" (constant pressure, postproc/studies/pressure.py): the
+    # fragmented system's mu within this fraction of the plain disks' at the same P and I, and its phi within
+    # "behaves_as_phi" (the plain disks' own mu(I) spans 0.27-0.48 and phi 0.82-0.75 over I 1e-3..0.24)
+    "behaves_as_mu": 0.10,
+    "behaves_as_phi": 0.01,
 }
 
 AGREES, DISAGREES, INCONCLUSIVE, NOT_MEASURED = "agrees", "disagrees", "inconclusive", "not yet measured"

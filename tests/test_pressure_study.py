@@ -20,7 +20,7 @@ ROWS = 201
 
 
 def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01, gamma_max=5.0, mu_offset=0.0,
-              material_file="materials/paper.toml", dt=0.1):
+              material_file="materials/paper.toml", dt=0.1, variant="plain_disks", consolidation=None):
     """A finished plain-disk run at constant pressure whose mu and phi follow the known lines at its I
     (times a per-row noise), with -Pxy drifting by `drift` x mu over the run and <Pyy> = pressure_factor x P;
     mu_offset shifts mu (an arm's change), material_file and dt are what its run.json says."""
@@ -37,7 +37,9 @@ def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01,
                    Pyy=pyy * np.ones(ROWS), Pxy=-mu * pyy, fragments=1500 * np.ones(ROWS),
                    mean_fragment_size=np.ones(ROWS), largest_fragment=np.ones(ROWS), mu=mu, phi=phi,
                    inertial_number=rate * material.inertial_time(P) * np.ones(ROWS))
-    folder = study / f"demo_rate{log_rate:g}_seed{seed:02d}_plain_disks_dt{dt:g}_p0.001_{Path(material_file).stem}_affine"
+    if variant != "plain_disks":  # clusters breaking: <k> from 375 down to 2 over the run
+        columns["mean_fragment_size"] = 2.0 + 373.0 * np.exp(-gamma)
+    folder = study / f"demo_rate{log_rate:g}_seed{seed:02d}_{variant}_dt{dt:g}_p0.001_{Path(material_file).stem}_affine"
     files = RunFolder(folder)
     folder.mkdir(parents=True)
     lines = [",".join(columns)] + [",".join(repr(float(columns[c][i])) for c in columns) for i in range(ROWS)]
@@ -45,11 +47,12 @@ def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01,
     values = {k: v for k, v in material.as_dict().items() if k != "source"}
     files.run_json.write_text(json.dumps({
         "config": {"scene": f"scenes/demo_seed{seed:02d}.npz", "shear_rate": rate, "gamma_max": gamma_max,
-                   "output": str(folder), "seed": seed, "material": material_file, "variant": "plain_disks",
+                   "output": str(folder), "seed": seed, "material": material_file, "variant": variant,
                    "dt": dt, "start": "affine", "record_interval": gamma_max / (ROWS - 1), "snapshot_strains": [],
                    "pressure": P},
         "physics": {"material": values}, "seed": seed, "status": "finished", "steps_total": ROWS - 1,
-        "steps_done": ROWS - 1, "gamma_reached": gamma_max, "wall_time_s": 1.0}))
+        "steps_done": ROWS - 1, "gamma_reached": gamma_max, "wall_time_s": 1.0,
+        **({} if consolidation is None else {"consolidation": consolidation})}))
     return folder
 
 
@@ -130,3 +133,25 @@ def test_an_arm_that_shifts_mu_is_found_and_one_that_does_not_is_not(anchor, tmp
     verdicts = [line for line in text.splitlines() if line.startswith("- ")]
     assert any(line.startswith("- material anchor_mu04:") and "moves it by" in line for line in verdicts), verdicts
     assert any(line.startswith("- dt 0.05:") and "no change beyond" in line for line in verdicts), verdicts
+
+
+CONSOLIDATED = {"bonds_before": 2736, "bonds_after": 2052, "strain_yy": -0.2, "phi": 0.8, "time": 2e4}
+
+
+@pytest.mark.parametrize("offset, expected", [(0.004, "agrees"), (0.1, "disagrees")])
+def test_the_crushed_system_against_the_plain_disks_gets_its_verdict(tmp_path, offset, expected):
+    """Crushable runs (frictvisco) beside plain disks at the same P and two rates, four seeds: mu 0.004
+    above the plain disks' (within 10 % of mu ~0.25, its interval too) agrees; 0.1 above disagrees. The
+    consolidation's bonds lost (25 %) and <k>/<k>(0) along the strain are read from the runs."""
+    study = tmp_path / pressure.CRUSHABLE_STUDY
+    for log_rate in (-3.0, -2.0):
+        for seed in range(4):
+            write_run(study, log_rate, seed)
+            write_run(study, log_rate, seed, mu_offset=offset, variant=pressure.CRUSHABLE, consolidation=CONSOLIDATED)
+    data = pressure.measure_crushable(study)
+    assert [v["verdict"] for v in data["verdicts"]] == [expected, expected]
+    crushed = [c for c in data["cells"] if c["variant"] == pressure.CRUSHABLE]
+    assert all(c["consolidation"]["bonds_lost"]["mean"] == pytest.approx(0.25) for c in crushed)
+    assert crushed[0]["along"]["5"]["k_ratio"]["mean"] == pytest.approx((2 + 373 * math.exp(-5)) / 375, rel=1e-3)
+    text = "\n".join(pressure.crushable_text({"crushable": data}))
+    assert "## Crushable clusters at constant pressure" in text and expected in text

@@ -27,6 +27,7 @@ from materials import params
 from postproc import cli
 from postproc.base import paths
 from postproc.ensemble import mean_and_sem
+from postproc.paper import AGREES, DISAGREES, INCONCLUSIVE, PAPER, TOLERANCES
 from postproc.published_rheology import DA_CRUZ, GDR_MIDI, PUBLISHED, SOURCES
 from postproc.runs import open_study
 from postproc.text import fmt, link, rate_text, table
@@ -34,6 +35,8 @@ from postproc.text import fmt, link, rate_text, table
 NAME = "pressure"
 ANCHOR = "pressure_anchor"
 ARMS = "pressure_anchor_arms"
+CRUSHABLE_STUDY = "pressure_crushable"
+CRUSHABLE = "frictvisco"  # today's model, the crushable clusters the plain disks are set beside
 PLAIN = "plain_disks"
 WINDOW = 0.5          # the steady window: the last half of each run's strain
 # Steady: the window's two halves differ by less than the 95 % two-sided t interval of the difference over
@@ -121,7 +124,7 @@ def published_value(name, key):
     return entry["value"]
 
 
-def measure(anchor_dir, arms_dir=None):
+def measure(anchor_dir, arms_dir=None, crushable_dir=None):
     study = open_study(anchor_dir, finished_only=True)
     plain = [r for r in study.used if r.config.get("variant") == PLAIN and float(r.config.get("pressure", 0)) > 0]
     by_rate = {}
@@ -137,7 +140,8 @@ def measure(anchor_dir, arms_dir=None):
     return {"study": anchor_dir.name, "cells": cells, "fits": fits, "mu_p": mu_p, "published": published,
             "sources": {k: SOURCES[k]["citation"] for k in (DA_CRUZ, GDR_MIDI)},
             "window": WINDOW, "steady_level": STEADY_LEVEL, "steady_tolerance": STEADY_TOLERANCE, "held": HELD,
-            "arms": measure_arms(arms_dir, cells, settings(plain[0])) if arms_dir is not None and plain else None}
+            "arms": measure_arms(arms_dir, cells, settings(plain[0])) if arms_dir is not None and plain else None,
+            "crushable": measure_crushable(crushable_dir) if crushable_dir is not None else None}
 
 
 def settings(run):
@@ -241,6 +245,143 @@ def direction_text(data):
 SIGNIFICANT = 2.0  # an arm moves a reading where the change exceeds this many combined standard errors
 
 
+# ---------------------------------------------------------------- crushable clusters (pressure_crushable)
+
+STRAINS = (0.1, 0.5, 1.0, 5.0)  # where the report reads <k>/<k>(0), mu and phi along the strain
+
+
+def consolidation_reading(runs):
+    """The consolidation's bonds lost (a fraction of those before), its height strain and final phi,
+    mean +- SE over runs (None for runs that did not consolidate)."""
+    records = [r.info.get("consolidation") for r in runs]
+    if not all(records):
+        return None
+    return {"bonds_lost": mean_se([1.0 - c["bonds_after"] / c["bonds_before"] for c in records]),
+            "strain_yy": mean_se([c["strain_yy"] for c in records]), "phi": mean_se([c["phi"] for c in records]),
+            "time": mean_se([c["time"] for c in records])}
+
+
+def along_strain(runs):
+    """<k>/<k>(0), mu and phi at STRAINS (each run's nearest row), mean +- SE; a strain some run does not
+    reach is left out."""
+    out = {}
+    for strain in STRAINS:
+        reached = [r for r in runs if r.gamma_end >= strain - 0.5 * r.record_interval]
+        if len(reached) < len(runs):
+            continue
+        rows = [int(np.argmin(np.abs(r.column("gamma") - strain))) for r in reached]
+        k = [r.column("mean_fragment_size")[i] / r.column("mean_fragment_size")[0] for r, i in zip(reached, rows)]
+        out[fmt(strain)] = {"k_ratio": mean_se(k), "mu": mean_se([r.column("mu")[i] for r, i in zip(reached, rows)]),
+                            "phi": mean_se([r.column("phi")[i] for r, i in zip(reached, rows)])}
+    return out
+
+
+def crushable_cells(study_dir):
+    """One cell per variant, pressure and rate: the steady reading (run_reading), the consolidation and the
+    readings along the strain."""
+    study = open_study(study_dir, finished_only=True)
+    groups = {}
+    for run in study.used:
+        groups.setdefault((run.config["variant"], float(run.config["pressure"]), run.log_rate), []).append(run)
+    cells = []
+    for (variant, pressure, log_rate), runs in sorted(groups.items()):
+        c = cell(log_rate, runs)
+        material = params.material_of(runs[0].info["physics"]["material"])
+        c.update(variant=variant, strength=pressure * material.diameter_small / material.Fn0,
+                 stiffness=material.kn / pressure, consolidation=consolidation_reading(runs),
+                 along=along_strain(runs))
+        cells.append(c)
+    return cells
+
+
+def non_crushable_verdicts(cells, crushable, reference):
+    """Per pressure and rate where both ran: the crushable cell's steady mu and phi against the reference's
+    (plain disks), their differences and the verdict on "behaves as non-crushable": agrees where both
+    differences' 95 % intervals lie within the tolerances (TOLERANCES behaves_as_*), disagrees where
+    either lies wholly outside, else inconclusive."""
+    index = {(c["variant"], c["pressure"], c["log_rate"]): c for c in cells}
+    out = []
+    for (variant, pressure, log_rate), c in sorted(index.items()):
+        ref = index.get((reference, pressure, log_rate))
+        if variant != crushable or ref is None:
+            continue
+        dof = min(c["runs"], ref["runs"]) - 1
+        q = float(stats.t.ppf(0.975, dof)) if dof >= 1 else math.nan
+        verdicts, diffs = [], {}
+        for key, tolerance in (("mu", TOLERANCES["behaves_as_mu"] * ref["mu"]["mean"]),
+                               ("phi", TOLERANCES["behaves_as_phi"])):
+            d = difference(c[key], ref[key])
+            low, high = d["mean"] - q * d["se"], d["mean"] + q * d["se"]
+            diffs[key] = dict(d, interval=[low, high], tolerance=tolerance)
+            verdicts.append(AGREES if -tolerance <= low and high <= tolerance else
+                            DISAGREES if high < -tolerance or low > tolerance else INCONCLUSIVE)
+        verdict = (AGREES if all(v == AGREES for v in verdicts) else
+                   DISAGREES if DISAGREES in verdicts else INCONCLUSIVE)
+        out.append({"pressure": pressure, "log_rate": log_rate, "I": c["I"], "gamma_end": min(c["gamma_end"], ref["gamma_end"]),
+                    "k_ratio_end": c["along"].get(fmt(STRAINS[-1]), {}).get("k_ratio"),
+                    "diff": diffs, "verdict": verdict})
+    return out
+
+
+def measure_crushable(study_dir, crushable=CRUSHABLE):
+    cells = crushable_cells(study_dir)
+    return {"study": study_dir.name, "cells": cells, "verdicts": non_crushable_verdicts(cells, crushable, PLAIN),
+            "quote": PAPER["non_crushable"]["quote"], "tolerances": {k: TOLERANCES[k] for k in
+                                                                     ("behaves_as_mu", "behaves_as_phi")}}
+
+
+def crushable_rows(data):
+    rows = []
+    for c in data["cells"]:
+        cons = c["consolidation"]
+        at_end = c["along"].get(fmt(STRAINS[-1]), {})
+        rows.append([c["variant"], fmt(c["pressure"]), fmt(c["strength"], 2), fmt(c["stiffness"], 3),
+                     rate_text(c["log_rate"]), estimate_text(c["I"]["mean"], c["I"]["se"]),
+                     estimate_text(cons["bonds_lost"]["mean"], cons["bonds_lost"]["se"]) if cons else "-",
+                     estimate_text(at_end["k_ratio"]["mean"], at_end["k_ratio"]["se"]) if at_end else "-",
+                     estimate_text(c["mu"]["mean"], c["mu"]["se"]), estimate_text(c["phi"]["mean"], c["phi"]["se"]),
+                     str(c["runs"]), fmt(c["gamma_end"], 2)])
+    return rows
+
+
+def along_rows(data):
+    rows = []
+    for c in data["cells"]:
+        for strain, r in c["along"].items():
+            rows.append([c["variant"], fmt(c["pressure"]), rate_text(c["log_rate"]), strain,
+                         estimate_text(r["k_ratio"]["mean"], r["k_ratio"]["se"]),
+                         estimate_text(r["mu"]["mean"], r["mu"]["se"]), estimate_text(r["phi"]["mean"], r["phi"]["se"])])
+    return rows
+
+
+def verdict_rows(data):
+    return [[fmt(v["pressure"]), rate_text(v["log_rate"]), estimate_text(v["I"]["mean"], v["I"]["se"]),
+             estimate_text(v["diff"]["mu"]["mean"], v["diff"]["mu"]["se"]) + f" (within +-{fmt(v['diff']['mu']['tolerance'], 2)})",
+             estimate_text(v["diff"]["phi"]["mean"], v["diff"]["phi"]["se"]) + f" (within +-{fmt(v['diff']['phi']['tolerance'], 2)})",
+             v["verdict"]] for v in data["verdicts"]]
+
+
+def crushable_text(data):
+    crush = data.get("crushable")
+    if not crush:
+        return []
+    tol = crush["tolerances"]
+    return ["## Crushable clusters at constant pressure", "",
+            f"Study {crush['study']}. Per cell (model, P, rate): P d / Fn0 (the strength number) and kn / P, I at the "
+            "pressure carried, the bonds the consolidation broke (a fraction of those before it), <k>/<k>(0) at "
+            f"gamma {fmt(STRAINS[-1])}, and mu and phi over the last {fmt(100 * WINDOW, 2)} % of the strain; mean +- "
+            "standard error over seeds.", "",
+            table(["model", "P", "P d / Fn0", "kn / P", "gamma_dot*", "I", "bonds lost consolidating",
+                   f"<k>/<k>(0) at {fmt(STRAINS[-1])}", "mu", "phi", "runs", "to gamma"], crushable_rows(crush)), "",
+            "Along the strain (each run's nearest row):", "",
+            table(["model", "P", "gamma_dot*", "gamma", "<k>/<k>(0)", "mu", "phi"], along_rows(crush)), "",
+            f"The paper: \"{crush['quote']}\" Read as: the crushable system's steady mu within "
+            f"{fmt(100 * tol['behaves_as_mu'], 2)} % of the plain disks' at the same P and rate, and its phi within "
+            f"{fmt(tol['behaves_as_phi'])} (postproc/paper.py), both differences' 95 % intervals inside (agrees), "
+            "either wholly outside (disagrees), else inconclusive.", "",
+            table(["P", "gamma_dot*", "I", "mu - plain disks'", "phi - plain disks'", "verdict"], verdict_rows(crush)), ""]
+
+
 def arm_rows(arms):
     rows = []
     for arm in arms["arms"]:
@@ -309,7 +450,7 @@ def report_text(data, figures, output):
         "published values are quoted with their places in postproc/published_rheology.py.", "",
         table(["law", "set", "mu_min or phi_max", "b or a", "published I range"], fit_rows(data)), "",
         direction_text(data), "",
-        f"![mu(I) and phi(I)]({link(png, output)})", "", *arms_text(data)])
+        f"![mu(I) and phi(I)]({link(png, output)})", "", *arms_text(data), *crushable_text(data)])
 
 
 def main(argv=None):
@@ -325,7 +466,8 @@ def main(argv=None):
     if anchor is None or not anchor.is_dir():
         raise SystemExit(f"{NAME}: no {ANCHOR} folder among {', '.join(map(str, folders))} (make study-pressure)")
     arms = next((f for f in folders if f.name == ARMS and f.is_dir()), None)
-    cli.write_result_and_report(NAME, measure(anchor, arms), args.figures, args.output, report_text)
+    crushable = next((f for f in folders if f.name == CRUSHABLE_STUDY and f.is_dir()), None)
+    cli.write_result_and_report(NAME, measure(anchor, arms, crushable), args.figures, args.output, report_text)
     return 0
 
 
