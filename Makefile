@@ -236,8 +236,8 @@ study-slow: have-yade ## the paper's slow rates at scale: lite and the paper sce
 	  $(PYTHON) -m postproc.study $$study --archive || exit 1; done
 
 # Shear at constant pressure: the plain-disk mu(I) anchor (the crushable cases to come beside it).
-PRESSURE_STUDIES = pressure_anchor
-study-pressure: have-yade ## constant pressure: plain disks' mu(I), phi(I) against da Cruz 2005 and GDR MiDi 2004; plans first, resumes from results/ -> reports/pressure.md
+PRESSURE_STUDIES = pressure_anchor pressure_anchor_arms pressure_crushable
+study-pressure: have-yade ## constant pressure: plain disks' mu(I), phi(I) against da Cruz 2005 and GDR MiDi 2004, what sets mu_min, crushable clusters; plans first, resumes from results/ -> reports/pressure.md
 	for study in $(PRESSURE_STUDIES); do \
 	  $(call UNPACK_IF_ARCHIVED,$$study); \
 	  $(MAKE) --no-print-directory plan TABLE=materials/sweeps/$$study.table; \

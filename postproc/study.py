@@ -37,7 +37,9 @@ def steps(study, archive=False, only=STEPS):
     """[(step, command)] of a study, in order; commands are argv lists run from the repository root."""
     kind_name = registry.kind_of(study)
     kind = registry.KINDS[kind_name]
-    source = [f"{'results' if archive else 'runs'}/{name}" for name in folders(study)]
+    root = "results" if archive else "runs"
+    source = [f"{root}/{name}" for name in folders(study)] + [
+        f"{root}/{name}" for name in kind.optional if (paths.ROOT / root / name).is_dir()]
     planned = ([("measure", kind.measure)] if kind.measure else []) + [("figures", m) for m in kind.figures]
     # a figure of a study that reads other folders draws from the study's json alone
     commands = [(step, [sys.executable, "-m", module, *(source if step == "measure" or not kind.reads else []),

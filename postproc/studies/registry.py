@@ -18,6 +18,7 @@ class Kind:
     report: bool = True   # postproc.report writes reports/<study>.md (else the measure step does)
     runs: bool = True     # reads a study folder (runs/<study> or results/<study>); else its own archive
     reads: tuple = ()     # the study folders it reads where they are not its own name's (runs/ or results/)
+    optional: tuple = ()  # more folders it reads where they exist
 
 
 KINDS = {
@@ -33,7 +34,7 @@ KINDS = {
     "paper_scene": Kind("postproc.studies.paper_scene", ("postproc.figures.paper_scene",), report=False, runs=False),
     # constant pressure: the plain-disk anchor's folder (the crushable cases' to come beside it)
     "pressure": Kind("postproc.studies.pressure", ("postproc.figures.pressure",), report=False,
-                     reads=("pressure_anchor",)),
+                     reads=("pressure_anchor",), optional=("pressure_anchor_arms", "pressure_crushable")),
 }
 
 # (study name pattern, kind), first match wins
