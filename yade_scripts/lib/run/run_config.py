@@ -416,22 +416,35 @@ def load_run_config(path):
     return RunConfig(**merged)
 
 
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _switched_on(path, data, merged, key, off, keys, wrong, other_only):
+    """A mode's switch: key is off or a number > 0 (else refused with `wrong`); with it off, the mode's
+    other keys are refused (`other_only`). Returns whether the mode is on."""
+    value = merged[key]
+    if not _is_number(value) or value < 0:
+        _fail(path, key, value, wrong)
+    merged[key] = float(value)
+    if value == off:
+        given = [k for k in keys if k in data and k != key]
+        if given:
+            _fail(path, given[0], data[given[0]], other_only)
+        return False
+    return True
+
+
 def _check_pressure_keys(path, data, merged, material):
     """pressure: CONSTANT_VOLUME or > 0; the servo's keys only with a pressure, each in range;
     the servo's response time longer than its update interval (at least one step)."""
-    pressure = merged["pressure"]
-    if not isinstance(pressure, (int, float)) or isinstance(pressure, bool) or not math.isfinite(pressure) \
-            or pressure < 0:
-        _fail(path, "pressure", pressure, f"must be a positive number (kn), or {CONSTANT_VOLUME:g} for constant volume")
-    merged["pressure"] = float(pressure)
-    if pressure == CONSTANT_VOLUME:
-        given = [key for key in PRESSURE_KEYS if key in data and key != "pressure"]
-        if given:
-            _fail(path, given[0], data[given[0]], "is a key of constant-pressure runs only (set pressure > 0)")
+    if not _switched_on(path, data, merged, "pressure", CONSTANT_VOLUME, PRESSURE_KEYS,
+                        f"must be a positive number (kn), or {CONSTANT_VOLUME:g} for constant volume",
+                        "is a key of constant-pressure runs only (set pressure > 0)"):
         return
     for key in ("servo_response", "max_height_ratio"):
         value = merged[key]
-        if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value) or value <= 0:
+        if not _is_number(value) or value <= 0:
             _fail(path, key, value, "must be a positive number")
         merged[key] = float(value)
     if merged["max_height_ratio"] <= 1:
@@ -452,22 +465,16 @@ def _check_consolidation_keys(path, data, merged):
     """consolidation_rate: NO_CONSOLIDATION or > 0; its two other keys only with it, each in range; its
     packing starts at rest or affine (a rigid-cluster start reads the scene's cluster centres, which the
     consolidation has moved)."""
-    rate = merged["consolidation_rate"]
-    if not isinstance(rate, (int, float)) or isinstance(rate, bool) or not math.isfinite(rate) or rate < 0:
-        _fail(path, "consolidation_rate", rate,
-              f"must be a positive strain rate (1/t0), or {NO_CONSOLIDATION:g} for none")
-    merged["consolidation_rate"] = float(rate)
-    if rate == NO_CONSOLIDATION:
-        given = [key for key in CONSOLIDATION_KEYS if key in data and key != "consolidation_rate"]
-        if given:
-            _fail(path, given[0], data[given[0]], "is a key of consolidated runs only (set consolidation_rate > 0)")
+    if not _switched_on(path, data, merged, "consolidation_rate", NO_CONSOLIDATION, CONSOLIDATION_KEYS,
+                        f"must be a positive strain rate (1/t0), or {NO_CONSOLIDATION:g} for none",
+                        "is a key of consolidated runs only (set consolidation_rate > 0)"):
         return
     hold = merged["consolidation_hold"]
-    if not isinstance(hold, (int, float)) or isinstance(hold, bool) or not math.isfinite(hold) or hold < 1:
+    if not _is_number(hold) or hold < 1:
         _fail(path, "consolidation_hold", hold, "must be a number >= 1 (inertial times)")
     merged["consolidation_hold"] = float(hold)
     tolerance = merged["consolidation_tolerance"]
-    if not isinstance(tolerance, (int, float)) or isinstance(tolerance, bool) or not 0 < tolerance < 1:
+    if not _is_number(tolerance) or not 0 < tolerance < 1:
         _fail(path, "consolidation_tolerance", tolerance, "must be a number in (0, 1) (a fraction of pressure)")
     merged["consolidation_tolerance"] = float(tolerance)
     if merged["start"] == "rigid_clusters":
