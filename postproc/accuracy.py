@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from postproc import estimates
+from postproc.paper import PAPER
 from postproc.powerlaw import bootstrap_exponent
 from postproc.text import fmt
 
@@ -26,10 +27,13 @@ OBSERVABLES = ("ln_k", "shear_stress", "alpha", "bond_onset")
 # The time-step studies also judge the readings made of <k> early in a run (the claims' "<k> starts
 # to fall" and the strain where it halves), which the means from GAMMA_FROM and the bond onset do
 # not see: a larger dt chips disks off in the first records (make study-dt-switch).
-K_READINGS = ("k_onset", "k_half")
+# and the claims tables' two other readings: the kinetic share of -Pxy and the largest fragment at
+# Fig. 2's strain (postproc/studies/claims.py).
+K_READINGS = ("k_onset", "k_half", "kinetic_ratio", "largest_fragment")
 TIME_STEP_OBSERVABLES = OBSERVABLES + K_READINGS
 TEXT_LABELS = {"ln_k": "ln<k>", "shear_stress": "-Pxy", "alpha": "alpha", "bond_onset": "bond onset",
-               "k_onset": "<k> below 90 %", "k_half": "<k> halved"}
+               "k_onset": "<k> below 90 %", "k_half": "<k> halved", "kinetic_ratio": "kinetic / collisional -Pxy",
+               "largest_fragment": "largest fragment at gamma 1"}
 K_HALF_FRACTION = 0.5
 # A difference below this fraction of the values compared is round-off, and counts as none: the
 # same record row's strain, step * dt * rate, differs in its last digits between time steps.
@@ -74,8 +78,21 @@ def horizon_of(runs):
 PER_RUN = {"ln_k": lambda r, h: transient_mean(r, np.log(estimates.mean_fragment_size(r)), gamma_to=h),
            "shear_stress": lambda r, h: transient_mean(r, estimates.shear_stress(r), gamma_to=h),
            "bond_onset": bond_onset}
+def kinetic_ratio(run, horizon=math.inf):
+    """<Pxy kinetic> / <Pxy - Pxy kinetic> from GAMMA_FROM to the horizon (the claims' kinetic reading)."""
+    kinetic = transient_mean(run, run.column("Pxy_kinetic"), gamma_to=horizon)
+    return kinetic / (transient_mean(run, run.column("Pxy"), gamma_to=horizon) - kinetic)
+
+
+def largest_fragment(run, horizon=math.inf):
+    """The largest fragment (disks) at Fig. 2's strain, or at the horizon where that comes first."""
+    strain = min(PAPER["fig2"]["strain"], horizon, run.gamma_end)
+    return float(np.interp(strain, run.column("gamma"), run.column("largest_fragment")))
+
+
 K_PER_RUN = {"k_onset": lambda r, h: k_crossing(r, estimates.ONSET_FRACTION, h),
-             "k_half": lambda r, h: k_crossing(r, K_HALF_FRACTION, h)}
+             "k_half": lambda r, h: k_crossing(r, K_HALF_FRACTION, h),
+             "kinetic_ratio": kinetic_ratio, "largest_fragment": largest_fragment}
 
 
 def alpha_at_last_snapshot(runs, horizon=math.inf):
