@@ -153,5 +153,9 @@ def test_the_crushed_system_against_the_plain_disks_gets_its_verdict(tmp_path, o
     crushed = [c for c in data["cells"] if c["variant"] == pressure.CRUSHABLE]
     assert all(c["consolidation"]["bonds_lost"]["mean"] == pytest.approx(0.25) for c in crushed)
     assert crushed[0]["along"]["5"]["k_ratio"]["mean"] == pytest.approx((2 + 373 * math.exp(-5)) / 375, rel=1e-3)
-    text = "\n".join(pressure.crushable_text({"crushable": data}))
+    text = "\n".join(pressure.crushable_text({"crushable": data}, tmp_path, tmp_path / "pressure.md"))
     assert "## Crushable clusters at constant pressure" in text and expected in text
+    curve = crushed[0]["curves"]
+    assert len(curve["gamma"]) == len(curve["k_ratio"]) >= 40 and curve["k_ratio"][0] > curve["k_ratio"][-1]
+    figure.draw_crushable({"crushable": data}, tmp_path)
+    assert (tmp_path / "pressure_crushable.png").is_file()

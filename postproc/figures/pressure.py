@@ -4,14 +4,15 @@ Draws figures/pressure/pressure.json (python3 -m postproc.studies.pressure write
 phi(I) of the plain disks, mean +- standard error over seeds per rate (open: a cell whose window is
 not steady), beside the published linear laws drawn from their constants
 (postproc/published_rheology.py): solid over the I range they are stated for, dotted beyond it.
-Writes figures/pressure/pressure.png|pdf.
+Writes figures/pressure/pressure.png|pdf; with the crushable cells, pressure_crushable.png|pdf
+(<k>/<k>(0), mu and phi against the strain).
 """
 import numpy as np
 
 from postproc import plotting
 from postproc.figures import common
 from postproc.published_rheology import PUBLISHED, mu_linear, phi_linear
-from postproc.studies.pressure import MU_REFERENCE, NAME, PHI_REFERENCES, result_file
+from postproc.studies.pressure import CURVE_BLOCK, MU_REFERENCE, NAME, PHI_REFERENCES, result_file
 
 LINE_STYLES = dict(zip(PHI_REFERENCES, ("tab:red", "tab:purple")))
 
@@ -47,8 +48,35 @@ def draw(data, figures):
     return plotting.save(fig, figures / NAME)
 
 
+def draw_crushable(data, figures):
+    """<k>/<k>(0), mu and phi against the strain per crushable-study cell (pressure_crushable)."""
+    cells = data["crushable"]["cells"]
+    fig, axes = plotting.plt.subplots(1, 3, figsize=(14, 4.2))
+    for c in cells:
+        label = f"{c['variant']}, P d/Fn0 {c['strength']:.2g}, I {c['I']['mean']:.2g}"
+        style = "-" if c["variant"] != "plain_disks" else ":"
+        for ax, key in zip(axes, ("k_ratio", "mu", "phi")):
+            ax.plot(c["curves"]["gamma"], c["curves"][key], ls=style, lw=1.2, label=label)
+    for ax, label in zip(axes, ("<k> / <k>(0)", "mu = -Pxy / Pyy", "phi")):
+        ax.set_xlabel("gamma")
+        ax.set_ylabel(label)
+    axes[0].set_yscale("log")
+    axes[0].legend(fontsize=6)
+    common.add_caption(fig, "Crushable clusters at constant pressure (solid) and plain disks on the same cells "
+                            f"(dotted): means over seeds in blocks of {CURVE_BLOCK:g} in gamma")
+    return plotting.save(fig, figures / "pressure_crushable")
+
+
+def draw_all(data, figures):
+    paths = draw(data, figures)
+    if data.get("crushable"):
+        draw_crushable(data, figures)
+    return paths
+
+
 def main(argv=None):
-    return common.json_figure_main(argv, __doc__.splitlines()[0], NAME, result_file, "postproc.studies.pressure", draw)
+    return common.json_figure_main(argv, __doc__.splitlines()[0], NAME, result_file, "postproc.studies.pressure",
+                                   draw_all)
 
 
 if __name__ == "__main__":

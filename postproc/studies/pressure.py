@@ -24,7 +24,7 @@ import numpy as np
 from scipy import stats
 
 from materials import params
-from postproc import cli
+from postproc import cli, estimates
 from postproc.base import paths
 from postproc.ensemble import mean_and_sem
 from postproc.paper import AGREES, DISAGREES, INCONCLUSIVE, PAPER, TOLERANCES
@@ -248,6 +248,20 @@ SIGNIFICANT = 2.0  # an arm moves a reading where the change exceeds this many c
 # ---------------------------------------------------------------- crushable clusters (pressure_crushable)
 
 STRAINS = (0.1, 0.5, 1.0, 5.0)  # where the report reads <k>/<k>(0), mu and phi along the strain
+CURVE_BLOCK = 0.1  # the figure's curves: means over strain blocks this wide
+
+
+def curves(runs):
+    """<k>/<k>(0), mu and phi against the strain: the runs' mean over blocks of CURVE_BLOCK on the strains
+    all of them reach (the figure's lines)."""
+    out = {}
+    for key, quantity in (("k_ratio", lambda r: r.column("mean_fragment_size") / r.column("mean_fragment_size")[0]),
+                          ("mu", lambda r: r.column("mu")), ("phi", lambda r: r.column("phi"))):
+        curve = estimates.ensemble(runs, quantity)
+        centres, means = estimates.block_average(curve.gamma, curve.mean, CURVE_BLOCK)
+        out[key] = means.tolist()
+    out["gamma"] = centres.tolist()
+    return out
 
 
 def consolidation_reading(runs):
@@ -289,7 +303,7 @@ def crushable_cells(study_dir):
         material = params.material_of(runs[0].info["physics"]["material"])
         c.update(variant=variant, strength=pressure * material.diameter_small / material.Fn0,
                  stiffness=material.kn / pressure, consolidation=consolidation_reading(runs),
-                 along=along_strain(runs))
+                 along=along_strain(runs), curves=curves(runs))
         cells.append(c)
     return cells
 
@@ -361,7 +375,7 @@ def verdict_rows(data):
              v["verdict"]] for v in data["verdicts"]]
 
 
-def crushable_text(data):
+def crushable_text(data, figures, output):
     crush = data.get("crushable")
     if not crush:
         return []
@@ -379,7 +393,8 @@ def crushable_text(data):
             f"{fmt(100 * tol['behaves_as_mu'], 2)} % of the plain disks' at the same P and rate, and its phi within "
             f"{fmt(tol['behaves_as_phi'])} (postproc/paper.py), both differences' 95 % intervals inside (agrees), "
             "either wholly outside (disagrees), else inconclusive.", "",
-            table(["P", "gamma_dot*", "I", "mu - plain disks'", "phi - plain disks'", "verdict"], verdict_rows(crush)), ""]
+            table(["P", "gamma_dot*", "I", "mu - plain disks'", "phi - plain disks'", "verdict"], verdict_rows(crush)), "",
+            f"![<k>, mu and phi against the strain]({link(figures / 'pressure_crushable.png', output)})", ""]
 
 
 def arm_rows(arms):
@@ -450,7 +465,7 @@ def report_text(data, figures, output):
         "published values are quoted with their places in postproc/published_rheology.py.", "",
         table(["law", "set", "mu_min or phi_max", "b or a", "published I range"], fit_rows(data)), "",
         direction_text(data), "",
-        f"![mu(I) and phi(I)]({link(png, output)})", "", *arms_text(data), *crushable_text(data)])
+        f"![mu(I) and phi(I)]({link(png, output)})", "", *arms_text(data), *crushable_text(data, figures, output)])
 
 
 def main(argv=None):
