@@ -23,6 +23,7 @@ run killed while consolidating has no checkpoint yet and starts again from the
 scene: the consolidation is deterministic, so the run is the same.
 """
 import math
+import time
 
 from yade import Omega
 
@@ -52,6 +53,7 @@ def consolidate(run):
     start_iter, start_time, start_height = O.iter, O.time, cell_height(servo.width)
     bonds_before = len(registry.bonds)
     rows, within = [], 0
+    last_progress = time.time()
     while within < hold_rows:
         if O.iter - start_iter >= most_steps:
             raise ConsolidationError(
@@ -75,6 +77,11 @@ def consolidate(run):
                      len(registry.bonds), kinetic, O.cell.velGrad[1, 1]])
         servo.refresh_stiffness(registry.bonds)
         within = within + 1 if abs(pyy - config.pressure) <= config.consolidation_tolerance * config.pressure else 0
+        if time.time() - last_progress >= config.progress_interval_s:
+            last_progress = time.time()
+            print(f"{run.out.name}: consolidating, {O.time - start_time:.0f} t0 ({rows[-1][2] / start_height:.3f} of "
+                  f"its height), Pyy/P {pyy / config.pressure:.3f}, phi {rows[-1][3]:.3f}, {len(registry.bonds)} "
+                  f"bonds, held {within} of {hold_rows} t_i", file=run.log, flush=True)
     servo.shearing(config)
     held = rows[-hold_rows:]
     return {"columns": list(COLUMNS), "rows": rows,
