@@ -141,6 +141,20 @@ def test_a_consolidation_closes_the_cell_at_its_clamp_holds_p_and_the_shear_star
     assert abs(series.Pyy.iloc[0] - PRESSURE) <= tolerance * PRESSURE
 
 
+def test_a_consolidation_that_never_holds_stops_the_run_with_exit_3(tmp_path, lattice):
+    """consolidation_tolerance 1e-6 of P is never held: after 1 / consolidation_rate + the hold (100 + 428 t0
+    at 1e-2) the run stops with the reason (exit 3), before any record: its folder holds no run.json and
+    no rows, so the next start is a new run."""
+    path = write_run(tmp_path, "never", lattice, gamma_max=0.1, consolidation_tolerance=1e-6,
+                     **dict(CONSOLIDATED, consolidation_rate=1e-2))
+    process = yade_run(path)
+    _, err = process.communicate(timeout=300)
+    assert process.returncode == 3, err
+    lines = shear_lines(err)
+    assert len(lines) == 1 and "consolidation failed: not consolidated after" in lines[0], lines
+    assert not (tmp_path / "never" / "run.json").exists() and not (tmp_path / "never" / "timeseries.csv").exists()
+
+
 def test_a_constant_pressure_run_passes_its_energy_check_and_records_its_columns(tmp_path, lattice):
     """300 steps of energy check (run_defaults' energy_check_steps) at max_energy_gain 0.05 with the
     servo's -Pyy dS work in the balance: the run finishes (a gain beyond it would stop it, exit 3),
