@@ -96,7 +96,10 @@ K_PER_RUN = {"k_onset": lambda r, h: k_crossing(r, estimates.ONSET_FRACTION, h),
 
 
 def alpha_at_last_snapshot(runs, horizon=math.inf):
-    strain = min(max(g for g in r.snapshot_strains() if g <= horizon + 1e-9) for r in runs)
+    # a snapshot is named by its target strain, which a run's last record reaches to within half a record
+    # (5 at dt 0.08 and 10^-2.5 is reached as 4.99997)
+    slack = 0.5 * max(r.record_interval for r in runs)
+    strain = min(max(g for g in r.snapshot_strains() if g <= horizon + slack) for r in runs)
     sizes = [estimates.snapshot_fragment_sizes(run, strain) for run in runs]
     fit = bootstrap_exponent(sizes, estimates.K_MIN, estimates.K_MAX, n_boot=estimates.N_BOOTSTRAP)
     return fit.alpha, 0.5 * (fit.high - fit.low) / 1.96, strain
