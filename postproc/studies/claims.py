@@ -230,7 +230,9 @@ def claim_kinetic(study):
 
     for log_rate, runs in study.by_rate.items():
         e = estimates.estimate_over_runs([ratio(r) for r in runs])
-        interval = e.interval()
+        interval = e.interval() if e.n else (math.nan, math.nan)
+        if not e.n:  # math.nan, one object: two readings of the same row compare equal
+            e = estimates.Estimate(math.nan, math.nan, 0, None)
         rows.append(Claim(
             "kinetic", f"kinetic stress much smaller than the collisional ({rate_text(log_rate)})",
             f"kinetic / collisional -Pxy {fmt_range(allowed)}", allowed, e.value, interval,
@@ -265,6 +267,8 @@ def claim_fig2(study):
                   for r in runs if r.column("gamma")[-1] >= strain - 0.5 * r.record_interval]
         e = estimates.estimate_over_runs(values)
         interval = e.interval()
+        if not values:  # math.nan, one object: two readings of the same row compare equal
+            e, interval = estimates.Estimate(math.nan, math.nan, 0, None), (math.nan, math.nan)
         if not runs:
             v, ours = NOT_MEASURED + f" (no run at {rate_text(log_rate)})", "no run"
         elif not values:
