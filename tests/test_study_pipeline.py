@@ -61,7 +61,10 @@ def test_a_missing_study_folder_is_one_line_and_exit_2(capsys):
 
 def test_the_pressure_study_reads_its_anchors_folder_and_draws_from_its_json():
     """`make redraw STUDY=pressure` measures results/pressure_anchor (the folder the study reads, not one of
-    its own name) and draws from the json alone; its table's name gives the same pipeline."""
+    its own name) and the optional ones that exist (the anchor's arms, the crushable cells), and draws from
+    the json alone; its table's name gives the same pipeline."""
+    optional = [f"results/{name}" for name in ("pressure_anchor_arms", "pressure_crushable")
+                if (paths.RESULTS / name).is_dir()]
     assert [c[1:] for _, c in study.steps("pressure", archive=True)] == [
-        ["-m", "postproc.studies.pressure", "results/pressure_anchor"], ["-m", "postproc.figures.pressure"]]
+        ["-m", "postproc.studies.pressure", "results/pressure_anchor", *optional], ["-m", "postproc.figures.pressure"]]
     assert study.steps("pressure_anchor") == study.steps("pressure")
