@@ -159,6 +159,7 @@ class Dashpots:
         self.capped = 0             # contacts whose tangential dashpot was cut by mu |Fn| in the last step
         self.body_totals = (None, None, None)
         self._source = None         # the registry list this engine's bond arrays were built from
+        self._source_version = None  # and the registry's version then
         self._radii = None
         self._radii_of = None
 
@@ -205,6 +206,7 @@ class Dashpots:
     def _rebuild(self, inters, phys):
         bonds = self.registry.bonds
         self._source = inters
+        self._source_version = self.registry.version
         self._inters = inters
         self._phys = phys
         self._id1 = bonds[:, 0].copy() if len(bonds) else np.zeros(0, np.int64)
@@ -240,7 +242,8 @@ class Dashpots:
 
     def _bond_step(self, n_bodies, dt):
         inters, phys = self._registry_lists()
-        if inters is not self._source:
+        # the registry's lists are new after a rebind, or the same lists with bonds deleted (its version)
+        if inters is not self._source or self._source_version != self.registry.version:
             self._rebuild(inters, phys)
         count = len(inters)
         if count == 0:
