@@ -187,8 +187,10 @@ def measure_arms(arms_dir, anchor_cells, anchor):
                          "dmu": difference(c["mu"], base["mu"]) if base else None,
                          "dphi": difference(c["phi"], base["phi"]) if base else None})
         two = len(cells) == 2 and all(r["anchor"] for r in rows)
+        first = next(iter(by_rate.values()))[0]
         arms.append({"arm": label, "rows": rows, "mu_min": intercept(cells) if two else None,
-                     "anchor_mu_min": intercept([r["anchor"] for r in rows]) if two else None})
+                     "anchor_mu_min": intercept([r["anchor"] for r in rows]) if two else None,
+                     "mu_p": params.material_of(first.info["physics"]["material"]).mu})
     return {"study": arms_dir.name, "arms": arms}
 
 
@@ -420,12 +422,15 @@ def arm_verdicts(data):
         change = difference(arm["mu_min"], arm["anchor_mu_min"])
         moved = abs(change["mean"]) > SIGNIFICANT * change["se"]
         gap = arm["anchor_mu_min"]["mean"] - published
+        # da Cruz et al.'s mu*_min at the arm's own friction: 0.11 without, 0.22 for any other
+        own = data["published"][FRICTIONLESS if arm.get("mu_p") == 0 else MU_REFERENCE]["mu_min"]
         lines.append(f"- {arm['arm']}: mu_min {estimate_text(arm['mu_min']['mean'], arm['mu_min']['se'])} against the "
                      f"anchor's {estimate_text(arm['anchor_mu_min']['mean'], arm['anchor_mu_min']['se'])} through the same "
                      f"two I: {'moves it by' if moved else 'no change beyond ' + fmt(SIGNIFICANT) + ' SE:'} "
                      f"{estimate_text(change['mean'], change['se'])}, "
                      f"{fmt(100 * change['mean'] / gap, 2) if gap else '-'} % of the anchor's gap to da Cruz et al.'s "
-                     f"{fmt(published)} ({fmt(gap)}).")
+                     f"{fmt(published)} ({fmt(gap)}); against da Cruz et al.'s {fmt(own)} at its friction "
+                     f"{fmt(arm.get('mu_p'))}: {fmt(arm['mu_min']['mean'] - own)} above.")
     return lines
 
 
