@@ -146,12 +146,13 @@ def test_the_crushed_system_against_the_plain_disks_gets_its_verdict(tmp_path, o
     study = tmp_path / pressure.CRUSHABLE_STUDY
     for log_rate in (-3.0, -2.0):
         for seed in range(4):
-            write_run(study, log_rate, seed)
+            write_run(study, log_rate, seed, consolidation=dict(CONSOLIDATED, bonds_before=0, bonds_after=0))
             write_run(study, log_rate, seed, mu_offset=offset, variant=pressure.CRUSHABLE, consolidation=CONSOLIDATED)
     data = pressure.measure_crushable(study)
     assert [v["verdict"] for v in data["verdicts"]] == [expected, expected]
     crushed = [c for c in data["cells"] if c["variant"] == pressure.CRUSHABLE]
     assert all(c["consolidation"]["bonds_lost"]["mean"] == pytest.approx(0.25) for c in crushed)
+    assert all(c["consolidation"]["bonds_lost"] is None for c in data["cells"] if c["variant"] == pressure.PLAIN)
     assert crushed[0]["along"]["5"]["k_ratio"]["mean"] == pytest.approx((2 + 373 * math.exp(-5)) / 375, rel=1e-3)
     text = "\n".join(pressure.crushable_text({"crushable": data}, tmp_path, tmp_path / "pressure.md"))
     assert "## Crushable clusters at constant pressure" in text and expected in text

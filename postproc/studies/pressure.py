@@ -272,7 +272,8 @@ def consolidation_reading(runs):
     records = [r.info.get("consolidation") for r in runs]
     if not all(records):
         return None
-    return {"bonds_lost": mean_se([1.0 - c["bonds_after"] / c["bonds_before"] for c in records]),
+    bonded = all(c["bonds_before"] for c in records)  # plain disks have none to lose
+    return {"bonds_lost": mean_se([1.0 - c["bonds_after"] / c["bonds_before"] for c in records]) if bonded else None,
             "strain_yy": mean_se([c["strain_yy"] for c in records]), "phi": mean_se([c["phi"] for c in records]),
             "time": mean_se([c["time"] for c in records])}
 
@@ -353,7 +354,8 @@ def crushable_rows(data):
         at_end = c["along"].get(fmt(STRAINS[-1]), {})
         rows.append([c["variant"], fmt(c["pressure"]), fmt(c["strength"], 2), fmt(c["stiffness"], 3),
                      rate_text(c["log_rate"]), estimate_text(c["I"]["mean"], c["I"]["se"]),
-                     estimate_text(cons["bonds_lost"]["mean"], cons["bonds_lost"]["se"]) if cons else "-",
+                     estimate_text(cons["bonds_lost"]["mean"], cons["bonds_lost"]["se"]) if cons and cons["bonds_lost"]
+                     else "-",
                      estimate_text(at_end["k_ratio"]["mean"], at_end["k_ratio"]["se"]) if at_end else "-",
                      estimate_text(c["mu"]["mean"], c["mu"]["se"]), estimate_text(c["phi"]["mean"], c["phi"]["se"]),
                      str(c["runs"]), fmt(c["gamma_end"], 2)])
