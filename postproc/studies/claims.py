@@ -262,9 +262,10 @@ def claim_fig2(study):
               f"largest fragment < {fmt(cut)} of a small cluster"))
     for log_rate, allowed, words, paper_text in cases:
         runs = next((rs for lr, rs in study.by_rate.items() if abs(lr - log_rate) < 1e-9), [])
-        runs = [r for r in runs if small_cluster(r)]
-        values = [np.interp(strain, r.column("gamma"), r.column("largest_fragment")) / small_cluster(r)
-                  for r in runs if r.column("gamma")[-1] >= strain - 0.5 * r.record_interval]
+        sized = [(r, small_cluster(r)) for r in runs]
+        runs = [r for r, n in sized if n]
+        values = [np.interp(strain, r.column("gamma"), r.column("largest_fragment")) / n
+                  for r, n in sized if n and r.column("gamma")[-1] >= strain - 0.5 * r.record_interval]
         e = estimates.estimate_over_runs(values)
         interval = e.interval()
         if not values:  # math.nan, one object: two readings of the same row compare equal
@@ -275,7 +276,7 @@ def claim_fig2(study):
             v, ours = NOT_MEASURED + f" (gamma = {fmt(strain)} not reached)", "not reached"
         else:
             v = verdict(e.value, interval, allowed)
-            ours = (f"largest fragment at gamma = {fmt(strain)} over the small cluster's {small_cluster(runs[0])} "
+            ours = (f"largest fragment at gamma = {fmt(strain)} over the small cluster's {next(n for _, n in sized if n)} "
                     f"disks: {fmt(e.value)} ± {fmt(e.stderr, 2)} (SE over {e.n} runs), {fmt_interval(interval)}")
         rows.append(Claim("fig2", f"Fig. 2: {words} ({rate_text(log_rate)}, gamma = {fmt(strain)})", paper_text,
                           allowed, e.value, interval, ours, runs_text(runs) if runs else "-", v, log_rate,
