@@ -247,7 +247,7 @@ study-pressure: have-yade ## constant pressure: plain disks' mu(I), phi(I) again
 
 # The paper-scene study and its scale rungs (the demo and lite scenes on the same lines): today's
 # model, and the bond dashpots where the optional plugin is built.
-PAPER_STUDIES = paper_study paper_rungs $(if $(PLUGIN_BUILT),paper_study_dashpots paper_rungs_dashpots)
+PAPER_STUDIES = paper_study paper_rungs accuracy_dt_paper $(if $(PLUGIN_BUILT),paper_study_dashpots paper_rungs_dashpots)
 study-paper: have-yade ## the paper scene (30 000 disks) and its scale rungs, 3 rates x 5 seeds, both models; resumes from results/ -> reports/paper_*.md
 	@$(if $(filter paper_study_dashpots,$(PAPER_STUDIES)),,echo "study-paper: the bond-dashpot model needs the optional plugin (make plugin YADE_SRC=...): only today's model runs")
 	for study in $(PAPER_STUDIES); do \

@@ -94,7 +94,7 @@ def synthetic_snapshot(gamma, row, n_disks, n_clusters, L, rng):
 
 def write_synthetic_study(study_dir, log_rates=(-3.5, -3.0, -2.5), seeds=range(10), n_disks=30_000,
                           n_clusters=40, n_rows=1000, gamma_max=10.0, snapshot_strains=(0.0, 0.5, 1.0, 5.0, 10.0),
-                          preset="synthetic", stress_noise=0.3, status="finished"):
+                          preset="synthetic", stress_noise=0.3, status="finished", dt=0.05):
     """Run folders with known values under study_dir; returns their paths.
 
     Known exactly: <k>(gamma) = (n_disks / n_clusters) * seed_factor(seed) up
@@ -102,7 +102,8 @@ def write_synthetic_study(study_dir, log_rates=(-3.5, -3.0, -2.5), seeds=range(1
     mean); -Pxy = 1e-3 * rate^0.5 * seed_factor(seed), times (1 + noise) per
     row, so its log-log slope against the rate is 0.5 and it does not depend
     on gamma; snapshot fragments are chains with sizes drawn from k^-11/6 on
-    1..100. Every run of one seed shares its scene file name, as real runs do.
+    1..100. Every run of one seed shares its scene file name, as real runs do. A dt other than
+    0.05 is in the folder names, so that two time steps of one cell can share a study folder.
     """
     study_dir = Path(study_dir)
     study_dir.mkdir(parents=True, exist_ok=True)
@@ -112,7 +113,7 @@ def write_synthetic_study(study_dir, log_rates=(-3.5, -3.0, -2.5), seeds=range(1
         rate = 10.0 ** log_rate
         for seed in seeds:
             rng = np.random.default_rng([int(round(-100 * log_rate)), seed])
-            folder = study_dir / f"{preset}_rate{log_rate:g}_seed{seed:02d}"
+            folder = study_dir / (f"{preset}_rate{log_rate:g}_seed{seed:02d}" + ("" if dt == 0.05 else f"_dt{dt:g}"))
             files = RunFolder(folder)
             files.snapshots.mkdir(parents=True, exist_ok=True)
             columns = synthetic_timeseries(rate, seed, n_rows, gamma_max, n_disks, n_clusters, rng, stress_noise)
@@ -128,7 +129,7 @@ def write_synthetic_study(study_dir, log_rates=(-3.5, -3.0, -2.5), seeds=range(1
             info = {
                 "config": {"scene": f"scenes/{preset}_seed{seed:02d}.npz", "shear_rate": rate,
                            "gamma_max": gamma_max, "output": str(folder), "seed": seed,
-                           "material": "materials/paper.toml", "variant": "synthetic", "dt": 0.05,
+                           "material": "materials/paper.toml", "variant": "synthetic", "dt": dt,
                            "start": "rigid_clusters", "record_interval": gamma_max / (n_rows - 1),
                            "snapshot_strains": list(snapshot_strains)},
                 "seed": seed, "status": status, "yade_version": "synthetic", "project_commit": "synthetic",

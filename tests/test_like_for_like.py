@@ -367,3 +367,34 @@ def test_the_kinetic_and_fig2_claims_read_their_numbers():
     large, broken = claims.claim_fig2(study)
     assert large.verdict.startswith("not yet measured") and broken.value == pytest.approx(1.6)
     assert broken.verdict == "disagrees"
+
+
+def test_each_claim_reads_a_cell_at_one_time_step(tmp_path):
+    """A cell that ran short at a small dt (seeds 0, 1 to gamma 0.6) beside long runs at a larger one
+    (seeds 2, 3 to gamma 5): claims read near the start take the small dt, the whole-run ones the
+    large, never a mean over both; a cell with one dt reads as before, with no note."""
+    folder = tmp_path / "two_dts"
+    write_synthetic_study(folder, **{**SMALL, "seeds": (2, 3), "dt": 0.2})
+    write_synthetic_study(folder, **{**SMALL, "log_rates": (-3.0,), "seeds": (0, 1), "n_rows": 61,
+                                     "gamma_max": 0.6, "snapshot_strains": (0.0, 0.5)})
+    study = open_study(folder)
+    cell = study.by_rate[-3.0]
+    assert {r.seed for r in claims.one_dt(cell, 0.5)} == {0, 1}
+    assert {r.seed for r in claims.one_dt(cell, 1.0)} == {2, 3}          # the small dt stops at 0.6
+    assert {r.seed for r in claims.one_dt(cell, claims.WHOLE_RUN)} == {2, 3}
+    rows, _ = claims.compute_claims(study, n_boot=20)
+    by = {(c.key, c.log_rate): c for c in rows}
+    for key in ("onset", "onset_broken"):
+        assert "seeds 0-1 (2 runs)" in by[key, -3.0].runs
+        assert by[key, -3.0].runs.endswith("at dt 0.05 (the cell also ran at 0.2)")
+    for key in ("stress_strain", "kinetic", "beta", "alpha"):
+        assert "seeds 2-3 (2 runs)" in by[key, -3.0].runs
+        assert by[key, -3.0].runs.endswith("at dt 0.2 (the cell also ran at 0.05)")
+    assert "dt" not in by["onset", -2.5].runs and "dt" not in by["stress_strain", -2.5].runs
+    # the same claims from the dt 0.2 runs alone: the whole-run rows are theirs exactly
+    alone = tmp_path / "one_dt"
+    write_synthetic_study(alone, **{**SMALL, "seeds": (2, 3), "dt": 0.2})
+    single = {(c.key, c.log_rate): c for c in claims.compute_claims(open_study(alone), n_boot=20)[0]}
+    for key in ("stress_strain", "kinetic", "beta"):
+        assert by[key, -3.0].value == single[key, -3.0].value
+        assert by[key, -3.0].interval == single[key, -3.0].interval

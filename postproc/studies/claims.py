@@ -4,6 +4,7 @@ compute_claims(study) gives one Claim per claim and rate: our value, its
 interval and the verdict of postproc.paper.VERDICT_RULE. Every number comes
 from postproc.estimates with the figures' default parameters.
 """
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -12,6 +13,7 @@ import numpy as np
 from materials import params
 from postproc import estimates
 from postproc.estimates import LEVEL_TEXT
+from postproc.runs import group_by_rate
 from postproc.paper import DISAGREES, NOT_MEASURED, PAPER, TOLERANCES, Claim, verdict
 from postproc.text import fmt, fmt_interval, fmt_range, rate_text, runs_text, table
 
@@ -171,12 +173,12 @@ def claim_stress_strain(study):
     return rows
 
 
-def claim_stress_rate(study):
+def claim_stress_rate(study, strains=None):
     rows = []
     paper = PAPER["stress_rate"]
     limit = TOLERANCES["much_weaker"] * paper["value"]
     allowed = (-limit, limit)
-    for strain in paper["strains"]:
+    for strain in paper["strains"] if strains is None else strains:
         points, fit = estimates.stress_vs_rate(study.by_rate, strain, estimates.STRESS_WINDOW)
         e = fit.estimate()
         interval = e.interval()
@@ -392,20 +394,112 @@ def claim_alpha_like_for_like(study, readings):
     return rows
 
 
+# ---------------------------------------------------------------- one time step per claim
+
+WHOLE_RUN = math.inf   # a claim read over the whole run (its end, its plateau): the furthest-reaching dt
+
+
+def time_steps(runs):
+    """{dt: [runs]}, smallest first."""
+    out = {}
+    for r in runs:
+        out.setdefault(float(r.config["dt"]), []).append(r)
+    return dict(sorted(out.items()))
+
+
+def reach(runs):
+    """The strain every run of a group has reached (half a record of slack: a last record can fall a
+    fraction of a step short of its target)."""
+    return min(r.gamma_reached + 0.5 * r.record_interval for r in runs)
+
+
+def one_dt(runs, strain):
+    """The runs of one rate cut to one time step for a claim read at `strain`: the smallest dt whose runs
+    all reach it, else (and for WHOLE_RUN) the dt whose runs reach furthest, the smaller on a tie."""
+    by_dt = time_steps(runs)
+    if len(by_dt) < 2:
+        return list(runs)
+    reaching = [dt for dt, rs in by_dt.items() if reach(rs) >= strain]
+    if reaching:
+        return by_dt[reaching[0]]
+    return by_dt[max(by_dt, key=lambda dt: (reach(by_dt[dt]), -dt))]
+
+
+class ClaimViews:
+    """The study seen at one time step per rate for each strain a claim is read at, with its readings.
+
+    A cell that ran at two time steps (a short run at a small dt beside a long one at a larger dt)
+    gives each claim the smallest dt that reaches the claim's strain, never a mean over both.
+    """
+
+    def __init__(self, study, n_boot, readings=None):
+        self.study, self.n_boot = study, n_boot
+        self._readings = {} if readings is None else {self.key(study.used): readings}
+        self._studies = {}
+
+    @staticmethod
+    def key(runs):
+        return tuple(sorted(r.name for r in runs))
+
+    def at(self, strain):
+        """(the study cut to one dt per rate for `strain`, its readings)."""
+        runs = [r for rs in self.study.by_rate.values() for r in one_dt(rs, strain)]
+        key = self.key(runs)
+        if key not in self._studies:
+            self._studies[key] = (self.study if key == self.key(self.study.used) else
+                                  dataclasses.replace(self.study, runs=runs, skipped=[], used=runs,
+                                                      by_rate=group_by_rate(runs)))
+        if key not in self._readings:
+            self._readings[key] = compute_readings(self._studies[key], self.n_boot)
+        return self._studies[key], self._readings[key]
+
+    def dt_note(self, view, log_rate=None):
+        """' at dt 0.05 (the cell also ran at 0.2)' for each rate (or the one named) that ran at several
+        time steps, naming the one the view reads; '' where every cell ran at one."""
+        notes = []
+        for lr, runs in self.study.by_rate.items():
+            every = time_steps(runs)
+            if len(every) < 2 or (log_rate is not None and lr != log_rate):
+                continue
+            used = sorted({float(r.config["dt"]) for r in view.by_rate.get(lr, [])})
+            others = [dt for dt in every if dt not in used]
+            notes.append(f"{rate_text(lr)} at dt {', '.join(fmt(dt) for dt in used)} (the cell also ran at "
+                         f"{', '.join(fmt(dt) for dt in others)})")
+        return "; read " + "; ".join(notes) if notes else ""
+
+
+def noted(rows, views, view):
+    """The rows with the time step they read named where their cell ran at several."""
+    return [dataclasses.replace(row, runs=row.runs + note) if (note := views.dt_note(view, row.log_rate)) else row
+            for row in rows]
+
+
 def compute_claims(study, n_boot=estimates.N_BOOTSTRAP, readings=None):
     """All rows of the claims table, and notes (e.g. the strain P(k) was measured at).
 
     The paper's claims as we first read them come first, then the like-for-like
     rows (keys onset_broken, beta_transient, beta_paper_window, alpha_methods)
-    from readings (compute_readings(study, n_boot) when not given).
+    from readings (compute_readings(study, n_boot) when not given). Each claim reads
+    each rate at one time step (ClaimViews): the smallest that reaches its strain.
     """
-    readings = compute_readings(study, n_boot) if readings is None else readings
-    measurements = readings.figures_beta
-    alpha_rows, alpha_note = claim_alpha(study, readings)
-    rows = (claim_initial_size(study) + claim_onset(study, measurements) + claim_beta(study, measurements)
-            + alpha_rows + claim_stress_strain(study) + claim_stress_rate(study) + claim_kinetic(study)
-            + claim_fig2(study) + claim_onset_like_for_like(study, readings) + claim_beta_like_for_like(study, readings)
-            + claim_alpha_like_for_like(study, readings))
+    views = ClaimViews(study, n_boot, readings)
+    first, _ = views.at(0.0)
+    early, early_readings = views.at(PAPER["onset"]["value"])
+    mid, mid_readings = views.at(PAPER["alpha"]["strain"])
+    late, late_readings = views.at(WHOLE_RUN)
+    alpha_rows, alpha_note = claim_alpha(mid, mid_readings)
+    stress_rate = []
+    for strain in PAPER["stress_rate"]["strains"]:
+        view = views.at(strain)[0]
+        stress_rate += noted(claim_stress_rate(view, (strain,)), views, view)
+    rows = (noted(claim_initial_size(first), views, first)
+            + noted(claim_onset(early, early_readings.figures_beta), views, early)
+            + noted(claim_beta(late, late_readings.figures_beta), views, late)
+            + noted(alpha_rows, views, mid) + noted(claim_stress_strain(late), views, late) + stress_rate
+            + noted(claim_kinetic(late), views, late) + noted(claim_fig2(mid), views, mid)
+            + noted(claim_onset_like_for_like(early, early_readings), views, early)
+            + noted(claim_beta_like_for_like(late, late_readings), views, late)
+            + noted(claim_alpha_like_for_like(mid, mid_readings), views, mid))
     return rows, [n for n in (alpha_note,) if n]
 
 

@@ -4,7 +4,8 @@ make study-paper runs the paper's scene (30 000 disks) with today's model
 (paper_study) and with the paper's bond dashpots (paper_study_dashpots,
 compiled law), and the same lines on the demo and lite scenes (paper_rungs,
 paper_rungs_dashpots). This module reads those studies as one (by default
-their committed archives in results/, those present) and writes
+their committed archives in results/, those present; a time-step study on
+the paper scene, accuracy_dt_paper, joins the claims only) and writes
 figures/paper_scene/paper_scene.json and reports/paper_scene.md:
 - the paper's claims for each model and scene (postproc.studies.claims),
 - the two models side by side: the dashpot model's mean minus today's model's
@@ -17,6 +18,7 @@ The figures 2-6 at the paper's scale are in each model's own report
 """
 import argparse
 import dataclasses
+import fnmatch
 import math
 from pathlib import Path
 
@@ -29,6 +31,10 @@ from postproc.text import fmt, fmt_interval, link, rate_text, seeds_text, table
 
 NAME = "paper_scene"
 STUDIES = ("paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_dashpots")
+# time-step studies on these scenes: their runs join the claims' cells only, where each claim reads
+# a cell at the smallest dt that reaches its strain (claims.ClaimViews)
+CLAIM_STUDIES = ("accuracy_dt_paper",)
+TIME_STEP_PATTERN = "accuracy_dt*"
 REFERENCE_PRESET = "paper"
 
 
@@ -38,8 +44,13 @@ def result_file(figures_dir=None):
 
 
 def default_sources():
-    """The archives of the paper-scene studies that exist in results/."""
-    return [paths.RESULTS / s for s in STUDIES if (paths.RESULTS / s).is_dir()]
+    """The archives of the paper-scene studies (and their time-step studies) that exist in results/."""
+    return [paths.RESULTS / s for s in STUDIES + CLAIM_STUDIES if (paths.RESULTS / s).is_dir()]
+
+
+def claims_only(source):
+    """Whether a source folder is a time-step study, whose runs only the claims read."""
+    return fnmatch.fnmatchcase(Path(source).name, TIME_STEP_PATTERN)
 
 
 def merged(sources, finished_only=False):
@@ -83,9 +94,23 @@ def run_rows(study):
     return rows
 
 
-def claim_rows(study, n_boot):
-    """{model: {preset: [the claims table's rows as dicts]}}."""
-    return {model: {preset: [dataclasses.asdict(c) for c in claims.compute_claims(subset(study, runs), n_boot)[0]]
+def with_time_steps(runs, extra):
+    """The runs of a cell and the time-step runs of the same model and scene; where one run is in both
+    (the same identity, so the same rows to the shorter one's end), the one that reaches further."""
+    if not runs:
+        return []
+    model, preset = readings.arm_of(runs[0]), runs[0].preset
+    by_name = {}
+    for r in list(runs) + [r for r in extra if readings.arm_of(r) == model and r.preset == preset]:
+        if r.name not in by_name or r.gamma_reached > by_name[r.name].gamma_reached:
+            by_name[r.name] = r
+    return list(by_name.values())
+
+
+def claim_rows(study, n_boot, extra=()):
+    """{model: {preset: [the claims table's rows as dicts]}}, each cell with its time-step runs (extra)."""
+    return {model: {preset: [dataclasses.asdict(c) for c in
+                             claims.compute_claims(subset(study, with_time_steps(runs, extra)), n_boot)[0]]
                     for preset, runs in by_preset.items()}
             for model, by_preset in cells(study).items()}
 
@@ -147,10 +172,13 @@ def paper_speeds(study):
             for model, by_rate in timed_paper_runs(study).items()}
 
 
-def measure(study, sources, n_boot=estimates.N_BOOTSTRAP):
+def measure(study, sources, n_boot=estimates.N_BOOTSTRAP, extra=None):
+    """extra: the time-step studies' merged runs (the claims read them beside the cells' own)."""
+    extra_runs = extra.used if extra is not None else []
     return {"sources": [str(paths.display(Path(s).resolve())) for s in sources],
             "newest_finish": newest_finish(study), "runs_read": len(study.runs), "runs_used": len(study.used),
-            "runs": run_rows(study), "claims": claim_rows(study, n_boot), "not_run": missing_costs(study),
+            "runs": run_rows(study), "claims_only_runs": run_rows(extra) if extra is not None else [],
+            "claims": claim_rows(study, n_boot, extra_runs), "not_run": missing_costs(study),
             "speeds": paper_speeds(study),
             # every section groups by readings.arm_of: today's model, or a run's variant by its name
             "models": readings.measure(study), "scales": scale_rungs(study)}
@@ -276,16 +304,32 @@ def scales_section(data, figures, output):
     return lines
 
 
+def run_row(r):
+    return [r["model"], r["preset"], rate_text(r["log_rate"]), r["disks"], r["runs"], r["partial"],
+            seeds_text(r["seeds"]), ", ".join(fmt(dt) for dt in r["dt"]),
+            f"{fmt(r['gamma_reached'][0])}..{fmt(r['gamma_reached'][1])}",
+            fmt(r["core_hours"]), fmt(r["minutes_per_run"])]
+
+
 def runs_section(data):
-    rows = [[r["model"], r["preset"], rate_text(r["log_rate"]), r["disks"], r["runs"], r["partial"],
-             seeds_text(r["seeds"]), ", ".join(fmt(dt) for dt in r["dt"]),
-             f"{fmt(r['gamma_reached'][0])}..{fmt(r['gamma_reached'][1])}",
-             fmt(r["core_hours"]), fmt(r["minutes_per_run"])] for r in data["runs"]]
+    rows = [run_row(r) for r in data["runs"]]
     return ["## Runs", "",
             "The two models are compared at the same scene, rate and seeds; dt is the time step of the "
             "cell's runs (dt 0.2 only where the time-step studies found it adequate, docs/performance.md).", "",
             table(["model", "scene", "gamma_dot*", "disks", "runs", "partial", "seeds", "dt", "gamma reached",
-                   "core-hours", "wall min per run"], rows), ""]
+                   "core-hours", "wall min per run"], rows), ""] + claims_only_section(data)
+
+
+def claims_only_section(data):
+    """The time-step studies' runs, which only the claims read (each claim at one dt per cell)."""
+    rows = data.get("claims_only_runs") or []
+    if not rows:
+        return []
+    return ["The time-step studies' runs on these scenes (" + ", ".join(CLAIM_STUDIES) + "): the claims read "
+            "them beside the cells above, each claim a cell at the smallest dt whose runs reach the claim's "
+            "strain (its runs column names the dt where a cell has two); nothing else in this report does.", "",
+            table(["model", "scene", "gamma_dot*", "disks", "runs", "partial", "seeds", "dt", "gamma reached",
+                   "core-hours", "wall min per run"], [run_row(r) for r in rows]), ""]
 
 
 def report_text(data, figures, output):
@@ -312,10 +356,11 @@ def main(argv=None):
     missing = [str(s) for s in sources if not s.is_dir()]
     if missing or not sources:
         raise SystemExit(f"paper_scene: no study folder {', '.join(missing) or 'in results/ (' + ', '.join(STUDIES) + ')'}")
-    study = merged(sources, args.finished_only)
+    steps = [s for s in sources if claims_only(s)]
+    study = merged([s for s in sources if not claims_only(s)], args.finished_only)
     if not study.used:
         raise SystemExit(f"paper_scene: no usable run in {', '.join(map(str, sources))}")
-    data = measure(study, sources, args.n_boot)
+    data = measure(study, sources, args.n_boot, merged(steps, args.finished_only) if steps else None)
     output = cli.write_result_and_report(NAME, data, args.figures, args.output, report_text)
     return output
 
