@@ -39,10 +39,12 @@ PAPER = {
                       "small particles after a sufficiently large shear strain. On the other hand, when the shear "
                       "rate is large (gamma_dot* = 1.0 x 10^-3), almost all macroscopic particles are broken"},
     "non_crushable": {"quote": "After large shear strain, the system behaves as non-crushable granular materials."},
-    "stress_rate": {"value": 2.0, "strains": (0.5, 5.0),
+    # at the larger strain the paper states it for the slow rates only ("for gamma_dot* <~ 10^-4")
+    "stress_rate": {"value": 2.0, "strains": (0.5, 5.0), "large_strain_max_log_rate": -4.0,
                     "quote": "When the applied shear strain is small, the shear stress shows a weak "
                              "dependence on the shear rate ..., whose shear rate dependence is much "
-                             "weaker than the Bagnold scaling"},
+                             "weaker than the Bagnold scaling ... as the applied shear strain increases, the "
+                             "shear stress slightly depends on the shear rate for gamma_dot* <~ 10^-4"},
 }
 
 # How the paper's words become ranges (our reading; change them here, the report follows).

@@ -398,3 +398,24 @@ def test_each_claim_reads_a_cell_at_one_time_step(tmp_path):
     for key in ("stress_strain", "kinetic", "beta"):
         assert by[key, -3.0].value == single[key, -3.0].value
         assert by[key, -3.0].interval == single[key, -3.0].interval
+
+
+def test_the_large_strain_stress_rate_claim_reads_the_paper_slow_rates_only(tmp_path):
+    """The paper states the gamma = 5 rate dependence for gamma_dot* <~ 10^-4: the slope there comes
+    from the rates up to 10^-4 alone (the synthetic -Pxy goes as rate^0.5 exactly), the faster rates
+    stand beside it; without a slow rate the claim is not measured, and says why."""
+    folder = tmp_path / "slow"
+    write_synthetic_study(folder, **{**SMALL, "log_rates": (-4.5, -4.0, -3.0)})
+    rows, _ = claims.compute_claims(open_study(folder), n_boot=20)
+    small, large = [c for c in rows if c.key == "stress_rate"]
+    assert small.strain == 0.5 and "10^-3" in small.runs and "<=" not in small.claim
+    assert large.strain == 5.0 and large.claim.endswith("(gamma = 5, gamma_dot* <= 10^-4)")
+    assert large.value == pytest.approx(0.5, abs=1e-6)
+    assert "10^-3" not in large.runs and "10^-4.5" in large.runs and "10^-4" in large.runs
+    assert "the faster rates (not the claim's): 10^-3:" in large.ours
+    fast = tmp_path / "fast"
+    write_synthetic_study(fast, **SMALL)
+    rows, _ = claims.compute_claims(open_study(fast), n_boot=20)
+    large = [c for c in rows if c.key == "stress_rate"][1]
+    assert large.verdict == paper.NOT_MEASURED + " (no run at gamma_dot* <= 10^-4 reaches gamma = 5)"
+    assert "the faster rates (not the claim's): 10^-3:" in large.ours and large.runs == "-"

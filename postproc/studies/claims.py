@@ -173,19 +173,33 @@ def claim_stress_strain(study):
     return rows
 
 
+def stress_rate_rates(by_rate, strain):
+    """(the rates a stress-rate claim at `strain` is read over, the rest, the text naming the range): every
+    rate at the small strain; at the larger one the paper's slow rates only."""
+    paper = PAPER["stress_rate"]
+    if strain <= paper["strains"][0]:
+        return by_rate, {}, ""
+    slowest = paper["large_strain_max_log_rate"]
+    slow = {lr: rs for lr, rs in by_rate.items() if lr <= slowest + 1e-9}
+    return slow, {lr: rs for lr, rs in by_rate.items() if lr not in slow}, f", gamma_dot* <= {rate_text(slowest)}"
+
+
 def claim_stress_rate(study, strains=None):
     rows = []
     paper = PAPER["stress_rate"]
     limit = TOLERANCES["much_weaker"] * paper["value"]
     allowed = (-limit, limit)
     for strain in paper["strains"] if strains is None else strains:
-        points, fit = estimates.stress_vs_rate(study.by_rate, strain, estimates.STRESS_WINDOW)
+        read, rest, range_text = stress_rate_rates(study.by_rate, strain)
+        points, fit = estimates.stress_vs_rate(read, strain, estimates.STRESS_WINDOW)
         e = fit.estimate()
         interval = e.interval()
-        used = [r for lr in points for r in study.by_rate[lr]
+        used = [r for lr in points for r in read[lr]
                 if np.isfinite(estimates.window_mean(r, estimates.shear_stress, strain, estimates.STRESS_WINDOW))]
         if len(points) < 2:
-            v = NOT_MEASURED + (f" (gamma = {fmt(strain)} not reached)" if not points else " (one rate)")
+            where = f" at {range_text[2:]}" if range_text else ""
+            v = NOT_MEASURED + (f" (no run{where} reaches gamma = {fmt(strain)})" if not points else
+                                f" (one rate{where})")
         else:
             v = verdict(e.value, interval, allowed)
         values = ", ".join(f"{rate_text(lr)}: {fmt(p.value)} ± {fmt(p.stderr, 2)}" for lr, p in points.items())
@@ -193,12 +207,24 @@ def claim_stress_rate(study, strains=None):
             f"; reduced chi^2 {fmt(fit.reduced_chi2)}" + (" (the error scaled by its root, the residuals' dof)"
                                                           if fit.reduced_chi2 > 1 else ""))
         rows.append(Claim(
-            "stress_rate", f"rate dependence of -Pxy much weaker than Bagnold (gamma = {fmt(strain)})",
+            "stress_rate", f"rate dependence of -Pxy much weaker than Bagnold (gamma = {fmt(strain)}{range_text})",
             f"Bagnold slope {fmt(paper['value'])}; much weaker: {fmt_range(allowed)}", allowed, e.value, interval,
             f"log-log slope {fmt(e.value)} ± {fmt(e.stderr, 2)}, {fmt_interval(interval)} over "
-            f"{len(points)} rates{fit_note}; -Pxy/kn: {values or 'none'}{local_slopes_text(points, limit)}",
-            runs_text(used), v, strain=strain))
+            f"{len(points)} rates{fit_note}; -Pxy/kn: {values or 'none'}{local_slopes_text(points, limit)}"
+            f"{faster_text(rest, strain)}",
+            runs_text(used) or "-", v, strain=strain))
     return rows
+
+
+def faster_text(rest, strain):
+    """Beside a slow-rate claim: the faster rates' -Pxy at the same strain and their slope."""
+    points, fit = estimates.stress_vs_rate(rest, strain, estimates.STRESS_WINDOW)
+    if not points:
+        return ""
+    values = ", ".join(f"{rate_text(lr)}: {fmt(p.value)} ± {fmt(p.stderr, 2)}" for lr, p in points.items())
+    slope = (f"; their slope {fmt(fit.estimate().value)} ± {fmt(fit.estimate().stderr, 2)}"
+             if len(points) > 1 else "")
+    return f". Beside it, the faster rates (not the claim's): {values}{slope}"
 
 
 def local_slopes_text(points, limit):
