@@ -162,7 +162,7 @@ plugin-clean: ## remove build/plugin/
 	$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin clean
 
 ##@ Studies (long; resumable: run them again to continue)
-.PHONY: ensemble lite paper study-slow study-pressure study-onset study-accuracy study-dt-switch study-impact redraw-impact redraw-onset-rate study-readings redraw-readings study-paper redraw-paper stability verify-contact
+.PHONY: ensemble lite paper study-slow study-pressure study-onset study-accuracy study-dt-switch study-impact redraw-impact redraw-onset-rate redraw-paper-rates study-readings redraw-readings study-paper redraw-paper stability verify-contact
 ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~20 min on 2 cores) -> reports/ensemble.md
 	@# its committed archive (results/ensemble/) is unpacked first: only what it lacks runs
 	$(call UNPACK_IF_ARCHIVED,ensemble)
@@ -205,6 +205,9 @@ study-impact: have-yade ## two clusters thrown at each other (both models) and t
 
 redraw-onset-rate: ## the onset of fragmentation against the rate, every scene and model, from the committed archives only (no YADE) -> reports/onset_rate.md
 	cd $(ROOT) && $(PYTHON) -m postproc.study onset_rate
+
+redraw-paper-rates: ## Figs. 3, 4 and 6 at the paper's rates (10^-2.5, 10^-3.5, 10^-4.5), each from the largest scene that ran it, from the committed archives only (no YADE) -> reports/paper_rates.md
+	cd $(ROOT) && $(PYTHON) -m postproc.study paper_rates
 
 redraw-impact: ## the impact study's report from its committed results/impact/ only (no YADE) -> reports/impact.md
 	cd $(ROOT) && $(PYTHON) -m postproc.study impact

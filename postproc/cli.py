@@ -26,13 +26,16 @@ def figures_dir(study_dir, override=None):
     return Path(override) if override else paths.FIGURES / study_name(study_dir)
 
 
-def start(argv, description, add_arguments=None):
-    """Parse the command line and load the study: (args, study). Exits if no run is usable."""
+def start(argv, description, add_arguments=None, study=None):
+    """Parse the command line and load the study: (args, study). Exits if no run is usable.
+
+    A study given (a cross-archive selection, e.g. postproc.studies.paper_rates) is used as it is.
+    """
     p = parser(description)
     if add_arguments:
         add_arguments(p)
     args = p.parse_args(argv)
-    study = open_study(args.study, args.finished_only)
+    study = open_study(args.study, args.finished_only) if study is None else study
     if not study.used:
         raise SystemExit(f"{args.study}: no usable run (of {len(study.runs)} read)")
     return args, study

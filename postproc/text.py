@@ -110,11 +110,19 @@ def scene_text(runs):
 
 
 def runs_per_rate_text(by_rate):
-    """'runs per rate: 10^-3.5: 2 (1 partial), 10^-3: 2'."""
+    """'runs per rate: 10^-3.5: 2 (1 partial), 10^-3: 2'; where the rates come from different scenes,
+    each names its scene, dt and strain reached: '10^-4.5: 3 (lite, dt 0.1, to gamma 1)'."""
+    every = [r for runs in by_rate.values() for r in runs]
+    mixed = len({r.preset for r in every}) > 1
     items = []
     for log_rate, runs in by_rate.items():
         partial = sum(r.partial for r in runs)
-        items.append(f"{rate_text(log_rate)}: {len(runs)}" + (f" ({partial} partial)" if partial else ""))
+        notes = [f"{partial} partial"] if partial else []
+        if mixed:
+            dts = ", ".join(fmt(dt) for dt in sorted({float(r.config["dt"]) for r in runs}))
+            notes = [f"{'/'.join(sorted({r.preset for r in runs}))}, dt {dts}, to gamma "
+                     f"{fmt(min(r.gamma_reached for r in runs), 2)}"] + notes
+        items.append(f"{rate_text(log_rate)}: {len(runs)}" + (f" ({'; '.join(notes)})" if notes else ""))
     return "runs per rate: " + ", ".join(items)
 
 

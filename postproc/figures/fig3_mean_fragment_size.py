@@ -32,8 +32,8 @@ def beta_text(m):
             rf"$\gamma \in [{m.window[0]:g}, {m.window[1]:.2g}]$")
 
 
-def main(argv=None):
-    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments)
+def main(argv=None, study=None):
+    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments, study)
     fig, ax = plt.subplots(figsize=(5.0, 4.2))
     ends = []
     for colour, (log_rate, runs) in zip(plt.cm.viridis(np.linspace(0, 0.85, len(study.by_rate))),

@@ -38,8 +38,8 @@ def alpha_text(m):
     return rf"$\alpha = {m.exponent.alpha:.2f}$ [{low:.2f}, {high:.2f}]"
 
 
-def main(argv=None):
-    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments)
+def main(argv=None, study=None):
+    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments, study)
     strain, note = estimates.distribution_strain(study.used, args.strain)
     if strain is None:
         raise SystemExit(f"{STEM}: {note}")

@@ -435,8 +435,8 @@ def time_steps(runs):
 
 def reach(runs):
     """The strain every run of a group has reached (half a record of slack: a last record can fall a
-    fraction of a step short of its target)."""
-    return min(r.gamma_reached + 0.5 * r.record_interval for r in runs)
+    fraction of a step short of its target), to 6 digits: two groups run to one target reach it equally."""
+    return round(min(r.gamma_reached + 0.5 * r.record_interval for r in runs), 6)
 
 
 def one_dt(runs, strain):

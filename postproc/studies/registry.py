@@ -32,6 +32,8 @@ KINDS = {
     # across the paper-scene studies' archives (paper_study*, paper_rungs*), not one folder
     "onset_rate": Kind("postproc.studies.onset_rate", ("postproc.figures.onset_rate",), report=False, runs=False),
     "paper_scene": Kind("postproc.studies.paper_scene", ("postproc.figures.paper_scene",), report=False, runs=False),
+    # Figs. 3, 4 and 6 at the paper's rates, each from the largest scene that ran it (the onset table's archives)
+    "paper_rates": Kind("postproc.studies.paper_rates", ("postproc.figures.paper_rates",), report=False, runs=False),
     # constant pressure: the plain-disk anchor's folder (the crushable cases' to come beside it)
     "pressure": Kind("postproc.studies.pressure", ("postproc.figures.pressure",), report=False,
                      reads=("pressure_anchor",), optional=("pressure_anchor_arms", "pressure_crushable")),
@@ -47,6 +49,7 @@ STUDIES = (
     ("readings*", "readings"),
     ("impact", "impact"),
     ("paper_scene", "paper_scene"),
+    ("paper_rates", "paper_rates"),
     ("pressure*", "pressure"),
 )
 
