@@ -197,6 +197,24 @@ def test_unreachable_cluster_fraction_refused(tmp_path, fraction):
     assert str(path) in str(error.value)
 
 
+def test_a_preset_sets_its_own_cluster_fraction(tmp_path, material, packing):
+    """lite_cf070 and lite_cf075: the lite clusters (the same cluster seeds) in a larger cell; a
+    preset's fraction out of range is refused with its key named."""
+    lite, wide = scene_builder.load_spec("lite", 3), scene_builder.load_spec("lite_cf070", 3)
+    assert (lite.cluster_fraction, wide.cluster_fraction, scene_builder.load_spec("lite_cf075", 3).cluster_fraction) \
+        == (0.80, 0.70, 0.75)
+    assert [scene_builder.cluster_seed(wide, i, k) for i in (0, 1) for k in range(6)] == \
+        [scene_builder.cluster_seed(lite, i, k) for i in (0, 1) for k in range(6)]
+    diameters = [cluster_packing.cluster_diameter(n, material, packing["cluster"]["packing_fraction"])
+                 for n in scene_builder.cluster_sizes(wide)]
+    assert scene_builder.cell_size(diameters, 0.70) / scene_builder.cell_size(diameters, 0.80) == \
+        pytest.approx(math.sqrt(0.80 / 0.70), rel=1e-12)
+    path = write_presets(tmp_path, "cluster_fraction = 0.80\n[wide]\n"
+                                   "n_small = 2\nN_small = 250\nn_large = 2\nN_large = 500\ncluster_fraction = 0.9\n")
+    with pytest.raises(params.ParameterError, match="'wide.cluster_fraction' = 0.9 cannot be reached"):
+        scene_builder.load_spec("wide", 0, path=path)
+
+
 @pytest.mark.parametrize("counts", [(1, 0), (0, 1)])
 def test_one_cluster_preset_refused(tmp_path, material, packing, counts):
     """A single cluster at fraction 0.80 needs L = 0.99 D: the cell is smaller than the cluster."""

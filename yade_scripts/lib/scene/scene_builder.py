@@ -24,8 +24,9 @@ from yade_scripts.lib.scene import cluster_packing
 # with overlap removal cannot go beyond it.
 MAX_CLUSTER_FRACTION = 0.84
 PRESET_KEYS = ("n_small", "N_small", "n_large", "N_large")
-# A preset may also say what becomes of the disks the packing leaves isolated (cluster_packing.ISOLATED_DISKS).
-OPTIONAL_PRESET_KEYS = ("isolated_disks",)
+# A preset may also say what becomes of the disks the packing leaves isolated (cluster_packing.ISOLATED_DISKS),
+# and set its own cluster fraction (the file's top-level one otherwise).
+OPTIONAL_PRESET_KEYS = ("isolated_disks", "cluster_fraction")
 # Circles are grown to this relative excess, so that at their true size they keep a gap.
 CIRCLE_MARGIN = 1e-6
 GROWTH_STEPS = 12
@@ -59,6 +60,12 @@ def load_spec(preset, seed, overrides=None, path=paths.SCENE_PRESETS):
     if unknown:
         allowed = ", ".join(PRESET_KEYS + OPTIONAL_PRESET_KEYS)
         raise params.ParameterError(f"{path}: unknown key '{preset}.{unknown[0]}' (allowed: {allowed})")
+    if "cluster_fraction" in table:
+        fraction = table.pop("cluster_fraction")
+        if isinstance(fraction, bool) or not isinstance(fraction, (int, float)) \
+                or not 0 < fraction <= MAX_CLUSTER_FRACTION:
+            raise params.ParameterError(f"{path}: '{preset}.cluster_fraction' = {fraction!r} cannot be reached "
+                                        f"(must be in (0, {MAX_CLUSTER_FRACTION}])")
     isolated = table.pop("isolated_disks", "attach")
     if isolated not in cluster_packing.ISOLATED_DISKS:
         raise params.ParameterError(f"{path}: '{preset}.isolated_disks' = {isolated!r} must be one of "
