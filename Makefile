@@ -162,7 +162,7 @@ plugin-clean: ## remove build/plugin/
 	$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin clean
 
 ##@ Studies (long; resumable: run them again to continue)
-.PHONY: ensemble lite paper study-slow study-pressure study-onset study-accuracy study-dt-switch study-impact redraw-impact redraw-onset-rate redraw-paper-rates study-readings redraw-readings study-paper redraw-paper stability verify-contact
+.PHONY: ensemble lite paper study-slow study-pressure study-onset study-accuracy study-dt-switch study-impact redraw-impact redraw-onset-rate redraw-paper-rates study-cluster-fraction study-readings redraw-readings study-paper redraw-paper stability verify-contact
 ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~20 min on 2 cores) -> reports/ensemble.md
 	@# its committed archive (results/ensemble/) is unpacked first: only what it lacks runs
 	$(call UNPACK_IF_ARCHIVED,ensemble)
@@ -237,6 +237,14 @@ study-slow: have-yade ## the paper's slow rates at scale: lite and the paper sce
 	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; \
 	  $(MAKE) --no-print-directory archive STUDY=$$study || exit 1; \
 	  $(PYTHON) -m postproc.study $$study --archive || exit 1; done
+
+# The cluster fraction as a lever on the first contacts (lite clusters at 0.80, 0.75, 0.70).
+study-cluster-fraction: have-yade ## does the onset follow the first cluster touches? lite clusters at cluster fraction 0.80, 0.75, 0.70, 2 rates x 5 seeds to gamma 1; plans first, resumes from results/ -> reports/cluster_fraction.md
+	$(call UNPACK_IF_ARCHIVED,cluster_fraction)
+	$(MAKE) --no-print-directory plan TABLE=materials/sweeps/cluster_fraction.table
+	$(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/cluster_fraction.table || true
+	$(MAKE) --no-print-directory archive STUDY=cluster_fraction
+	cd $(ROOT) && $(PYTHON) -m postproc.study cluster_fraction --archive
 
 # Shear at constant pressure: the plain-disk mu(I) anchor (the crushable cases to come beside it).
 PRESSURE_STUDIES = pressure_anchor pressure_anchor_arms pressure_crushable

@@ -20,7 +20,8 @@ rows; a failed run is not packed), a folder of the same name with
   has that snapshot, which is the run fig2_snapshots and fig5_stress_field
   pick (they take the lowest seed whose snapshot holds the fields); kept
   where the snapshot has them, so that packing an unpacked study gives its
-  archive back.
+  archive back. A study of EVERY_RUN_FIELDS keeps them in every run at the
+  strains it names (its report reads each run's scene from them).
 Checkpoints, logs, run files, vtk and the other snapshot arrays are not
 packed. Every file is byte-deterministic (gzip mtime 0; npz members with a
 fixed date and mode, in a fixed order), so packing twice gives the same
@@ -58,6 +59,9 @@ DEFAULT_MAX_MB = 50.0
 MB = 1e6
 KB = 1e3
 FLOAT_KEYS = ("radii",) + FIELD_KEYS        # stored as float32: drawn and summed, not integrated further
+# {study: snapshot strains}: every run of the study keeps its fields there (cluster_fraction: each run's
+# clusters at gamma 0, from which postproc.first_contact dates their first touches)
+EVERY_RUN_FIELDS = {"cluster_fraction": (0.0,)}
 # the zip members' date and mode: fixed, so that the bytes depend on the arrays only
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 ZIP_MODE = 0o644 << 16
@@ -123,18 +127,19 @@ def gzip_bytes(data):
 
 # ---------------------------------------------------------------- pack
 
-def field_carriers(runs):
+def field_carriers(runs, every_run_at=()):
     """{(run name, snapshot strain)}: where the archive keeps positions and disk_stress.
 
     Per (log_rate, variant, snapshot strain), the first run in (seed, name)
     order that has the snapshot: the run the field figures pick. With every
     run holding every snapshot, that is the lowest seed of each rate and variant.
+    At the strains of every_run_at, every run.
     """
     carriers, taken = set(), set()
     for run in sorted(runs, key=lambda r: (r.rate, r.seed, r.name)):
         for strain in run.snapshot_strains():
             group = (run.log_rate, run.config.get("variant"), strain)
-            if group not in taken:
+            if group not in taken or any(abs(strain - s) < 1e-9 for s in every_run_at):
                 taken.add(group)
                 carriers.add((run.name, strain))
     return carriers
@@ -250,7 +255,7 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
     behind = sorted(r.name for r in used if not r.finished and r.name in existing
                     and reached(existing[r.name]) > r.gamma_end)
     used = [r for r in used if r.name not in behind]
-    carriers = field_carriers(used)
+    carriers = field_carriers(used, EVERY_RUN_FIELDS.get(archive_dir.name, ()))
     source_names = {p.name for p in study_dir.iterdir() if p.is_dir()} - not_listed
     used_names = {r.name for r in used}
     dropped = sorted(n for n in existing if n in source_names and n not in used_names and n not in behind)

@@ -110,6 +110,19 @@ def test_the_archive_keeps_what_the_readers_need_and_no_more(study_dir, archive_
             assert np.array_equal(original["cluster_id"], packed["cluster_id"])
 
 
+def test_a_study_that_reads_every_scene_keeps_every_runs_fields_at_its_strains(study_dir, tmp_path):
+    """cluster_fraction dates each run's first cluster touches from its gamma-0 positions: packed under
+    that name, every run keeps its fields at gamma 0, and only the lowest seed elsewhere."""
+    target = tmp_path / "cluster_fraction"
+    archive.pack(study_dir, target)
+    assert archive.EVERY_RUN_FIELDS["cluster_fraction"] == (0.0,)
+    for run in sorted(target.iterdir()):
+        seed = int(run.name[-2:])
+        with np.load(run / "snapshots/gamma_0.npz") as at_0, np.load(run / "snapshots/gamma_1.npz") as at_1:
+            assert all(k in at_0.files for k in FIELD_KEYS), run.name
+            assert all(k in at_1.files for k in FIELD_KEYS) == (seed == 0), run.name
+
+
 FAILED_RUN = "synthetic_rate-2.5_seed03"
 
 

@@ -200,6 +200,8 @@ def claim_stress_rate(study, strains=None):
             where = f" at {range_text[2:]}" if range_text else ""
             v = NOT_MEASURED + (f" (no run{where} reaches gamma = {fmt(strain)})" if not points else
                                 f" (one rate{where})")
+            # math.nan, one object: two readings of the same row compare equal
+            e, interval = estimates.Estimate(math.nan, math.nan, e.n, e.dof), (math.nan, math.nan)
         else:
             v = verdict(e.value, interval, allowed)
         values = ", ".join(f"{rate_text(lr)}: {fmt(p.value)} ± {fmt(p.stderr, 2)}" for lr, p in points.items())

@@ -32,6 +32,9 @@ KINDS = {
     # across the paper-scene studies' archives (paper_study*, paper_rungs*), not one folder
     "onset_rate": Kind("postproc.studies.onset_rate", ("postproc.figures.onset_rate",), report=False, runs=False),
     "paper_scene": Kind("postproc.studies.paper_scene", ("postproc.figures.paper_scene",), report=False, runs=False),
+    # the lite clusters at three cluster fractions: does the onset follow the first cluster touches?
+    "cluster_fraction": Kind("postproc.studies.cluster_fraction", ("postproc.figures.cluster_fraction",), report=False,
+                             reads=("cluster_fraction",)),
     # Figs. 3, 4 and 6 at the paper's rates, each from the largest scene that ran it (the onset table's archives)
     "paper_rates": Kind("postproc.studies.paper_rates", ("postproc.figures.paper_rates",), report=False, runs=False),
     # constant pressure: the plain-disk anchor's folder (the crushable cases' to come beside it)
@@ -50,6 +53,7 @@ STUDIES = (
     ("impact", "impact"),
     ("paper_scene", "paper_scene"),
     ("paper_rates", "paper_rates"),
+    ("cluster_fraction", "cluster_fraction"),
     ("pressure*", "pressure"),
 )
 
