@@ -3,8 +3,9 @@ python3 -m postproc.study onset_rate   (make redraw-onset-rate) -> reports/onset
 
 Reads the committed study archives of results/ (ARCHIVES), keeps the runs that start as rigid
 clusters with today's model (frictvisco) or the bond dashpots (bond_dashpots, or its compiled twin:
-the same physics), and per scene preset (demo, lite, paper), model and rate takes the runs at the
-smallest dt any archive holds for that cell (a run found in two archives counts once). Two readings
+the same physics), and per scene preset (demo, lite, paper), model, rate and reading takes the runs
+at the smallest dt any archive holds for that cell whose runs all reach the reading, else those that
+reach furthest (a run found in two archives counts once, as the copy that reached further). Two readings
 per run: the strain where 5 % of the bonds are broken and the strain where <k> falls below 90 % of
 <k>(0), each censored at the strain the run reached (a run that never gets there reads as where it
 stopped, and the cell says how many did). The paper puts the onset near gamma 0.5 (postproc/paper.py).
@@ -26,7 +27,8 @@ NAME = "onset_rate"
 # the committed archives that hold runs of a scene at a rate (a study of the time step included)
 ARCHIVES = ("ensemble", "paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_dashpots",
             "readings_compiled", "accuracy_dt_onset", "accuracy_dt_slow", "accuracy_dt_demo_slow",
-            "accuracy_dt_slowest", "accuracy_dt_paper", "accuracy_dt_dashpots", "accuracy_dt_dashpots_lite")
+            "accuracy_dt_slowest", "accuracy_dt_paper", "accuracy_dt_dashpots", "accuracy_dt_dashpots_lite",
+            "slow_rates", "slow_rates_dashpots")
 MODELS = {"frictvisco": "today's model", "bond_dashpots": "bond dashpots"}
 PRESETS = ("demo", "lite", "paper")
 START = "rigid_clusters"
@@ -45,15 +47,15 @@ def model_of(variant):
 
 def collect(sources):
     """{(preset, model, log_rate): {dt: {run name: run}}} over the archives, each run once."""
-    cells, seen = {}, set()
+    cells = {}
     for source in sources:
         for run in open_study(source, finished_only=True).used:
             model = model_of(run.config["variant"])
-            if run.name in seen or model is None or run.preset not in PRESETS or run.config.get("start") != START:
+            if model is None or run.preset not in PRESETS or run.config.get("start") != START:
                 continue
-            seen.add(run.name)
-            cells.setdefault((run.preset, model, run.log_rate), {}).setdefault(float(run.config["dt"]), {})[run.name] = (
-                run, source.name)
+            cell = cells.setdefault((run.preset, model, run.log_rate), {}).setdefault(float(run.config["dt"]), {})
+            if run.name not in cell or run.gamma_reached > cell[run.name][0].gamma_reached:
+                cell[run.name] = (run, source.name)
     return cells
 
 
@@ -83,18 +85,26 @@ def inadequate_readings(preset, model, log_rate, dt, known):
     return [k for k in READINGS if k in v["inadequate"]], v["study"]
 
 
+def chosen_reading(preset, model, log_rate, by_dt, key, known):
+    """The reading of the smallest dt whose runs all reach it, else of the dt whose runs reach furthest
+    (the smaller on a tie), with that dt, its runs and what the time-step verdicts say of it there."""
+    readings = {dt: reading([r for r, _ in rs.values()], key) for dt, rs in sorted(by_dt.items())}
+    reach = {dt: round(min(r.gamma_end for r, _ in rs.values()), 6) for dt, rs in by_dt.items()}
+    crossed = [dt for dt, e in readings.items() if e["censored"] == 0]
+    dt = crossed[0] if crossed else max(readings, key=lambda d: (reach[d], -d))
+    wrong, study = inadequate_readings(preset, model, log_rate, dt, known)
+    return {**readings[dt], "dt": dt, "gamma_reached": reach[dt], "seeds": sorted(r.seed for r, _ in by_dt[dt].values()),
+            "archives": sorted({s for _, s in by_dt[dt].values()}), "inadequate": key in wrong, "verdict_study": study}
+
+
 def measure(sources, known=None):
-    """One row per scene, model and rate; known: the verdicts file's content (None: unmarked)."""
+    """One row per scene, model and rate, each reading at its own dt; known: the verdicts file's content
+    (None: unmarked)."""
     rows = []
     for (preset, model, log_rate), by_dt in sorted(collect(sources).items()):
-        dt = min(by_dt)
-        runs = [r for r, _ in by_dt[dt].values()]
-        wrong, study = inadequate_readings(preset, model, log_rate, dt, known)
-        rows.append({"preset": preset, "model": model, "log_rate": log_rate, "dt": dt,
-                     "seeds": sorted(r.seed for r in runs), "gamma_reached": min(r.gamma_end for r in runs),
-                     "archives": sorted({s for _, s in by_dt[dt].values()}),
-                     "dt_inadequate_for": wrong, "verdict_study": study,
-                     **{key: reading(runs, key) for key in READINGS}})
+        entries = {key: chosen_reading(preset, model, log_rate, by_dt, key, known) for key in READINGS}
+        rows.append({"preset": preset, "model": model, "log_rate": log_rate,
+                     "dt_inadequate_for": [k for k, e in entries.items() if e["inadequate"]], **entries})
     return {"sources": [s.name for s in sources], "paper_onset": PAPER["onset"]["value"], "rows": rows}
 
 
@@ -114,25 +124,44 @@ def cell_text(entry, wrong=False):
     return text + (" (dt!)" if wrong else "")
 
 
-def verdict_text(row):
-    """What the time-step studies say of the cell's dt for these readings."""
-    if row["verdict_study"] is None:
+def entry_verdict(entry, key):
+    """What the time-step studies say of one reading's dt."""
+    study = entry["verdict_study"]
+    if study is None:
         return "untested"
-    if row["verdict_study"].startswith("the reference dt"):
-        return row["verdict_study"]
-    wrong = [READINGS[k] for k in row["dt_inadequate_for"]]
-    return (f"inadequate for {', '.join(wrong)}" if wrong else "adequate") + f" ({row['verdict_study']})"
+    if study.startswith("the reference dt"):
+        return study
+    return ("inadequate" if entry["inadequate"] else "adequate") + f" ({study})"
+
+
+def verdict_text(row):
+    """What the time-step studies say of the dts the cell's readings are at (one text where they agree)."""
+    texts = {key: entry_verdict(row[key], key) for key in READINGS}
+    if len(set(texts.values())) == 1:
+        return next(iter(texts.values()))
+    return "; ".join(f"{READINGS[k]}: {t}" for k, t in texts.items())
+
+
+def row_field(row, field, fmt_one):
+    """One field of the row's readings: one text where they agree, else each named."""
+    values = {k: fmt_one(row[k][field]) for k in READINGS}
+    if len(set(values.values())) == 1:
+        return next(iter(values.values()))
+    return ", ".join(f"{v} ({READINGS[k]})" for k, v in values.items())
 
 
 def report_text(data, figures, output):
-    rows = [[r["preset"], MODELS[r["model"]], rate_text(r["log_rate"]), fmt(r["dt"]),
+    rows = [[r["preset"], MODELS[r["model"]], rate_text(r["log_rate"]), row_field(r, "dt", fmt),
              *(cell_text(r[k], k in r["dt_inadequate_for"]) for k in READINGS), verdict_text(r),
-             fmt(r["gamma_reached"], 2), ", ".join(r["archives"])] for r in data["rows"]]
+             row_field(r, "gamma_reached", lambda g: fmt(g, 2)), row_field(r, "archives", ", ".join)]
+            for r in data["rows"]]
     png = figures / f"{NAME}.png"
     return "\n".join([
         "# The onset of fragmentation against the shear rate", "",
         f"Every committed archive that holds runs of a scene at a rate ({', '.join(data['sources'])}), "
-        f"rigid-cluster start, per scene, model and rate the runs at the smallest dt of the cell; "
+        f"rigid-cluster start, per scene, model, rate and reading the runs at the smallest dt of the cell whose "
+        "runs all reach the reading, else at the dt whose runs reach furthest (the dt column names each reading's "
+        "where they differ); "
         f"the paper puts the onset near gamma {fmt(data['paper_onset'])} (\"{PAPER['onset']['quote']}\"). "
         "Mean +- standard error over seeds; a run that never reaches a reading counts at the strain it "
         "reached, so a cell with such runs is a lower bound; a run there by its first record (left-censored: "

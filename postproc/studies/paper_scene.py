@@ -3,7 +3,8 @@
 make study-paper runs the paper's scene (30 000 disks) with today's model
 (paper_study) and with the paper's bond dashpots (paper_study_dashpots,
 compiled law), and the same lines on the demo and lite scenes (paper_rungs,
-paper_rungs_dashpots). This module reads those studies as one (by default
+paper_rungs_dashpots); make study-slow the paper's slow rates on lite and the
+paper scene (slow_rates, slow_rates_dashpots). This module reads those studies as one (by default
 their committed archives in results/, those present; a time-step study on
 the paper scene, accuracy_dt_paper, joins the claims only) and writes
 figures/paper_scene/paper_scene.json and reports/paper_scene.md:
@@ -30,7 +31,8 @@ from postproc.studies import accuracy_scene, claims, readings
 from postproc.text import fmt, fmt_interval, link, rate_text, seeds_text, table
 
 NAME = "paper_scene"
-STUDIES = ("paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_dashpots")
+STUDIES = ("paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_dashpots", "slow_rates",
+           "slow_rates_dashpots")
 # time-step studies on these scenes: their runs join the claims' cells only, where each claim reads
 # a cell at the smallest dt that reaches its strain (claims.ClaimViews)
 CLAIM_STUDIES = ("accuracy_dt_paper",)
@@ -211,10 +213,11 @@ def short_cell(claim, speeds):
     not reach: what extending them would cost at their own measured speed.
     """
     strain = claim.get("strain")
-    if strain is None:
+    if strain is None or "no run at" in claim["verdict"]:   # not short: no run at the rates the claim reads
         return value_cell(claim)
     rates = [str(claim["log_rate"])] if claim["log_rate"] is not None else list(speeds)
-    short = [(lr, speeds[lr]) for lr in rates if lr in speeds and speeds[lr]["gamma"] < strain]
+    # a run's last record can fall a fraction of a step short of its target
+    short = [(lr, speeds[lr]) for lr in rates if lr in speeds and speeds[lr]["gamma"] < strain * (1 - 1e-4)]
     if not short:
         return value_cell(claim)
     parts = [f"{rate_text(float(lr))} runs end at gamma {fmt(s['gamma'])}, ~"
