@@ -489,6 +489,32 @@ def test_plan_reads_measured_runs_and_costs_what_is_left_at_their_cells_rate(tmp
     assert "1 runs measured" in out and "(4.00x)" in out
 
 
+def test_plan_costs_a_consolidated_run_with_its_consolidation_steps(tmp_path, monkeypatch, capsys):
+    """A constant-pressure run's recorded wall time holds its consolidation, whose steps its run.json
+    keeps beside the shear's: the cell's rate counts both, so its unrun line is costed at the real rate
+    (counting the shear's steps alone made a consolidation-long run look 50 times slower per step)."""
+    monkeypatch.setattr(tables.paths, "RUNS", tmp_path / "runs")
+    monkeypatch.setattr(tables.paths, "RESULTS", tmp_path / "results")
+    table = tmp_path / "t.table"
+    table.write_text("preset log_rate seed gamma_max pressure consolidation\n"
+                     "demo -2.0 0 5 0.0025 1e-05\ndemo -2.0 1 5 0.0025 1e-05\n")
+    ran, unrun = tables.parse_table(table)
+    assert ran.consolidation_steps > 10 * ran.steps
+    disks, throughput = tables.disks_of("demo"), 2.0e6
+    consolidated = ran.consolidation_steps
+    core_s = (ran.steps + consolidated) * disks / (throughput / 2)   # half the plan's rate, both phases
+    ran.run_dir.mkdir(parents=True)
+    (ran.run_dir / "run.json").write_text(json.dumps({"identity": ran.identity, "steps_done": ran.steps,
+                                                      "wall_time_s": core_s, "consolidation": {"steps": consolidated}}))
+    planner.plan(table, throughput)
+    out = capsys.readouterr().out
+    rows = {line.split()[0]: line.split() for line in out.splitlines() if line.startswith("demo_")}
+    assert float(rows[ran.name][7]) == 0.0
+    assert float(rows[unrun.name][7]) == pytest.approx((unrun.steps + unrun.consolidation_steps) * disks
+                                                       / (throughput / 2) / 3600, abs=0.005)
+    assert "(2.00x)" in out
+
+
 def test_plan_ignores_a_folder_of_another_identity(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(tables.paths, "RUNS", tmp_path / "runs")
     monkeypatch.setattr(tables.paths, "RESULTS", tmp_path / "results")

@@ -32,6 +32,8 @@ VARIANTS = {
                                                      1.0e-7, 1.0e-8]},
     "one_more_stage_1e-6": {"gravity_stages": [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-6, 1.0e-7, 1.0e-8]},
     "stages_x4_steps": {"steps_per_gravity_stage": 8000},
+    "stages_x2_steps": {"steps_per_gravity_stage": 4000},
+    "stages_x1.5_steps": {"steps_per_gravity_stage": 3000},
 }
 
 

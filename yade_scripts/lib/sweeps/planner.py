@@ -120,8 +120,9 @@ def planned_seconds(steps, disks, fresh, reloaded, sync_steps):
 
 
 def measured_run(line):
-    """(steps done, core seconds) of this line's run, from its folder in runs/ or in its study's archive
-    in results/ (the recorded wall time times the threads), or None when neither holds a timed run of it."""
+    """(shear steps done, consolidation steps done, core seconds) of this line's run, from its folder in
+    runs/ or in its study's archive in results/ (the recorded wall time, which holds the consolidation's,
+    times the threads), or None when neither holds a timed run of it."""
     for folder in (line.run_dir, paths.RESULTS / line.study / line.name):
         path = RunFolder(folder).run_json
         if not path.exists():
@@ -131,7 +132,8 @@ def measured_run(line):
         except ValueError:
             continue
         if info.get("identity") == line.identity and info.get("wall_time_s") and info.get("steps_done"):
-            return int(info["steps_done"]), float(info["wall_time_s"]) * int(info.get("threads") or 1)
+            consolidated = int((info.get("consolidation") or {}).get("steps") or 0)
+            return int(info["steps_done"]), consolidated, float(info["wall_time_s"]) * int(info.get("threads") or 1)
     return None
 
 
@@ -214,7 +216,7 @@ def plan(table, throughput):
     cell_rates = {}
     for line, run in timed.items():
         if run is not None:
-            cell_rates.setdefault(cell_of(line), []).append(run[0] * tables.disks_of(line.preset) / run[1])
+            cell_rates.setdefault(cell_of(line), []).append((run[0] + run[1]) * tables.disks_of(line.preset) / run[2])
     cell_rates = {cell: float(np.median(rates)) for cell, rates in cell_rates.items()}
     total_hours = total_bytes = local_hours = spent = planned_spent = left = 0.0
     print(f"{'run':40s} {'disks':>6s} {'steps':>10s} {'disk-steps/s':>12s} {'core-h':>8s} {'disk MB':>8s}"
@@ -234,12 +236,14 @@ def plan(table, throughput):
         total_bytes += size
         local_hours += hours if line.local else 0.0
         run = timed[line]
-        steps_done, core_s = run if run is not None else (0, 0.0)
+        steps_done, consolidated, core_s = run if run is not None else (0, 0, 0.0)
+        # a run folder holds its consolidation's steps once it is over (the shear's are counted as they go)
         steps_left = max(line.steps - steps_done, 0) + (line.consolidation_steps if run is None else 0)
         line_left = steps_left * disks / cell_rates.get(cell_of(line), rate) / 3600
         if run is not None:
             spent += core_s / 3600
-            planned_spent += planned_seconds(min(steps_done, line.steps), disks, fresh, reloaded, sync) / 3600 / efficiency
+            planned_spent += planned_seconds(min(steps_done, line.steps) + (line.consolidation_steps if consolidated else 0),
+                                             disks, fresh, reloaded, sync) / 3600 / efficiency
         left += line_left if line.local else 0.0
         print(f"{line.name:40s} {disks:6d} {planned:10d} {rate:12.3g} {hours:8.2f} {size / 1e6:8.1f}"
               f" {(f'{core_s / 3600:.2f}' if run else '-'):>9s} {line_left:8.2f}"
