@@ -53,7 +53,7 @@ def draw_crushable(data, figures):
     cells = data["crushable"]["cells"]
     fig, axes = plotting.plt.subplots(1, 3, figsize=(14, 4.2))
     for c in cells:
-        label = f"{c['variant']}, P d/Fn0 {c['strength']:.2g}, I {c['I']['mean']:.2g}"
+        label = f"{c['preset']} {c['variant']}, P d/Fn0 {c['strength']:.2g}, I {c['I']['mean']:.2g}"
         style = "-" if c["variant"] != "plain_disks" else ":"
         for ax, key in zip(axes, ("k_ratio", "mu", "phi")):
             ax.plot(c["curves"]["gamma"], c["curves"][key], ls=style, lw=1.2, label=label)

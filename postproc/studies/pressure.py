@@ -294,17 +294,18 @@ def along_strain(runs):
 
 
 def crushable_cells(study_dir):
-    """One cell per variant, pressure and rate: the steady reading (run_reading), the consolidation and the
-    readings along the strain."""
+    """One cell per scene, variant, pressure and rate: the steady reading (run_reading), the consolidation
+    and the readings along the strain."""
     study = open_study(study_dir, finished_only=True)
     groups = {}
     for run in study.used:
-        groups.setdefault((run.config["variant"], float(run.config["pressure"]), run.log_rate), []).append(run)
+        groups.setdefault((run.preset, run.config["variant"], float(run.config["pressure"]), run.log_rate),
+                          []).append(run)
     cells = []
-    for (variant, pressure, log_rate), runs in sorted(groups.items()):
+    for (preset, variant, pressure, log_rate), runs in sorted(groups.items()):
         c = cell(log_rate, runs)
         material = params.material_of(runs[0].info["physics"]["material"])
-        c.update(variant=variant, strength=pressure * material.diameter_small / material.Fn0,
+        c.update(preset=preset, variant=variant, strength=pressure * material.diameter_small / material.Fn0,
                  stiffness=material.kn / pressure, consolidation=consolidation_reading(runs),
                  along=along_strain(runs), curves=curves(runs))
         cells.append(c)
@@ -316,10 +317,10 @@ def non_crushable_verdicts(cells, crushable, reference):
     (plain disks), their differences and the verdict on "behaves as non-crushable": agrees where both
     differences' 95 % intervals lie within the tolerances (TOLERANCES behaves_as_*), disagrees where
     either lies wholly outside, else inconclusive."""
-    index = {(c["variant"], c["pressure"], c["log_rate"]): c for c in cells}
+    index = {(c["preset"], c["variant"], c["pressure"], c["log_rate"]): c for c in cells}
     out = []
-    for (variant, pressure, log_rate), c in sorted(index.items()):
-        ref = index.get((reference, pressure, log_rate))
+    for (preset, variant, pressure, log_rate), c in sorted(index.items()):
+        ref = index.get((preset, reference, pressure, log_rate))
         if variant != crushable or ref is None:
             continue
         dof = min(c["runs"], ref["runs"]) - 1
@@ -334,7 +335,7 @@ def non_crushable_verdicts(cells, crushable, reference):
                             DISAGREES if high < -tolerance or low > tolerance else INCONCLUSIVE)
         verdict = (AGREES if all(v == AGREES for v in verdicts) else
                    DISAGREES if DISAGREES in verdicts else INCONCLUSIVE)
-        out.append({"pressure": pressure, "log_rate": log_rate, "I": c["I"], "gamma_end": min(c["gamma_end"], ref["gamma_end"]),
+        out.append({"preset": preset, "pressure": pressure, "log_rate": log_rate, "I": c["I"], "gamma_end": min(c["gamma_end"], ref["gamma_end"]),
                     "k_ratio_end": c["along"].get(fmt(STRAINS[-1]), {}).get("k_ratio"),
                     "diff": diffs, "verdict": verdict})
     return out
@@ -352,7 +353,7 @@ def crushable_rows(data):
     for c in data["cells"]:
         cons = c["consolidation"]
         at_end = c["along"].get(fmt(STRAINS[-1]), {})
-        rows.append([c["variant"], fmt(c["pressure"]), fmt(c["strength"], 2), fmt(c["stiffness"], 3),
+        rows.append([c["preset"], c["variant"], fmt(c["pressure"]), fmt(c["strength"], 2), fmt(c["stiffness"], 3),
                      rate_text(c["log_rate"]), estimate_text(c["I"]["mean"], c["I"]["se"]),
                      estimate_text(cons["bonds_lost"]["mean"], cons["bonds_lost"]["se"]) if cons and cons["bonds_lost"]
                      else "-",
@@ -366,14 +367,14 @@ def along_rows(data):
     rows = []
     for c in data["cells"]:
         for strain, r in c["along"].items():
-            rows.append([c["variant"], fmt(c["pressure"]), rate_text(c["log_rate"]), strain,
+            rows.append([c["preset"], c["variant"], fmt(c["pressure"]), rate_text(c["log_rate"]), strain,
                          estimate_text(r["k_ratio"]["mean"], r["k_ratio"]["se"]),
                          estimate_text(r["mu"]["mean"], r["mu"]["se"]), estimate_text(r["phi"]["mean"], r["phi"]["se"])])
     return rows
 
 
 def verdict_rows(data):
-    return [[fmt(v["pressure"]), rate_text(v["log_rate"]), estimate_text(v["I"]["mean"], v["I"]["se"]),
+    return [[v["preset"], fmt(v["pressure"]), rate_text(v["log_rate"]), estimate_text(v["I"]["mean"], v["I"]["se"]),
              estimate_text(v["diff"]["mu"]["mean"], v["diff"]["mu"]["se"]) + f" (within +-{fmt(v['diff']['mu']['tolerance'], 2)})",
              estimate_text(v["diff"]["phi"]["mean"], v["diff"]["phi"]["se"]) + f" (within +-{fmt(v['diff']['phi']['tolerance'], 2)})",
              v["verdict"]] for v in data["verdicts"]]
@@ -389,15 +390,15 @@ def crushable_text(data, figures, output):
             "pressure carried, the bonds the consolidation broke (a fraction of those before it), <k>/<k>(0) at "
             f"gamma {fmt(STRAINS[-1])}, and mu and phi over the last {fmt(100 * WINDOW, 2)} % of the strain; mean +- "
             "standard error over seeds.", "",
-            table(["model", "P", "P d / Fn0", "kn / P", "gamma_dot*", "I", "bonds lost consolidating",
+            table(["scene", "model", "P", "P d / Fn0", "kn / P", "gamma_dot*", "I", "bonds lost consolidating",
                    f"<k>/<k>(0) at {fmt(STRAINS[-1])}", "mu", "phi", "runs", "to gamma"], crushable_rows(crush)), "",
             "Along the strain (each run's nearest row):", "",
-            table(["model", "P", "gamma_dot*", "gamma", "<k>/<k>(0)", "mu", "phi"], along_rows(crush)), "",
+            table(["scene", "model", "P", "gamma_dot*", "gamma", "<k>/<k>(0)", "mu", "phi"], along_rows(crush)), "",
             f"The paper: \"{crush['quote']}\" Read as: the crushable system's steady mu within "
             f"{fmt(100 * tol['behaves_as_mu'], 2)} % of the plain disks' at the same P and rate, and its phi within "
             f"{fmt(tol['behaves_as_phi'])} (postproc/paper.py), both differences' 95 % intervals inside (agrees), "
             "either wholly outside (disagrees), else inconclusive.", "",
-            table(["P", "gamma_dot*", "I", "mu - plain disks'", "phi - plain disks'", "verdict"], verdict_rows(crush)), "",
+            table(["scene", "P", "gamma_dot*", "I", "mu - plain disks'", "phi - plain disks'", "verdict"], verdict_rows(crush)), "",
             f"![<k>, mu and phi against the strain]({link(figures / 'pressure_crushable.png', output)})", ""]
 
 
