@@ -4,7 +4,8 @@ Draws figures/onset_rate/onset_rate.json (python3 -m postproc.studies.onset_rate
 panel per reading (5 % of the bonds broken, <k> below 90 %), the onset strain against
 gamma_dot* per scene (colour) and model (marker), mean +- standard error over seeds; a cell whose
 runs never reached the reading is drawn as a lower bound (an arrow up), one whose dt the time-step
-studies find inadequate for the reading open; the paper's onset (~0.5) dashed.
+studies find inadequate for the reading open; the paper's onset (~0.5) dashed, the rate the impact
+study predicts first contacts stop breaking bonds below dotted.
 Writes figures/onset_rate/onset_rate.png|pdf.
 """
 from postproc import plotting
@@ -33,14 +34,17 @@ def draw(data, figures):
                     ax.plot([], [], color=COLOURS[preset], marker=MARKERS[model], ls="none",
                             label=f"{preset}, {MODELS[model]}")
         ax.axhline(data["paper_onset"], color="k", ls="--", lw=0.8, label=f"paper: ~{data['paper_onset']:g}")
+        for cross in sorted({c for c in data.get("crossover", {}).values() if c is not None}):
+            ax.axvline(cross, color="0.5", ls=":", lw=1, label=f"impact crossover 10^{cross:.2f}")
         ax.set_yscale("log")
         ax.set_xlabel("log10 gamma_dot*")
         ax.set_title(label, fontsize=9)
     axes[0].set_ylabel("onset strain gamma")
     axes[-1].legend(fontsize=7, loc="lower left")
     common.add_caption(fig, "Onset of fragmentation against the shear rate, every committed archive (rigid-cluster "
-                            "start, the smallest dt per cell): mean +- SE over seeds; triangle: no run reached it by "
-                            "its end (a lower bound); open: the cell's dt is inadequate for that reading")
+                            "start, per reading the smallest dt whose runs reach it): mean +- SE over seeds; triangle: no run reached it by "
+                            "its end (a lower bound); open: the cell's dt is inadequate for that reading; dotted: the impact "
+                            "study's predicted crossover")
     return plotting.save(fig, figures / NAME)
 
 

@@ -68,6 +68,21 @@ def closing_median(approach):
     return float(np.median(units[units > 0]))
 
 
+def predicted_crossovers(archive=ARCHIVE):
+    """{variant: log10 of the rate below which first contacts stop breaking bonds}: each model's impact
+    threshold over the closing first contacts' median approach speed (d gamma_dot); {} without the
+    archive's two files, None for a model whose speeds do not bracket its threshold."""
+    if not (archive / "impact.json").exists() or not (archive / "approach.json").exists():
+        return {}
+    data = json.loads((archive / "impact.json").read_text())
+    median = closing_median(json.loads((archive / "approach.json").read_text()))
+    out = {}
+    for model, spec in data["spec"]["models"].items():
+        v = crossover_speed(*threshold([r for r in data["rows"] if r["model"] == model]))
+        out[spec["variant"]] = None if v is None else math.log10(v / median)
+    return out
+
+
 def figure(rows, models, target):
     from postproc.plotting import plt
     fig, ax = plt.subplots(figsize=(6, 4))

@@ -18,6 +18,7 @@ import math
 from materials import params
 from postproc import accuracy, cli
 from postproc.base import paths, verdicts
+from postproc.studies import impact
 from postproc.ensemble import mean_and_sem
 from postproc.paper import PAPER
 from postproc.runs import open_study
@@ -105,7 +106,43 @@ def measure(sources, known=None):
         entries = {key: chosen_reading(preset, model, log_rate, by_dt, key, known) for key in READINGS}
         rows.append({"preset": preset, "model": model, "log_rate": log_rate,
                      "dt_inadequate_for": [k for k, e in entries.items() if e["inadequate"]], **entries})
-    return {"sources": [s.name for s in sources], "paper_onset": PAPER["onset"]["value"], "rows": rows}
+    return {"sources": [s.name for s in sources], "paper_onset": PAPER["onset"]["value"], "rows": rows,
+            "crossover": {model: impact.predicted_crossovers().get(model) for model in MODELS}}
+
+
+def crossover_rows(data):
+    """Per scene and model with cells on both sides of its model's predicted crossover rate: the 5 %
+    bond onset at the rates faster and slower than it (the impact study's prediction, checked)."""
+    rows = []
+    for preset in PRESETS:
+        for model in MODELS:
+            cross = data.get("crossover", {}).get(model)
+            mine = [r for r in data["rows"] if r["preset"] == preset and r["model"] == model]
+            if cross is None or not any(r["log_rate"] > cross for r in mine) or not any(r["log_rate"] < cross for r in mine):
+                continue
+            sides = [", ".join(f"{rate_text(r['log_rate'])}: {cell_text(r['bond_onset'])}" for r in mine
+                               if (r["log_rate"] > cross) == faster) for faster in (True, False)]
+            rows.append([preset, MODELS[model], f"10^{fmt(cross, 3)}", *sides])
+    return rows
+
+
+def crossover_text(data):
+    rows = crossover_rows(data)
+    known = {m: c for m, c in data.get("crossover", {}).items() if c is not None}
+    if not known:
+        return []
+    lines = ["## The impact study's crossover, checked", "",
+             "The impact study (reports/impact.md) puts the rate below which the sheared scenes' first cluster "
+             "contacts stop breaking bonds at " + ", ".join(f"10^{fmt(c, 3)} ({MODELS[m]})" for m, c in known.items())
+             + " (each model's impact threshold over the closing first contacts' median approach speed): faster, "
+             "the first contacts chip the clusters and bonds start to break at the first contacts' strains; slower, "
+             "they should not. The 5 % bond onset on either side, where a scene and model ran both:", ""]
+    if rows:
+        lines += [table(["scene", "model", "predicted crossover", "5 % bond onset, faster rates",
+                         "5 % bond onset, slower rates"], rows), ""]
+    else:
+        lines += ["No scene and model has run on both sides of it yet.", ""]
+    return lines
 
 
 def cell_text(entry, wrong=False):
@@ -172,7 +209,7 @@ def report_text(data, figures, output):
         "(postproc/studies/onset_rate.py).", "",
         table(["scene", "model", "gamma_dot*", "dt", *READINGS.values(), "time-step verdict", "read to gamma",
                "archives"], rows), "",
-        f"![onset against rate]({link(png, output)})", ""])
+        f"![onset against rate]({link(png, output)})", "", *crossover_text(data)])
 
 
 def main(argv=None):
