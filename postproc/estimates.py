@@ -295,6 +295,13 @@ def onset_strain(gamma, mean_k, fraction=ONSET_FRACTION):
     return first_strain(gamma, np.asarray(mean_k) < fraction * mean_k[0])
 
 
+def by_first_record(strain, record_interval):
+    """Whether a crossing read at `strain` happened by a run's first record (at one record interval
+    after the start; half a record of slack for a record that falls short of its target): it then lies
+    somewhere before that record (left-censored)."""
+    return bool(np.isfinite(strain) and strain <= 1.5 * record_interval)
+
+
 def beta_window(gamma, mean_k, fit_start=BETA_FIT_START, plateau_tolerance=PLATEAU_TOLERANCE):
     """(start, end) of the beta fit: from fit_start to where <k> reaches its plateau.
 

@@ -96,7 +96,7 @@ def first_row_crossing(measurement):
         return None
     onsets = [estimates.onset_strain(gamma, k) for k in measurement.curve.per_run]
     first = float(gamma[1])
-    return first if all(np.isfinite(v) and v <= first for v in onsets) else None
+    return first if all(estimates.by_first_record(v, first) for v in onsets) else None
 
 
 def claim_beta(study, measurements):

@@ -16,7 +16,7 @@ import argparse
 import math
 
 from materials import params
-from postproc import accuracy, cli
+from postproc import accuracy, cli, estimates
 from postproc.base import paths, verdicts
 from postproc.studies import impact
 from postproc.ensemble import mean_and_sem
@@ -68,7 +68,7 @@ def reading(runs, key):
         value = accuracy.PER_RUN.get(key, accuracy.K_PER_RUN.get(key))(run, math.inf)
         values.append(value)
         censored += int(value >= run.gamma_end - 0.5 * run.record_interval)
-        first_row += int(value <= 1.5 * run.record_interval)
+        first_row += int(estimates.by_first_record(value, run.record_interval))
     mean, se = mean_and_sem(values)
     return {"mean": float(mean), "se": float(se), "runs": len(values), "censored": censored,
             "first_row": first_row, "first_strain": float(max(r.record_interval for r in runs))}
