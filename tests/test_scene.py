@@ -215,6 +215,27 @@ def test_a_preset_sets_its_own_cluster_fraction(tmp_path, material, packing):
         scene_builder.load_spec("wide", 0, path=path)
 
 
+def test_a_preset_overrides_the_packing_generator_for_its_clusters_only(tmp_path, packing):
+    """packing_generator replaces keys of packing.toml's [generator] in the preset's packing (and so its
+    clusters' cache entries and its runs' identity); a preset without it records the spec it always had."""
+    path = write_presets(tmp_path, "cluster_fraction = 0.80\n[slow]\nn_small = 2\nN_small = 250\nn_large = 2\n"
+                                   "N_large = 500\npacking_generator = {steps_per_gravity_stage = 3000}\n"
+                                   "[plain]\nn_small = 2\nN_small = 250\nn_large = 2\nN_large = 500\n")
+    slow, plain = scene_builder.load_spec("slow", 0, path=path), scene_builder.load_spec("plain", 0, path=path)
+    assert slow.packing_generator == (("steps_per_gravity_stage", 3000),)
+    assert scene_builder.effective_packing(slow, packing)["generator"] == dict(packing["generator"],
+                                                                             steps_per_gravity_stage=3000)
+    assert scene_builder.effective_packing(plain, packing) == packing
+    assert slow.as_dict()["packing_generator"] == {"steps_per_gravity_stage": 3000}
+    assert "packing_generator" not in plain.as_dict()
+    original = path.read_text()
+    for bad, message in (("{steps = 3}", "must be a table of keys of packing.toml's"),
+                         ("{steps_per_gravity_stage = 3000.0}", "must be a int, as in packing.toml")):
+        text = original.replace("{steps_per_gravity_stage = 3000}", bad)
+        with pytest.raises(params.ParameterError, match=message):
+            scene_builder.load_spec("slow", 0, path=write_presets(tmp_path, text, "bad.toml"))
+
+
 @pytest.mark.parametrize("counts", [(1, 0), (0, 1)])
 def test_one_cluster_preset_refused(tmp_path, material, packing, counts):
     """A single cluster at fraction 0.80 needs L = 0.99 D: the cell is smaller than the cluster."""

@@ -25,8 +25,9 @@ from yade_scripts.lib.scene import cluster_packing
 MAX_CLUSTER_FRACTION = 0.84
 PRESET_KEYS = ("n_small", "N_small", "n_large", "N_large")
 # A preset may also say what becomes of the disks the packing leaves isolated (cluster_packing.ISOLATED_DISKS),
-# and set its own cluster fraction (the file's top-level one otherwise).
-OPTIONAL_PRESET_KEYS = ("isolated_disks", "cluster_fraction")
+# set its own cluster fraction (the file's top-level one otherwise) and override keys of packing.toml's
+# [generator] for its clusters (packing_generator, an inline table).
+OPTIONAL_PRESET_KEYS = ("isolated_disks", "cluster_fraction", "packing_generator")
 # Circles are grown to this relative excess, so that at their true size they keep a gap.
 CIRCLE_MARGIN = 1e-6
 GROWTH_STEPS = 12
@@ -43,6 +44,17 @@ class SceneSpec:
     cluster_fraction: float
     seed: int
     isolated_disks: str = "attach"
+    packing_generator: tuple = ()   # ((key, value), ...) over packing.toml's [generator], sorted by key
+
+    def as_dict(self):
+        """The spec as a scene's metadata and a run's identity record it; an empty packing_generator is
+        left out, so that every preset without one keeps the spec (and its runs the identity) it had."""
+        out = asdict(self)
+        if self.packing_generator:
+            out["packing_generator"] = dict(self.packing_generator)
+        else:
+            del out["packing_generator"]
+        return out
 
 
 def load_spec(preset, seed, overrides=None, path=paths.SCENE_PRESETS):
@@ -67,6 +79,16 @@ def load_spec(preset, seed, overrides=None, path=paths.SCENE_PRESETS):
             raise params.ParameterError(f"{path}: '{preset}.cluster_fraction' = {fraction!r} cannot be reached "
                                         f"(must be in (0, {MAX_CLUSTER_FRACTION}])")
     isolated = table.pop("isolated_disks", "attach")
+    generator = table.pop("packing_generator", {})
+    known = params.read_toml(paths.PACKING)["generator"]
+    if not isinstance(generator, dict) or any(k not in known for k in generator):
+        bad = sorted(generator) if isinstance(generator, dict) else generator
+        raise params.ParameterError(f"{path}: '{preset}.packing_generator' = {bad!r} must be a table of keys of "
+                                    f"{paths.PACKING.name}'s [generator] ({', '.join(known)})")
+    for key, value in generator.items():
+        if type(value) is not type(known[key]):
+            raise params.ParameterError(f"{path}: '{preset}.packing_generator.{key}' = {value!r} must be a "
+                                        f"{type(known[key]).__name__}, as in {paths.PACKING.name}")
     if isolated not in cluster_packing.ISOLATED_DISKS:
         raise params.ParameterError(f"{path}: '{preset}.isolated_disks' = {isolated!r} must be one of "
                                     f"{', '.join(cluster_packing.ISOLATED_DISKS)}")
@@ -89,7 +111,9 @@ def load_spec(preset, seed, overrides=None, path=paths.SCENE_PRESETS):
         raise params.ParameterError(f"{path}: preset '{preset}' has no cluster (n_small + n_large must be >= 1)")
     if not isinstance(seed, int) or seed < 0:
         raise params.ParameterError(f"seed = {seed!r} must be an integer >= 0")
-    return SceneSpec(preset=preset, cluster_fraction=float(fraction), seed=seed, isolated_disks=isolated, **table)
+    return SceneSpec(preset=preset, cluster_fraction=float(fraction), seed=seed, isolated_disks=isolated,
+                     packing_generator=tuple(sorted((k, tuple(v) if isinstance(v, list) else v)
+                                                    for k, v in generator.items())), **table)
 
 
 def cluster_sizes(spec):
@@ -166,10 +190,13 @@ def cluster_seed(spec, size_index, k):
 
 def effective_packing(spec, packing):
     """packing.toml's parameters with the preset's choice for isolated disks (only when it keeps them,
-    so that the clusters of every other preset keep their cache entries)."""
-    if spec.isolated_disks == "attach":
-        return packing
-    return dict(packing, cluster=dict(packing["cluster"], isolated_disks=spec.isolated_disks))
+    so that the clusters of every other preset keep their cache entries) and its generator overrides."""
+    if spec.isolated_disks != "attach":
+        packing = dict(packing, cluster=dict(packing["cluster"], isolated_disks=spec.isolated_disks))
+    if spec.packing_generator:
+        overrides = {k: list(v) if isinstance(v, tuple) else v for k, v in spec.packing_generator}
+        packing = dict(packing, generator=dict(packing["generator"], **overrides))
+    return packing
 
 
 def build_scene(spec, material, packing, progress=print):
@@ -200,7 +227,7 @@ def build_scene(spec, material, packing, progress=print):
     bonds = np.concatenate(bonds) if bonds else np.empty((0, 2), dtype=np.int64)
     bonds = np.sort(bonds, axis=1)
     metadata = {
-        "spec": asdict(spec), "material": material.as_dict(), "packing": packing,
+        "spec": spec.as_dict(), "material": material.as_dict(), "packing": packing,
         "L": L, "cluster_diameters": diameters, "cluster_centres": centres.tolist(), "clusters": reports,
     }
     return Scene(np.concatenate(positions), radii, np.array([material.disk_mass(2 * r) for r in radii]),
@@ -216,7 +243,7 @@ def preset_scene_parameters(preset, seed):
     """What a scene built by build_preset_scene records of the parameters that made it
     (its metadata's spec, packing and material), without building it."""
     spec = load_spec(preset, seed)
-    return json.loads(json.dumps({"spec": asdict(spec), "packing": effective_packing(spec, params.read_toml(paths.PACKING)),
+    return json.loads(json.dumps({"spec": spec.as_dict(), "packing": effective_packing(spec, params.read_toml(paths.PACKING)),
                                   "material": params.load_material().as_dict()}))
 
 
