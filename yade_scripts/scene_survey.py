@@ -5,7 +5,9 @@ library/clusters through load_or_pack, packed and cached when missing; the
 scene saved to scenes/<preset>_seed<NN>.npz), then writes
 results/scene_survey_<preset>.json with, per seed, the disks, bonds, bonds per
 disk, isolated disks, initial mean fragment size <k> = sum k N_k / sum N_k,
-largest fragment, cell size L and build time, and the mean and sample standard
+largest fragment, <k>, fragments and bonds broken after the first step of a default run of the
+scene (a run's first row: bonds made beyond their strength break at once), cell size L and
+build time, and the mean and sample standard
 deviation (ddof = 1) of each over the seeds. Prints a table.
 """
 import sys

@@ -2,6 +2,7 @@
 import json
 import math
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -20,13 +21,19 @@ COLUMNS = (  # key in the row, header, format
     ("isolated_disks", "isolated", "{:>8d}"),
     ("initial_mean_fragment_size", "<k>", "{:>7.1f}"),
     ("fragments", "fragments", "{:>9d}"),
+    ("first_step_mean_fragment_size", "<k> 1 step", "{:>10.1f}"),
+    ("first_step_bonds_broken", "broken", "{:>6d}"),
     ("largest_fragment", "largest", "{:>7d}"),
     ("L", "L/d", "{:>8.3f}"),
     ("build_seconds", "build s", "{:>7.1f}"),
     ("clusters_packed", "packed", "{:>6d}"),
 )
 STATISTICS = ("disks", "bonds", "bonds_per_disk", "isolated_disks", "initial_mean_fragment_size", "fragments",
+              "first_step_mean_fragment_size", "first_step_fragments", "first_step_bonds_broken",
               "largest_fragment", "L", "build_seconds")
+# the run whose first step is read (a default run of the scene; the bonds made beyond their strength break
+# in it, at any rate): the rate only sets the flow the clusters start in
+FIRST_STEP_LOG_RATE = -3.0
 
 
 def output_file(preset):
@@ -58,10 +65,26 @@ def survey_seed(spec, material, packing):
     out = paths.scene_file(spec.preset, spec.seed)
     scene_builder.save_scene(scene, out)
     summary = scene_builder.scene_summary(scene)
-    row = {"seed": spec.seed, **summary, "build_seconds": seconds,
+    row = {"seed": spec.seed, **summary, **first_step(out, spec.seed), "build_seconds": seconds,
            "clusters_packed": counts["packed"], "clusters_cached": counts["cached"],
            "scene_file": str(out.relative_to(paths.ROOT))}
     return {key: (value.item() if isinstance(value, np.generic) else value) for key, value in row.items()}
+
+
+def first_step(scene_path, seed):
+    """<k>, fragments and bonds broken after the first step of a default run of the scene (what a run's
+    first row records: bonds made beyond their strength break at once)."""
+    from yade_scripts.lib.run import shear_run   # YADE itself: only here, where a run is stepped
+    with tempfile.TemporaryDirectory(prefix="scene_survey_") as folder:
+        keys = {"scene": str(scene_path), "shear_rate": 10.0 ** FIRST_STEP_LOG_RATE, "gamma_max": 0.01,
+                "snapshot_strains": [], "progress_interval_s": 1e9, "seed": int(seed)}
+        run = shear_run.built_in(folder, keys)
+        before = len(run.registry.bonds)
+        run.steps(1)
+        run.registry.refresh()
+        stats = run.fragment_stats()
+        return {"first_step_mean_fragment_size": float(stats.mean_size), "first_step_fragments": int(stats.n_fragments),
+                "first_step_bonds_broken": int(before - len(run.registry.bonds))}
 
 
 def statistics(rows):

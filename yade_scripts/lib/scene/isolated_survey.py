@@ -34,6 +34,8 @@ VARIANTS = {
     "stages_x4_steps": {"steps_per_gravity_stage": 8000},
     "stages_x2_steps": {"steps_per_gravity_stage": 4000},
     "stages_x1.5_steps": {"steps_per_gravity_stage": 3000},
+    "stages_x1.25_steps": {"steps_per_gravity_stage": 2500},
+    "stages_x1.1_steps": {"steps_per_gravity_stage": 2200},
 }
 
 
