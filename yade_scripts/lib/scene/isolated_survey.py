@@ -35,7 +35,6 @@ VARIANTS = {
     "stages_x2_steps": {"steps_per_gravity_stage": 4000},
     "stages_x1.5_steps": {"steps_per_gravity_stage": 3000},
     "stages_x1.25_steps": {"steps_per_gravity_stage": 2500},
-    "stages_x1.1_steps": {"steps_per_gravity_stage": 2200},
 }
 
 
