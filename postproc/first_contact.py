@@ -7,9 +7,11 @@ which each cluster first touches another follows from geometry alone: each clust
 carried rigidly (centre x += gamma y, turned by -gamma / 2) in the Lees-Edwards cell (lattice
 vectors (L, 0) and (gamma L, L)), and a touch is two disks of different clusters within the sum of
 their radii. This is where collisions can start, before the flow departs from the affine; a lever on
-it (the cluster fraction) tests whether fragmentation follows it.
+it (the cluster fraction) tests whether fragmentation follows it. A scene file's summary:
+python3 -m postproc.first_contact SCENE.npz [...].
 """
 import math
+import sys
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -72,3 +74,23 @@ def touch_summary(strains, marks=(0.01, 0.02, 0.05, 0.1)):
     """{"median": the strain by which half the clusters have touched another, "by": {strain: fraction}}."""
     s = np.asarray(list(strains), dtype=float)
     return {"median": float(np.median(s)), "by": {str(m): float(np.mean(s <= m)) for m in marks}}
+
+
+def main(argv=None):
+    """python3 -m postproc.first_contact SCENE.npz ...: each scene's first-touch summary (to gamma 0.5)."""
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv:
+        print("usage: python3 -m postproc.first_contact SCENE.npz [SCENE.npz ...]", file=sys.stderr)
+        return 2
+    for path in argv:
+        with np.load(path) as z:
+            first = first_touch(z["positions"], z["radii"], z["cluster_id"], float(z["L"]), 0.5)
+        summary = touch_summary([min(v, 0.5) for v in first.values()])
+        by = ", ".join(f"{float(k):g}: {v:.2f}" for k, v in summary["by"].items())
+        print(f"{path}: {len(first)} clusters, half touched another by gamma {summary['median']:.3g}; "
+              f"share touched by gamma {by}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

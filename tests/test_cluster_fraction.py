@@ -73,3 +73,13 @@ def test_the_study_reads_each_runs_fraction_and_scene(tmp_path):
     assert [(c["fraction"], c["runs"]) for c in data["cells"]] == [(0.8, 2), (0.7, 2)]
     assert all(0 <= r["touch_median"] <= cluster_fraction.TOUCH_HORIZON for r in data["runs"])
     assert "does the onset follow" in output.read_text().lower()
+
+
+def test_the_command_reads_scene_files_and_names_what_is_wrong(tmp_path, capsys):
+    scene = tmp_path / "two.npz"
+    np.savez(scene, positions=np.array([[5.0, 5.0], [5.86, 4.4]]), radii=np.array([0.5, 0.5]),
+             cluster_id=np.array([0, 1]), L=L)
+    assert first_contact.main([str(scene)]) == 0
+    out = capsys.readouterr().out
+    assert "2 clusters, half touched another by gamma 0.1" in out and "share touched by gamma 0.01: 0.00" in out
+    assert first_contact.main([]) == 2
