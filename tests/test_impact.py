@@ -23,3 +23,14 @@ def test_a_fast_impact_shatters_and_a_slow_one_breaks_nothing():
     assert slow["bonds_broken"] <= floor["bonds_broken"], (slow, floor)
     assert fast["bonds_broken"] > 0.1 * fast["bonds"], fast
     assert fast["fragments_made"] > 0
+
+
+def test_time_left_costs_each_model_at_its_own_speed():
+    """Two models whose cases cost 1 and 20 wall s per simulated t0: what is left is each remaining
+    case's window at its own model's speed; a model not timed yet is costed at the dearest speed so
+    far and the note says so."""
+    timed = [("today", 100.0, 100.0), ("today", 50.0, 50.0), ("dashpots", 10.0, 200.0)]
+    left, note = impact.time_left(timed, [("today", 30.0), ("dashpots", 5.0)])
+    assert left == pytest.approx(30.0 * 1.0 + 5.0 * 20.0) and note == ""
+    left, note = impact.time_left(timed[:2], [("dashpots", 5.0)])
+    assert left == pytest.approx(5.0) and "dashpots not timed yet" in note

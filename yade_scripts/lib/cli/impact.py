@@ -145,6 +145,20 @@ def window_of(spec, speed):
     return spec["gap"] / (speed or min(spec["speeds"])) + spec["contact_time"]
 
 
+def time_left(timed, rest):
+    """(seconds left, note): each remaining case's simulated window at its model's measured wall seconds
+    per t0 (timed: [(model, window, wall s)], rest: [(model, window)]); a model not timed yet at the
+    slowest rate measured so far, with a note that its cost is still a guess."""
+    per_t0 = {}
+    for model in {m for m, _, _ in timed}:
+        mine = [(w, s) for m, w, s in timed if m == model]
+        per_t0[model] = sum(s for _, s in mine) / sum(w for w, _ in mine)
+    guess = max(per_t0.values()) if per_t0 else 0.0
+    untimed = sorted({m for m, _ in rest} - set(per_t0))
+    left = sum(w * per_t0.get(m, guess) for m, w in rest)
+    return left, (f" ({', '.join(untimed)} not timed yet: at least)" if untimed else "")
+
+
 def main(argv):
     source = Path(argv[0]) if argv else SPEC
     try:
@@ -153,7 +167,7 @@ def main(argv):
         print(f"impact: {error}", file=sys.stderr)
         return 2
     todo = cases(spec)
-    rows, floors, started = [], {}, time.time()
+    rows, floors = [], {}
     for index, (name, variant, seed, b, speed) in enumerate(todo):
         begin = time.time()
         result = run_case(spec, variant, seed, b, speed, window_of(spec, speed))
@@ -162,10 +176,11 @@ def main(argv):
         row = dict(result, model=name, variant=variant, seed=seed, impact_parameter=b, speed=speed,
                    floor=floors[name, seed, b], wall_s=time.time() - begin)
         rows.append(row)
-        left = (time.time() - started) / (index + 1) * (len(todo) - index - 1)
+        left, note = time_left([(r["model"], window_of(spec, r["speed"]), r["wall_s"]) for r in rows],
+                               [(n, window_of(spec, v)) for n, _, _, _, v in todo[index + 1:]])
         print(f"[{index + 1}/{len(todo)}] {name} seed {seed} b {b:g} V {speed:.3g}: {result['bonds_broken']} bonds "
               f"broken (floor {row['floor']}), {result['fragments_made']} fragments made, {row['wall_s']:.0f} s; "
-              f"about {left / 60:.1f} min left", file=sys.stderr, flush=True)
+              f"about {left / 60:.1f} min left{note}", file=sys.stderr, flush=True)
     summary = {}
     for name in spec["models"]:
         mine = [r for r in rows if r["model"] == name]
