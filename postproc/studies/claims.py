@@ -482,8 +482,8 @@ class ClaimViews:
         return self._studies[key], self._readings[key]
 
     def dt_note(self, view, log_rate=None):
-        """' at dt 0.05 (the cell also ran at 0.2)' for each rate (or the one named) that ran at several
-        time steps, naming the one the view reads; '' where every cell ran at one."""
+        """'; read 10^-3 at dt 0.05 (the cell also ran at 0.2)' for each rate (or the one named) that ran
+        at several time steps, naming the one the view reads; '' where every cell ran at one."""
         notes = []
         for lr, runs in self.study.by_rate.items():
             every = time_steps(runs)
