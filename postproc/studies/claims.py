@@ -497,9 +497,10 @@ class ClaimViews:
 
 
 def noted(rows, views, view):
-    """The rows with the time step they read named where their cell ran at several."""
-    return [dataclasses.replace(row, runs=row.runs + note) if (note := views.dt_note(view, row.log_rate)) else row
-            for row in rows]
+    """The rows with the time step they read named where their cell ran at several (a row that read no
+    run, '-', names none)."""
+    return [dataclasses.replace(row, runs=row.runs + note)
+            if row.runs != "-" and (note := views.dt_note(view, row.log_rate)) else row for row in rows]
 
 
 def compute_claims(study, n_boot=estimates.N_BOOTSTRAP, readings=None):
