@@ -20,8 +20,8 @@ rows; a failed run is not packed), a folder of the same name with
   has that snapshot, which is the run fig2_snapshots and fig5_stress_field
   pick (they take the lowest seed whose snapshot holds the fields); kept
   where the snapshot has them, so that packing an unpacked study gives its
-  archive back. A study of EVERY_RUN_FIELDS keeps them in every run at the
-  strains it names (its report reads each run's scene from them).
+  archive back. A study of EVERY_RUN_FIELDS keeps the fields it names in every
+  run at the strains it names (its report reads each run's scene from them).
 Checkpoints, logs, run files, vtk and the other snapshot arrays are not
 packed. Every file is byte-deterministic (gzip mtime 0; npz members with a
 fixed date and mode, in a fixed order), so packing twice gives the same
@@ -59,9 +59,10 @@ DEFAULT_MAX_MB = 50.0
 MB = 1e6
 KB = 1e3
 FLOAT_KEYS = ("radii",) + FIELD_KEYS        # stored as float32: drawn and summed, not integrated further
-# {study: snapshot strains}: every run of the study keeps its fields there (cluster_fraction: each run's
-# clusters at gamma 0, from which postproc.first_contact dates their first touches)
-EVERY_RUN_FIELDS = {"cluster_fraction": (0.0,)}
+# {study: ({snapshot strain, ...}, fields)}: every run of the study keeps these fields there
+# (cluster_fraction: each run's disk positions at gamma 0, from which postproc.first_contact dates the
+# clusters' first touches)
+EVERY_RUN_FIELDS = {"cluster_fraction": ((0.0,), ("positions",))}
 # the zip members' date and mode: fixed, so that the bytes depend on the arrays only
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 ZIP_MODE = 0o644 << 16
@@ -87,10 +88,12 @@ def smallest_integer_type(values, unsigned):
 
 
 def reduced_snapshot(arrays, with_fields):
-    """The archived arrays of one snapshot, in ARCHIVED_KEYS order (fields only if with_fields)."""
+    """The archived arrays of one snapshot, in ARCHIVED_KEYS order (of the fields, those named in
+    with_fields: a tuple, or True for all of them)."""
+    fields = FIELD_KEYS if with_fields is True else tuple(with_fields or ())
     out = {}
     for key in ARCHIVED_KEYS:
-        if key in FIELD_KEYS and not with_fields:
+        if key in FIELD_KEYS and key not in fields:
             continue
         value = np.asarray(arrays[key])
         if key in FLOAT_KEYS:
@@ -127,21 +130,25 @@ def gzip_bytes(data):
 
 # ---------------------------------------------------------------- pack
 
-def field_carriers(runs, every_run_at=()):
-    """{(run name, snapshot strain)}: where the archive keeps positions and disk_stress.
+def field_carriers(runs, every_run=((), ())):
+    """{(run name, snapshot strain): the fields the archive keeps there}.
 
     Per (log_rate, variant, snapshot strain), the first run in (seed, name)
-    order that has the snapshot: the run the field figures pick. With every
-    run holding every snapshot, that is the lowest seed of each rate and variant.
-    At the strains of every_run_at, every run.
+    order that has the snapshot keeps positions and disk_stress: the run the
+    field figures pick. With every run holding every snapshot, that is the
+    lowest seed of each rate and variant. every_run = (strains, fields): at
+    those strains every other run keeps those fields.
     """
-    carriers, taken = set(), set()
+    strains, fields = every_run
+    carriers, taken = {}, set()
     for run in sorted(runs, key=lambda r: (r.rate, r.seed, r.name)):
         for strain in run.snapshot_strains():
             group = (run.log_rate, run.config.get("variant"), strain)
-            if group not in taken or any(abs(strain - s) < 1e-9 for s in every_run_at):
+            if group not in taken:
                 taken.add(group)
-                carriers.add((run.name, strain))
+                carriers[run.name, strain] = FIELD_KEYS
+            elif any(abs(strain - s) < 1e-9 for s in strains):
+                carriers[run.name, strain] = tuple(k for k in FIELD_KEYS if k in fields)
     return carriers
 
 
@@ -153,9 +160,10 @@ def timeseries_bytes(run):
 
 
 def keeps_fields(run, strain, carriers):
-    """Whether the archive keeps the fields of this snapshot: a carrier's, when it has them
-    (a study unpacked from an archive has them only where the archive kept them)."""
-    return (run.name, strain) in carriers and run.has_fields(strain)
+    """The fields the archive keeps of this snapshot (a tuple, () for none): a carrier's, when it has
+    them (a study unpacked from an archive has them only where the archive kept them)."""
+    keys = carriers.get((run.name, strain), ())
+    return keys if keys and run.has_fields(strain, keys) else ()
 
 
 def archived_files(run, carriers):
@@ -165,7 +173,7 @@ def archived_files(run, carriers):
     for strain, path in run.snapshot_files().items():
         with_fields = keeps_fields(run, strain, carriers)
         with np.load(path) as npz:
-            missing = [k for k in ARCHIVED_KEYS if k not in npz.files and (with_fields or k not in FIELD_KEYS)]
+            missing = [k for k in ARCHIVED_KEYS if k not in npz.files and (k in with_fields or k not in FIELD_KEYS)]
             if missing:
                 raise ArchiveError(f"{path}: lacks {missing}")
             arrays = reduced_snapshot(npz, with_fields)
@@ -193,7 +201,7 @@ def up_to_date(run, target, carriers):
                 comment = npz.comment
         except zipfile.BadZipFile:
             return False                     # a damaged archived file is written again
-        if comment != FORMAT_TAG or all(k in names for k in FIELD_KEYS) != keeps_fields(run, strain, carriers):
+        if comment != FORMAT_TAG or tuple(k for k in FIELD_KEYS if k in names) != keeps_fields(run, strain, carriers):
             return False
     return True
 
@@ -255,7 +263,7 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
     behind = sorted(r.name for r in used if not r.finished and r.name in existing
                     and reached(existing[r.name]) > r.gamma_end)
     used = [r for r in used if r.name not in behind]
-    carriers = field_carriers(used, EVERY_RUN_FIELDS.get(archive_dir.name, ()))
+    carriers = field_carriers(used, EVERY_RUN_FIELDS.get(archive_dir.name, ((), ())))
     source_names = {p.name for p in study_dir.iterdir() if p.is_dir()} - not_listed
     used_names = {r.name for r in used}
     dropped = sorted(n for n in existing if n in source_names and n not in used_names and n not in behind)
@@ -272,7 +280,7 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
         sizes[run.name] = sum(files.values())
         for strain, path in run.snapshot_files().items():
             kept = keeps_fields(run, strain, carriers)
-            snapshot_sizes[kept].append(files[f"{SNAPSHOTS}/{path.name}"])
+            snapshot_sizes[bool(kept)].append(files[f"{SNAPSHOTS}/{path.name}"])
             if kept:
                 with_fields.add(run.name)
     total = sum(sizes.values()) + sum(folder_bytes(existing[n]) for n in absent)
@@ -300,7 +308,7 @@ def describe_pack(archive_dir, result, max_mb):
     lines = [f"{paths.display(archive_dir)}: {n_runs} runs packed ({result['skipped']} not usable, not packed), "
              f"{len(result['repacked'])} (re)written ({result['files_written']} files), "
              f"{n_runs - len(result['repacked'])} unchanged"]
-    for with_fields, label in ((True, "with positions and disk_stress"), (False, "without fields")):
+    for with_fields, label in ((True, "with fields (positions, disk_stress)"), (False, "without fields")):
         found = result["snapshot_bytes"][with_fields]
         if found:
             lines.append(f"  snapshots {label}: {len(found)}, {np.mean(found) / KB:.1f} kB each on average")

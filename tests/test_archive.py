@@ -115,12 +115,15 @@ def test_a_study_that_reads_every_scene_keeps_every_runs_fields_at_its_strains(s
     that name, every run keeps its fields at gamma 0, and only the lowest seed elsewhere."""
     target = tmp_path / "cluster_fraction"
     archive.pack(study_dir, target)
-    assert archive.EVERY_RUN_FIELDS["cluster_fraction"] == (0.0,)
+    assert archive.EVERY_RUN_FIELDS["cluster_fraction"] == ((0.0,), ("positions",))
     for run in sorted(target.iterdir()):
         seed = int(run.name[-2:])
         with np.load(run / "snapshots/gamma_0.npz") as at_0, np.load(run / "snapshots/gamma_1.npz") as at_1:
-            assert all(k in at_0.files for k in FIELD_KEYS), run.name
+            # the lowest seed keeps every field (the field figures'), the others the positions alone
+            assert [k for k in FIELD_KEYS if k in at_0.files] == (list(FIELD_KEYS) if seed == 0 else ["positions"])
             assert all(k in at_1.files for k in FIELD_KEYS) == (seed == 0), run.name
+    # packing it again writes nothing: what it keeps is what it would keep
+    assert archive.pack(study_dir, target)["files_written"] == 0
 
 
 FAILED_RUN = "synthetic_rate-2.5_seed03"
