@@ -5,7 +5,7 @@ The lite scene's clusters (the same ones) placed at cluster fraction 0.80, 0.75 
 two rates from the rigid-cluster start (materials/sweeps/cluster_fraction.table). Per run: the strain
 by which half of its scene's clusters have touched another (postproc.first_contact, from the run's
 gamma-0 snapshot: the start's own motion, so no run is needed for it) and the run's two onsets, 5 %
-of the bonds broken and <k> below 90 % of <k>(0) (postproc.accuracy, as the onset table reads them).
+of the bonds broken and <k> below 90 % of <k>(0) (onset_rate.run_reading, as the onset table reads them).
 Does the onset follow the first touches? Per rate, the least-squares slope of the onset against the
 touch strain over the runs, with its Student-t interval: a slope of 1 is an onset that comes a fixed
 strain after the touches (it follows them), 0 one that does not move with them (TOUCH_VERDICT).
@@ -16,11 +16,12 @@ import math
 import numpy as np
 from scipy import stats
 
-from postproc import accuracy, cli, first_contact
+from postproc import cli, first_contact
 from postproc.base import paths
 from postproc.ensemble import mean_and_sem
 from postproc.estimates import LEVEL, LEVEL_TEXT
 from postproc.runs import group_by, open_study
+from postproc.studies import onset_rate
 from postproc.text import fmt, fmt_interval, link, rate_text, table
 
 NAME = "cluster_fraction"
@@ -78,12 +79,12 @@ def measure(study):
     cache, per_run = {}, []
     for run in study.used:
         touch = touch_strain(run, cache)
-        per_run.append({"run": run.name, "log_rate": run.log_rate, "fraction": fraction_of(run), "seed": run.seed,
-                        "dt": float(run.config["dt"]), "gamma_reached": run.gamma_reached,
-                        "touch_median": touch["median"], "touched_by": touch["by"],
-                        **{k: float((accuracy.PER_RUN.get(k) or accuracy.K_PER_RUN[k])(run, math.inf)) for k in READINGS},
-                        **{f"{k}_censored": bool((accuracy.PER_RUN.get(k) or accuracy.K_PER_RUN[k])(run, math.inf)
-                                                 >= run.gamma_end - 0.5 * run.record_interval) for k in READINGS}})
+        row = {"run": run.name, "log_rate": run.log_rate, "fraction": fraction_of(run), "seed": run.seed,
+               "dt": float(run.config["dt"]), "gamma_reached": run.gamma_reached,
+               "touch_median": touch["median"], "touched_by": touch["by"]}
+        for key in READINGS:
+            row[key], row[f"{key}_censored"], row[f"{key}_first_row"] = onset_rate.run_reading(run, key)
+        per_run.append(row)
     cells, fits = [], {}
     for log_rate, rows in sorted(group_by(per_run, lambda r: r["log_rate"]).items()):
         for fraction, rs in sorted(group_by(rows, lambda r: r["fraction"]).items(), reverse=True):
@@ -94,6 +95,7 @@ def measure(study):
                 cell[key] = {"mean": float(mean), "se": float(se)}
             for key in READINGS:
                 cell[key]["censored"] = sum(r[f"{key}_censored"] for r in rs)
+                cell[key]["first_row"] = sum(r[f"{key}_first_row"] for r in rs)
             cells.append(cell)
         fits[str(log_rate)] = {k: slope([r["touch_median"] for r in rows], [r[k] for r in rows]) for k in READINGS}
         for k in READINGS:
@@ -104,7 +106,9 @@ def measure(study):
 
 def cell_text(entry):
     text = f"{fmt(entry['mean'], 2)} +- {fmt(entry['se'], 1)}"
-    return text + (f" ({entry['censored']} not reached: a lower bound)" if entry.get("censored") else "")
+    notes = ([f"{entry['censored']} not reached: a lower bound"] if entry.get("censored") else []) + \
+        ([f"{entry['first_row']} by their first record: an upper bound"] if entry.get("first_row") else [])
+    return text + (f" ({'; '.join(notes)})" if notes else "")
 
 
 def report_text(data, figures, output):
@@ -117,12 +121,14 @@ def report_text(data, figures, output):
     return "\n".join([
         "# The cluster fraction as a lever on the first contacts", "",
         f"`python3 -m postproc.study {NAME}` from `{data['study']}` (materials/sweeps/cluster_fraction.table: the "
-        "lite scene's clusters at cluster fraction 0.80, 0.75 and 0.70, today's model, rigid-cluster start, to "
-        "gamma 1). First touch: the strain by which half of a scene's clusters have touched another, from the "
+        f"lite scene's clusters at cluster fraction "
+        f"{', '.join(fmt(f) for f in sorted({c['fraction'] for c in data['cells']}, reverse=True))}, today's model, "
+        "rigid-cluster start, to gamma 1). First touch: the strain by which half of a scene's clusters have touched another, from the "
         "run's gamma-0 snapshot under the start's own motion (postproc/first_contact.py: each cluster carried "
         "with the flow at its centre and turned at -gamma_dot/2, disks of two clusters within the sum of their "
         f"radii; looked for up to gamma {fmt(data['touch_horizon'])}). Onsets as the onset table reads them "
-        "(a run that never got there counts at its last strain). Mean +- SE over the seeds.", "",
+        "(a run that never got there counts at its last strain, one there by its first record at that record). "
+        "Mean +- SE over the seeds.", "",
         table(["gamma_dot*", "cluster fraction", "dt", "runs", "first touch (median cluster)", *READINGS.values()],
               rows), "",
         f"Does the onset follow the first touches? Per rate, the least-squares slope of each run's onset against its "

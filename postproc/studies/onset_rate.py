@@ -60,15 +60,23 @@ def collect(sources):
     return cells
 
 
+def run_reading(run, key):
+    """(the run's strain of the reading, whether it never got there (counted at its end), whether it was
+    there by its first record (left-censored: the crossing lies somewhere before it))."""
+    value = float(accuracy.PER_RUN.get(key, accuracy.K_PER_RUN.get(key))(run, math.inf))
+    return (value, value >= run.gamma_end - 0.5 * run.record_interval,
+            estimates.by_first_record(value, run.record_interval))
+
+
 def reading(runs, key):
     """Mean, standard error, runs, how many never got there (censored at their end) and how many were
-    there by their first record (left-censored: the crossing lies somewhere before it)."""
+    there by their first record."""
     values, censored, first_row = [], 0, 0
     for run in runs:
-        value = accuracy.PER_RUN.get(key, accuracy.K_PER_RUN.get(key))(run, math.inf)
+        value, never, first = run_reading(run, key)
         values.append(value)
-        censored += int(value >= run.gamma_end - 0.5 * run.record_interval)
-        first_row += int(estimates.by_first_record(value, run.record_interval))
+        censored += int(never)
+        first_row += int(first)
     mean, se = mean_and_sem(values)
     return {"mean": float(mean), "se": float(se), "runs": len(values), "censored": censored,
             "first_row": first_row, "first_strain": float(max(r.record_interval for r in runs))}
