@@ -114,7 +114,7 @@ def bare_block(config):
 def prepared_run(config, reload=False):
     """A TimedShearRun built (and reloaded once if asked) with its row 0 written, which is once per
     run, not per step: its seconds are not counted."""
-    run = benchmarks.TimedShearRun(config)
+    run = benchmarks.TimedShearRun(shear_run.resolved(config))
     run.out.mkdir(parents=True, exist_ok=True)
     run.build()
     if reload:
