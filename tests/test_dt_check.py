@@ -78,3 +78,15 @@ def test_without_a_verdicts_file_nothing_is_flagged(tmp_path):
 @pytest.mark.slow
 def test_the_committed_verdicts_are_what_the_committed_time_step_studies_give():
     assert dt_verdicts.TARGET.read_text() == dt_verdicts.text(dt_verdicts.build()), "make dt-verdicts"
+
+
+def test_a_line_is_flagged_only_for_the_readings_its_study_makes(tmp_path, verdicts):
+    """The pressure study reads -Pxy and ln<k> (postproc/base/verdicts.py): a dt inadequate for the
+    <k> onsets only is no flag on its table; the cluster-fraction study reads the <k> onset, so it is there."""
+    rows = "preset  log_rate  seed  gamma_max  dt  variant\nlite -3.0 0 1 0.2 frictvisco\n"
+    for stem, expected in (("pressure_crushable", []), ("cluster_fraction", ["<k> below 90 %"]),
+                           ("some_rates", ["<k> below 90 %, <k> halved"])):
+        table = tmp_path / f"{stem}.table"
+        table.write_text(rows)
+        text = dt_check.flags(table, verdicts)
+        assert [t.split(" is inadequate for ")[1].split(" (")[0] for t in text] == expected, (stem, text)

@@ -8,6 +8,7 @@ count that has one for it: the verdict of its own rate and dt if there is one, e
 inadequate one at a rate as slow or slower and a dt as small or smaller (a faster rate and a
 larger step only make the first collisions harder: reports/impact.md).
 """
+import fnmatch
 import json
 import math
 
@@ -16,6 +17,18 @@ from postproc.base import paths
 VERDICTS = paths.RESULTS / "dt_verdicts.json"
 # a rate or a dt read from a table against one a run recorded: equal to rounding
 SAME = 1e-9
+# (study name pattern, the readings its report makes of a table's runs), first match; a study matched
+# by none reads them all (the claims do). The pressure study: mu is -Pxy over the servo's -Pyy, and
+# <k>/<k>(0) at gamma 5 and against the strain; the onset study: the <k> onset, <k>/<k>(0) at 0.5 and
+# the bonds broken by 0.3; the cluster-fraction study: the two onsets.
+READINGS_MADE = (("pressure*", ("shear_stress", "ln_k")),
+                 ("onset_start", ("k_onset", "ln_k", "bond_onset")),
+                 ("cluster_fraction", ("bond_onset", "k_onset")))
+
+
+def readings_made(study):
+    """The readings a study's report makes of its runs (READINGS_MADE); None: every reading."""
+    return next((made for pattern, made in READINGS_MADE if fnmatch.fnmatchcase(study, pattern)), None)
 
 
 def family(variant):
