@@ -146,3 +146,39 @@ def test_a_run_that_went_further_is_censored_at_its_cells_common_strain(tmp_path
     assert cell[readings.BASELINE]["onset"][0] == pytest.approx(0.5, abs=1e-9)
     assert cell["affine start"]["onset"][0] == pytest.approx(0.5, abs=1e-9)
     assert data["effects"]["synthetic"]["-3.0"]["affine start"]["onset"][0] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_baseline_at_another_dt_is_read_at_the_arms_dt_where_other_runs_reach_the_quantity(tmp_path):
+    """The arm ran at dt 0.05 to gamma 1, the cell's baseline at 0.2 to gamma 1 (its <k> x 1.5: a time-step
+    error), and a time-step study has the baseline at 0.05 to gamma 0.5 (alternates). <k>(0) reads the
+    alternates (effect (2 - 1) k0, like for like, not (2 - 1.5) k0); -Pxy at gamma 1, which they do not
+    reach, reads the cell's own dt 0.2 runs, and the report names the dt of each."""
+    def cell(name, dt, gamma_max, factor, key=None, value=None):
+        folders = write_synthetic_study(tmp_path / name, log_rates=(-3.0,), seeds=range(3), n_disks=2000,
+                                        n_clusters=4, n_rows=201, gamma_max=gamma_max, snapshot_strains=(0.0,),
+                                        dt=dt)
+        for folder in folders:
+            relabel(folder, "variant", readings.BASELINE_VARIANT, factor)
+            relabel(folder, "start", readings.BASELINE_START, 1.0)
+            if key:
+                relabel(folder, key, value, 1.0)
+        return folders
+    cell("study", 0.2, 1.0, 1.5)
+    for folder in cell("arm", 0.05, 1.0, 2.0, "variant", "bond_dashpots"):
+        shutil.move(folder, tmp_path / "study" / (folder.name + "_arm"))
+    cell("steps", 0.05, 0.5, 1.0)
+    study, steps = open_study(tmp_path / "study"), open_study(tmp_path / "steps")
+    k0 = np.array([readings.quantities()["k0"][1](r) for r in steps.used])
+    data = readings.measure(study, steps.used)
+    chosen = data["baseline_dt"]["synthetic"]["-3.0"]
+    assert chosen["arms"] == 0.05 and chosen["quantities"]["k0"] == 0.05 and chosen["quantities"]["pxy_1"] == 0.2
+    assert data["effects"]["synthetic"]["-3.0"]["bond_dashpots"]["k0"][0] == pytest.approx(k0.mean(), rel=1e-12)
+    assert data["paired_effects"]["synthetic"]["-3.0"]["bond_dashpots"]["k0"][0] == pytest.approx(k0.mean(), rel=1e-12)
+    own = readings.measure(study)
+    assert own["effects"]["synthetic"]["-3.0"]["bond_dashpots"]["k0"][0] == pytest.approx(0.5 * k0.mean(), rel=1e-12)
+    text = "\n".join(readings.effect_tables(data))
+    assert f"(n 3, dt 0.05)" in text and "(n 3, dt 0.2 (the arm's 0.05))" in text
+    for folder in (tmp_path / "study").glob("*_arm"):  # the arm beside a baseline at its own dt: no note
+        shutil.copytree(folder, tmp_path / "steps" / folder.name)
+    same = readings.measure(open_study(tmp_path / "steps"))
+    assert same["baseline_dt"] == {} and "dt" not in "\n".join(readings.effect_tables(same))

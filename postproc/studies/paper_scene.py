@@ -5,8 +5,8 @@ make study-paper runs the paper's scene (30 000 disks) with today's model
 compiled law), and the same lines on the demo and lite scenes (paper_rungs,
 paper_rungs_dashpots); make study-slow the paper's slow rates on lite and the
 paper scene (slow_rates, slow_rates_dashpots). This module reads those studies as one (by default
-their committed archives in results/, those present; a time-step study on
-the paper scene, accuracy_dt_paper, joins the claims only) and writes
+their committed archives in results/, those present; the time-step studies on
+these scenes, CLAIM_STUDIES, join the claims and the models' baselines only) and writes
 figures/paper_scene/paper_scene.json and reports/paper_scene.md:
 - the paper's claims for each model and scene (postproc.studies.claims),
 - the two models side by side: the dashpot model's mean minus today's model's
@@ -33,9 +33,10 @@ from postproc.text import fmt, fmt_interval, link, rate_text, seeds_text, table
 NAME = "paper_scene"
 STUDIES = ("paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_dashpots", "slow_rates",
            "slow_rates_dashpots")
-# time-step studies on these scenes: their runs join the claims' cells only, where each claim reads
-# a cell at the smallest dt that reaches its strain (claims.ClaimViews)
-CLAIM_STUDIES = ("accuracy_dt_paper",)
+# time-step studies of today's model on these scenes and rates: their runs join the claims' cells only,
+# where each claim reads a cell at the smallest dt that reaches its strain (claims.ClaimViews), and give
+# the side-by-side models their baseline at the dashpot cells' dt (readings.measure's alternates)
+CLAIM_STUDIES = ("accuracy_dt_paper", "accuracy_dt_slow", "accuracy_dt_demo_slow")
 TIME_STEP_PATTERN = "accuracy_dt*"
 REFERENCE_PRESET = "paper"
 
@@ -183,7 +184,7 @@ def measure(study, sources, n_boot=estimates.N_BOOTSTRAP, extra=None):
             "claims": claim_rows(study, n_boot, extra_runs), "not_run": missing_costs(study),
             "speeds": paper_speeds(study),
             # every section groups by readings.arm_of: today's model, or a run's variant by its name
-            "models": readings.measure(study), "scales": scale_rungs(study)}
+            "models": readings.measure(study, extra_runs), "scales": scale_rungs(study)}
 
 
 # ---------------------------------------------------------------- report
@@ -283,7 +284,10 @@ def models_section(data):
     if not any(cell for rates in models["effects"].values() for cell in rates.values()):
         return lines + ["Only one model has run so far.", ""]
     lines += [f"The bond-dashpot model (the arm) against {models['baseline']} (the baseline). " + readings.EFFECT_RULE
-              + " An onset of a run that never reaches its threshold counts at the run's last strain.", ""]
+              + " An onset of a run that never reaches its threshold counts at the run's last strain. Where a "
+              "dashpot cell and today's model's cell ran at different time steps, the baseline names its dt, read from the time-step studies' runs of today's model at the dashpot "
+              "cells' dt where they reach the quantity (" + ", ".join(CLAIM_STUDIES) + "), else from its own "
+              "cell, and a comparison across two time steps says so.", ""]
     return lines + readings.effect_tables(models)
 
 

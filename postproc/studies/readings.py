@@ -116,18 +116,51 @@ def rate_slope(by_rate, strain):
     return [fit.slope, fit.stderr]
 
 
-def measure(study):
-    """The json's content: per scene, rate and arm the per-run values; the effects against the baseline."""
+def run_dt(run):
+    return float(run.config["dt"])
+
+
+def mismatched_dt(by_arm):
+    """(the one dt every arm of a cell ran at, the baseline's) where they differ, else None."""
+    arm_dts = {run_dt(r) for arm, rs in by_arm.items() if arm != BASELINE for r in rs}
+    own = {run_dt(r) for r in by_arm.get(BASELINE, [])}
+    if len(arm_dts) != 1 or len(own) != 1 or own == arm_dts:
+        return None
+    return next(iter(arm_dts)), next(iter(own))
+
+
+def measure(study, alternates=()):
+    """The json's content: per scene, rate and arm the per-run values; the effects against the baseline.
+
+    alternates: more runs of the baseline at other time steps (time-step studies on the same scenes).
+    Where a cell's arms ran at one dt and its baseline at another, each quantity reads the baseline's
+    runs at the arms' dt from these where every one of them gives it (like for like), else the cell's
+    own; the json names the baseline's dt per quantity in every such cell (baseline_dt)."""
     per_run = {name: fn for name, (_, fn) in quantities().items()}
-    cells, effects, pairs, slopes = {}, {}, {}, {}
+    cells, effects, pairs, slopes, baseline_dt = {}, {}, {}, {}, {}
     for scene, scene_runs in sorted(group_by(study.used, scene_of).items()):
         arms = group_by(scene_runs, arm_of)
         slopes[scene] = {arm: rate_slope(group_by(runs, lambda r: r.log_rate), PXY_STRAINS[0])
                          for arm, runs in arms.items()}
         for log_rate, runs in sorted(group_by(scene_runs, lambda r: r.log_rate).items()):
             by_arm = group_by(runs, arm_of)
-            cell_fns = cell_functions(per_run, runs)
+            mismatch = mismatched_dt(by_arm)
+            alt = [] if mismatch is None else [r for r in alternates if arm_of(r) == BASELINE and scene_of(r) == scene
+                                               and r.log_rate == log_rate and run_dt(r) == mismatch[0]]
+            cell_fns = cell_functions(per_run, runs + alt)
             values = {arm: {name: [fn(r) for r in rs] for name, fn in cell_fns.items()} for arm, rs in by_arm.items()}
+            cell_pairs = paired_effects(by_arm, cell_fns) if BASELINE in values else {}
+            if mismatch is not None:
+                alt_pairs = paired_effects(dict(by_arm, **{BASELINE: alt}), cell_fns) if alt else {}
+                chosen = {}
+                for name, fn in cell_fns.items():
+                    v = [fn(r) for r in alt]
+                    chosen[name] = mismatch[0] if alt and np.all(np.isfinite(v)) else mismatch[1]
+                    if alt and chosen[name] == mismatch[0]:
+                        values[BASELINE][name] = v
+                        for arm in cell_pairs:
+                            cell_pairs[arm][name] = alt_pairs[arm][name]
+                baseline_dt.setdefault(scene, {})[str(log_rate)] = {"arms": mismatch[0], "quantities": chosen}
             cells.setdefault(scene, {})[str(log_rate)] = {
                 arm: {name: summary(v) for name, v in q.items()}
                 for arm, q in values.items()}
@@ -135,12 +168,12 @@ def measure(study):
                 effects.setdefault(scene, {})[str(log_rate)] = {
                     arm: {name: welch(v, values[BASELINE][name]) for name, v in q.items()}
                     for arm, q in values.items() if arm != BASELINE}
-                pairs.setdefault(scene, {})[str(log_rate)] = paired_effects(by_arm, cell_fns)
+                pairs.setdefault(scene, {})[str(log_rate)] = cell_pairs
     failed = {cell: len(runs) for cell, runs in group_by(
         [r for r in study.runs if r.failed], lambda r: f"{scene_of(r)} 10^{r.log_rate:g} {arm_of(r)}").items()}
     return {"baseline": BASELINE, "level": estimates.LEVEL, "quantities": {k: d for k, (d, _) in quantities().items()},
             "cells": cells, "effects": effects, "paired_effects": pairs, "pxy_rate_slopes": slopes,
-            "failed_runs": failed}
+            "baseline_dt": baseline_dt, "failed_runs": failed}
 
 
 def paired_effects(by_arm, per_run):
@@ -186,11 +219,21 @@ def effect_tables(data):
             for log_rate, cell in rates.items():
                 base = data["cells"][scene][log_rate][data["baseline"]][name]
                 pairs = data.get("paired_effects", {}).get(scene, {}).get(log_rate, {})
-                rows.append([scene, f"10^{float(log_rate):g}", f"{fmt(base[0])} (n {base[2]})"]
+                rows.append([scene, f"10^{float(log_rate):g}", f"{fmt(base[0])} (n {base[2]}{dt_note(data, scene, log_rate, name)})"]
                             + [effect_cell(cell[arm][name], pairs.get(arm, {}).get(name)) if arm in cell else "-"
                                for arm in arms])
         lines += [f"### {description}", "", table(["scene", "gamma_dot*", "baseline"] + arms, rows), ""]
     return lines
+
+
+def dt_note(data, scene, log_rate, name):
+    """', dt 0.05' where the baseline was read at the arms' dt from other runs, ', dt 0.2 (the arms 0.05)'
+    where it could not be; '' in a cell whose arms and baseline ran at one dt."""
+    cell = data.get("baseline_dt", {}).get(scene, {}).get(log_rate)
+    if cell is None:
+        return ""
+    dt = cell["quantities"][name]
+    return f", dt {fmt(dt)}" if dt == cell["arms"] else f", dt {fmt(dt)} (the arm's {fmt(cell['arms'])})"
 
 
 EFFECT_RULE = ("A cell is the arm's mean over seeds minus the baseline's at the same scene and rate, with its "
