@@ -161,6 +161,10 @@ class Material:
         """Mean disk area for the 1:1 number mix of the two sizes."""
         return 0.5 * math.pi / 4 * (self.diameter_small ** 2 + self.diameter_large ** 2)
 
+    def cluster_diameter(self, n_disks, packing_fraction):
+        """D(N) = sqrt(N <a> / phi / (pi/4)): the circle N disks of the 1:1 mix fill at packing_fraction."""
+        return math.sqrt(n_disks * self.mean_disk_area / packing_fraction / (math.pi / 4))
+
     def inertial_time(self, pressure):
         """t_i = d_mean sqrt(rho / P) (2D): rho the disks' mass per disk area (mass_small over the small
         disk's area: a disk's mass grows with its area), d_mean = (d_small + d_large) / 2 the number mean of

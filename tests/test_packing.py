@@ -53,7 +53,7 @@ def all_pair_gaps(positions, radii):
 
 @pytest.mark.parametrize("n_disks, paper_diameter", [(500, 30.4), (1000, 43.0)])
 def test_cluster_diameter_matches_paper(material, packing, n_disks, paper_diameter):
-    D = cluster_packing.cluster_diameter(n_disks, material, packing["cluster"]["packing_fraction"])
+    D = material.cluster_diameter(n_disks, packing["cluster"]["packing_fraction"])
     assert abs(D - paper_diameter) < 0.05, D
     # and it is the formula of the issue, with <a> the 1:1 mean of the two disk areas
     mean_area = 0.5 * (math.pi / 4) * (1.0 ** 2 + 1.4 ** 2)

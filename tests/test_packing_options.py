@@ -29,7 +29,7 @@ def packing():
 def start_of_small_cluster(material, gen):
     rng = np.random.default_rng(0)
     radii = 0.5 * cluster_packing.disk_diameters(N_SMALL, material, rng)
-    half_D = 0.5 * cluster_packing.cluster_diameter(N_SMALL, material, 0.8)
+    half_D = 0.5 * material.cluster_diameter(N_SMALL, 0.8)
     start = cluster_packing.place_without_overlap(gen["initial_scale"] * radii, half_D, rng, gen["placement_attempts"])
     return start, radii, half_D
 

@@ -20,10 +20,11 @@ ROWS = 201
 
 
 def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01, gamma_max=5.0, mu_offset=0.0,
-              material_file="materials/paper.toml", dt=0.1, variant="plain_disks", consolidation=None):
+              material_file="materials/paper.toml", dt=0.1, variant="plain_disks", consolidation=None, scene=None):
     """A finished plain-disk run at constant pressure whose mu and phi follow the known lines at its I
     (times a per-row noise), with -Pxy drifting by `drift` x mu over the run and <Pyy> = pressure_factor x P;
-    mu_offset shifts mu (an arm's change), material_file and dt are what its run.json says."""
+    mu_offset shifts mu (an arm's change), material_file and dt are what its run.json says; scene: its
+    physics' scene record (spec and packing), where a test needs the clusters' sizes."""
     material = params.load_material()
     rate = 10.0 ** log_rate
     pyy = pressure_factor * P
@@ -50,7 +51,7 @@ def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01,
                    "output": str(folder), "seed": seed, "material": material_file, "variant": variant,
                    "dt": dt, "start": "affine", "record_interval": gamma_max / (ROWS - 1), "snapshot_strains": [],
                    "pressure": P},
-        "physics": {"material": values}, "seed": seed, "status": "finished", "steps_total": ROWS - 1,
+        "physics": {"material": values, **({} if scene is None else {"scene": scene})}, "seed": seed, "status": "finished", "steps_total": ROWS - 1,
         "steps_done": ROWS - 1, "gamma_reached": gamma_max, "wall_time_s": 1.0,
         **({} if consolidation is None else {"consolidation": consolidation})}))
     return folder
@@ -160,3 +161,32 @@ def test_the_crushed_system_against_the_plain_disks_gets_its_verdict(tmp_path, o
     assert len(curve["gamma"]) == len(curve["k_ratio"]) >= 40 and curve["k_ratio"][0] > curve["k_ratio"][-1]
     figure.draw_crushable({"crushable": data}, tmp_path)
     assert (tmp_path / "pressure_crushable.png").is_file()
+
+
+LITE = {"spec": {"n_small": 6, "N_small": 500, "n_large": 6, "N_large": 1000},
+        "packing": {"cluster": {"packing_fraction": 0.8}}}
+
+
+def test_the_uncrushable_clusters_are_set_beside_the_cells_at_their_i_with_their_own_grain_scale(tmp_path):
+    """Unbreakable clusters at 10^-3 with mu 1.0 above the line, beside crushable (+0.004) and plain cells at
+    10^-3 and 10^-2: compared with the two at their I only, mu differences 1.0 - 0.004 and 1.0; I_D is I
+    times the mean cluster diameter (500 and 1000 disks at phi_c 0.8) over d_mean, times sqrt(phi_c)."""
+    study = tmp_path / pressure.CRUSHABLE_STUDY
+    for log_rate in (-3.0, -2.0):
+        for seed in range(3):
+            write_run(study, log_rate, seed)
+            write_run(study, log_rate, seed, mu_offset=0.004, variant=pressure.CRUSHABLE, consolidation=CONSOLIDATED)
+    for seed in range(3):
+        write_run(study, -3.0, seed, mu_offset=1.0, variant=pressure.UNCRUSHABLE, scene=LITE, noise=0.0)
+    data = pressure.measure_crushable(study)
+    rows = data["uncrushable"]
+    assert sorted(r["against"]["variant"] for r in rows) == [pressure.CRUSHABLE, pressure.PLAIN]
+    assert all(r["against"]["log_rate"] == -3.0 for r in rows)
+    diff = {r["against"]["variant"]: r["mu_diff"]["mean"] for r in rows}
+    assert diff[pressure.PLAIN] == pytest.approx(1.0, abs=0.01) and diff[pressure.CRUSHABLE] == pytest.approx(0.996, abs=0.01)
+    material = params.load_material()
+    d = [math.sqrt(n * material.mean_disk_area / 0.8 / (math.pi / 4)) for n in (500, 1000)]
+    scale = np.mean(d) / (0.5 * (material.diameter_small + material.diameter_large)) * math.sqrt(0.8)
+    assert rows[0]["I_D"] == pytest.approx(rows[0]["I"]["mean"] * scale, rel=1e-12) and 20 < scale < 40
+    text = "\n".join(pressure.crushable_text({"crushable": data}, tmp_path, tmp_path / "pressure.md"))
+    assert "The uncrushable limit" in text and "| I_D |" in text

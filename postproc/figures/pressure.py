@@ -2,7 +2,8 @@
 
 Draws figures/pressure/pressure.json (python3 -m postproc.studies.pressure writes it): mu(I) and
 phi(I) of the plain disks, mean +- standard error over seeds per rate (open: a cell whose window is
-not steady), beside the published linear laws drawn from their constants
+not steady), with the crushable study's cells (crushable, plain disks and unbreakable clusters on the
+clusters' scenes), beside the published linear laws drawn from their constants
 (postproc/published_rheology.py): solid over the I range they are stated for, dotted beyond it.
 Writes figures/pressure/pressure.png|pdf; with the crushable cells, pressure_crushable.png|pdf
 (<k>/<k>(0), mu and phi against the strain).
@@ -12,9 +13,13 @@ import numpy as np
 from postproc import plotting
 from postproc.figures import common
 from postproc.published_rheology import PUBLISHED, mu_linear, phi_linear
-from postproc.studies.pressure import CURVE_BLOCK, MU_REFERENCE, NAME, PHI_REFERENCES, result_file
+from postproc.studies.pressure import (CRUSHABLE, CURVE_BLOCK, MU_REFERENCE, NAME, PHI_REFERENCES, PLAIN,
+                                       UNCRUSHABLE, result_file)
 
 LINE_STYLES = dict(zip(PHI_REFERENCES, ("tab:red", "tab:purple")))
+# the crushable study's cells on the mu(I) and phi(I) axes, and their curves against the strain
+CELL_STYLES = {CRUSHABLE: ("^", "tab:orange", "-"), PLAIN: ("s", "tab:green", ":"),
+               UNCRUSHABLE: ("D", "tab:brown", "--")}
 
 
 def published_line(ax, name, draw, colour):
@@ -34,6 +39,13 @@ def draw(data, figures):
             ax.errorbar(c["I"]["mean"], c[key]["mean"], xerr=c["I"]["se"], yerr=c[key]["se"], color="tab:blue",
                         marker="o", mfc=face, ls="none", capsize=2)
         ax.plot([], [], color="tab:blue", marker="o", ls="none", label=f"plain disks, mu_p = {data['mu_p']}")
+        for variant, (marker, colour, _) in CELL_STYLES.items():
+            found = [c for c in (data.get("crushable") or {}).get("cells", []) if c["variant"] == variant]
+            for c in found:
+                ax.errorbar(c["I"]["mean"], c[key]["mean"], xerr=c["I"]["se"], yerr=c[key]["se"], color=colour,
+                            marker=marker, mfc=colour if c["steady"] is not False else "none", ls="none", capsize=2)
+            if found:
+                ax.plot([], [], color=colour, marker=marker, ls="none", label=f"{variant} (the clusters' scenes)")
         ax.set_xscale("log")
         ax.set_xlabel("inertial number I")
         ax.set_ylabel(label)
@@ -43,8 +55,8 @@ def draw(data, figures):
     for ax in axes:
         ax.legend(fontsize=7)
     common.add_caption(fig, "Plain disks at constant pressure: mu(I) and phi(I) over the last half of each run, "
-                            "mean +- SE over seeds (open: not steady); published linear laws solid over their "
-                            "stated I range, dotted beyond")
+                            "mean +- SE over seeds (open: not steady), with the crushable study's cells where it "
+                            "ran; published linear laws solid over their stated I range, dotted beyond")
     return plotting.save(fig, figures / NAME)
 
 
@@ -54,7 +66,7 @@ def draw_crushable(data, figures):
     fig, axes = plotting.plt.subplots(1, 3, figsize=(14, 4.2))
     for c in cells:
         label = f"{c['preset']} {c['variant']}, P d/Fn0 {c['strength']:.2g}, I {c['I']['mean']:.2g}"
-        style = "-" if c["variant"] != "plain_disks" else ":"
+        style = CELL_STYLES.get(c["variant"], (None, None, "-"))[2]
         for ax, key in zip(axes, ("k_ratio", "mu", "phi")):
             ax.plot(c["curves"]["gamma"], c["curves"][key], ls=style, lw=1.2, label=label)
     for ax, label in zip(axes, ("<k> / <k>(0)", "mu = -Pxy / Pyy", "phi")):
@@ -62,8 +74,9 @@ def draw_crushable(data, figures):
         ax.set_ylabel(label)
     axes[0].set_yscale("log")
     axes[0].legend(fontsize=6)
-    common.add_caption(fig, "Crushable clusters at constant pressure (solid) and plain disks on the same cells "
-                            f"(dotted): means over seeds in blocks of {CURVE_BLOCK:g} in gamma")
+    common.add_caption(fig, "Crushable clusters at constant pressure (solid), plain disks on the same cells "
+                            "(dotted), unbreakable clusters (dashed): means over seeds in blocks of "
+                            f"{CURVE_BLOCK:g} in gamma")
     return plotting.save(fig, figures / "pressure_crushable")
 
 

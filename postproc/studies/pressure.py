@@ -38,6 +38,8 @@ ARMS = "pressure_anchor_arms"
 CRUSHABLE_STUDY = "pressure_crushable"
 CRUSHABLE = "frictvisco"  # today's model, the crushable clusters the plain disks are set beside
 PLAIN = "plain_disks"
+UNCRUSHABLE = "unbreakable_clusters"  # bonds that never break: the uncrushable limit
+SAME_I = 0.1  # two cells are at the same I where their I differ by less than this fraction of it
 WINDOW = 0.5          # the steady window: the last half of each run's strain
 # Steady: the window's two halves differ by less than the 95 % two-sided t interval of the difference over
 # seeds, or by less than STEADY_TOLERANCE of the value (a drift too small to matter to mu(I) or phi(I)).
@@ -294,8 +296,8 @@ def along_strain(runs):
 
 
 def crushable_cells(study_dir):
-    """One cell per scene, variant, pressure and rate: the steady reading (run_reading), the consolidation
-    and the readings along the strain."""
+    """One cell per scene, variant, pressure and rate: the steady reading (run_reading), the consolidation,
+    the readings along the strain and the scene's cluster scale (cluster_scale)."""
     study = open_study(study_dir, finished_only=True)
     groups = {}
     for run in study.used:
@@ -307,7 +309,7 @@ def crushable_cells(study_dir):
         material = params.material_of(runs[0].info["physics"]["material"])
         c.update(preset=preset, variant=variant, strength=pressure * material.diameter_small / material.Fn0,
                  stiffness=material.kn / pressure, consolidation=consolidation_reading(runs),
-                 along=along_strain(runs), curves=curves(runs))
+                 along=along_strain(runs), curves=curves(runs), cluster_scale=cluster_scale(runs[0]))
         cells.append(c)
     return cells
 
@@ -341,9 +343,44 @@ def non_crushable_verdicts(cells, crushable, reference):
     return out
 
 
+def cluster_scale(run):
+    """D / d_mean sqrt(phi_c): a cluster grain's inertial number over the disks' (I_D = gamma_dot D
+    sqrt(rho phi_c / P), D the scene's mean cluster diameter by number, phi_c the packing's cluster fraction,
+    rho phi_c a cluster's mass per area); None for a run without its scene's cluster sizes."""
+    scene = run.info.get("physics", {}).get("scene", {})
+    spec, fraction = scene.get("spec"), scene.get("packing", {}).get("cluster", {}).get("packing_fraction")
+    if not spec or not fraction:
+        return None
+    material = params.material_of(run.info["physics"]["material"])
+    counts = ((spec["n_small"], spec["N_small"]), (spec["n_large"], spec["N_large"]))
+    diameter = (sum(n * material.cluster_diameter(size, fraction) for n, size in counts)
+                / sum(n for n, _ in counts))
+    return diameter / (0.5 * (material.diameter_small + material.diameter_large)) * math.sqrt(fraction)
+
+
+def uncrushable_comparisons(cells):
+    """Each unbreakable cell beside every crushable and plain-disk cell at the same I (within SAME_I), on any
+    scene and pressure: their steady mu and phi and the differences, with the unbreakable grains' own I_D."""
+    out = []
+    for c in (c for c in cells if c["variant"] == UNCRUSHABLE):
+        scale = c["cluster_scale"]
+        for ref in cells:
+            if ref["variant"] not in (CRUSHABLE, PLAIN):
+                continue
+            if abs(ref["I"]["mean"] - c["I"]["mean"]) > SAME_I * c["I"]["mean"]:
+                continue
+            out.append({"preset": c["preset"], "pressure": c["pressure"], "log_rate": c["log_rate"], "I": c["I"],
+                        "I_D": None if scale is None else c["I"]["mean"] * scale, "steady": c["steady"],
+                        "mu": c["mu"], "phi": c["phi"], "against": {k: ref[k] for k in
+                                                                   ("preset", "variant", "pressure", "log_rate", "I")},
+                        "mu_diff": difference(c["mu"], ref["mu"]), "phi_diff": difference(c["phi"], ref["phi"])})
+    return out
+
+
 def measure_crushable(study_dir, crushable=CRUSHABLE):
     cells = crushable_cells(study_dir)
     return {"study": study_dir.name, "cells": cells, "verdicts": non_crushable_verdicts(cells, crushable, PLAIN),
+            "uncrushable": uncrushable_comparisons(cells), "same_i": SAME_I,
             "quote": PAPER["non_crushable"]["quote"], "tolerances": {k: TOLERANCES[k] for k in
                                                                      ("behaves_as_mu", "behaves_as_phi")}}
 
@@ -380,6 +417,33 @@ def verdict_rows(data):
              v["verdict"]] for v in data["verdicts"]]
 
 
+def uncrushable_rows(data):
+    rows = []
+    for u in data.get("uncrushable", []):
+        a = u["against"]
+        rows.append([u["preset"], fmt(u["pressure"]), rate_text(u["log_rate"]), estimate_text(u["I"]["mean"], u["I"]["se"]),
+                     "-" if u["I_D"] is None else fmt(u["I_D"], 2), estimate_text(u["mu"]["mean"], u["mu"]["se"]),
+                     estimate_text(u["phi"]["mean"], u["phi"]["se"]), "-" if u["steady"] is None else
+                     ("yes" if u["steady"] else "no"),
+                     f"{a['variant']}, {a['preset']}, P {fmt(a['pressure'])}, {rate_text(a['log_rate'])} "
+                     f"(I {fmt(a['I']['mean'], 2)})",
+                     estimate_text(u["mu_diff"]["mean"], u["mu_diff"]["se"]),
+                     estimate_text(u["phi_diff"]["mean"], u["phi_diff"]["se"])])
+    return rows
+
+
+def uncrushable_text(crush):
+    if not crush.get("uncrushable"):
+        return []
+    return ["The uncrushable limit: clusters whose bonds never break (unbreakable_clusters), each cell beside the "
+            f"crushable and plain-disk cells at the same I (within {fmt(100 * crush['same_i'], 2)} %). A cluster is a "
+            "grain D across (D: the scene's mean cluster diameter, from its cluster sizes and the packing's cluster "
+            "fraction phi_c), so at the disks' I its own inertial number is I_D = gamma_dot D sqrt(rho phi_c / P). "
+            "Differences: the unbreakable cell minus the other, +- their combined standard error.", "",
+            table(["scene", "P", "gamma_dot*", "I", "I_D", "mu", "phi", "steady", "against", "mu - theirs",
+                   "phi - theirs"], uncrushable_rows(crush)), ""]
+
+
 def crushable_text(data, figures, output):
     crush = data.get("crushable")
     if not crush:
@@ -399,6 +463,7 @@ def crushable_text(data, figures, output):
             f"{fmt(tol['behaves_as_phi'])} (postproc/paper.py), both differences' 95 % intervals inside (agrees), "
             "either wholly outside (disagrees), else inconclusive.", "",
             table(["scene", "P", "gamma_dot*", "I", "mu - plain disks'", "phi - plain disks'", "verdict"], verdict_rows(crush)), "",
+            *uncrushable_text(crush),
             f"![<k>, mu and phi against the strain]({link(figures / 'pressure_crushable.png', output)})", ""]
 
 

@@ -31,11 +31,6 @@ class Cluster:
     seed: int
 
 
-def cluster_diameter(n_disks, material, packing_fraction):
-    """D(N) = sqrt(N <a> / phi / (pi/4)) for the 1:1 mix of the two disk sizes."""
-    return math.sqrt(n_disks * material.mean_disk_area / packing_fraction / (math.pi / 4))
-
-
 def disk_diameters(n_disks, material, rng):
     """Diameters d and 1.4 d in number ratio 1:1 (one more small disk if N is odd), shuffled."""
     n_large = n_disks // 2
@@ -238,7 +233,7 @@ def compact_cluster(n_disks, seed, material, packing, observe=None):
     if n_disks < 2:
         raise ValueError(f"a cluster needs at least 2 disks, got N = {n_disks}")
     cl, gen = packing["cluster"], packing["generator"]
-    diameter = cluster_diameter(n_disks, material, cl["packing_fraction"])
+    diameter = material.cluster_diameter(n_disks, cl["packing_fraction"])
     worst = 0.0
     for attempt in range(gen["compaction_attempts"]):
         rng = np.random.default_rng([seed, attempt])

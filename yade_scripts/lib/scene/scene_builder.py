@@ -203,7 +203,7 @@ def build_scene(spec, material, packing, progress=print):
     packing = effective_packing(spec, packing)
     sizes = cluster_sizes(spec)
     fraction = packing["cluster"]["packing_fraction"]
-    diameters = [cluster_packing.cluster_diameter(n, material, fraction) for n in sizes]
+    diameters = [material.cluster_diameter(n, fraction) for n in sizes]
     L = cell_size(diameters, spec.cluster_fraction)
     check_cell(diameters, L)
     rng = np.random.default_rng(spec.seed)
