@@ -204,7 +204,7 @@ def cell_row(c):
     return [rate_text(c["log_rate"]), estimate_text(c["I"]["mean"], c["I"]["se"]),
             estimate_text(c["mu"]["mean"], c["mu"]["se"]), estimate_text(c["phi"]["mean"], c["phi"]["se"]),
             estimate_text(c["pyy_over_p"]["mean"], c["pyy_over_p"]["se"]) + ("" if c["held"] else " (not held)"),
-            {True: "yes", False: "no", None: "one run"}[c["steady"]], str(c["runs"]), fmt(c["gamma_end"], 2)]
+            steady_text(c["steady"]), str(c["runs"]), fmt(c["gamma_end"], 2)]
 
 
 def fit_rows(data):
@@ -396,8 +396,12 @@ def crushable_rows(data):
                      else "-",
                      estimate_text(at_end["k_ratio"]["mean"], at_end["k_ratio"]["se"]) if at_end else "-",
                      estimate_text(c["mu"]["mean"], c["mu"]["se"]), estimate_text(c["phi"]["mean"], c["phi"]["se"]),
-                     str(c["runs"]), fmt(c["gamma_end"], 2)])
+                     steady_text(c["steady"]), str(c["runs"]), fmt(c["gamma_end"], 2)])
     return rows
+
+
+def steady_text(steady):
+    return {True: "yes", False: "no", None: "one run"}[steady]
 
 
 def along_rows(data):
@@ -423,8 +427,7 @@ def uncrushable_rows(data):
         a = u["against"]
         rows.append([u["preset"], fmt(u["pressure"]), rate_text(u["log_rate"]), estimate_text(u["I"]["mean"], u["I"]["se"]),
                      "-" if u["I_D"] is None else fmt(u["I_D"], 2), estimate_text(u["mu"]["mean"], u["mu"]["se"]),
-                     estimate_text(u["phi"]["mean"], u["phi"]["se"]), "-" if u["steady"] is None else
-                     ("yes" if u["steady"] else "no"),
+                     estimate_text(u["phi"]["mean"], u["phi"]["se"]), steady_text(u["steady"]),
                      f"{a['variant']}, {a['preset']}, P {fmt(a['pressure'])}, {rate_text(a['log_rate'])} "
                      f"(I {fmt(a['I']['mean'], 2)})",
                      estimate_text(u["mu_diff"]["mean"], u["mu_diff"]["se"]),
@@ -452,10 +455,10 @@ def crushable_text(data, figures, output):
     return ["## Crushable clusters at constant pressure", "",
             f"Study {crush['study']}. Per cell (model, P, rate): P d / Fn0 (the strength number) and kn / P, I at the "
             "pressure carried, the bonds the consolidation broke (a fraction of those before it), <k>/<k>(0) at "
-            f"gamma {fmt(STRAINS[-1])}, and mu and phi over the last {fmt(100 * WINDOW, 2)} % of the strain; mean +- "
-            "standard error over seeds.", "",
+            f"gamma {fmt(STRAINS[-1])}, and mu and phi over the last {fmt(100 * WINDOW, 2)} % of the strain (steady: as "
+            "for the anchor); mean +- standard error over seeds.", "",
             table(["scene", "model", "P", "P d / Fn0", "kn / P", "gamma_dot*", "I", "bonds lost consolidating",
-                   f"<k>/<k>(0) at {fmt(STRAINS[-1])}", "mu", "phi", "runs", "to gamma"], crushable_rows(crush)), "",
+                   f"<k>/<k>(0) at {fmt(STRAINS[-1])}", "mu", "phi", "steady", "runs", "to gamma"], crushable_rows(crush)), "",
             "Along the strain (each run's nearest row):", "",
             table(["scene", "model", "P", "gamma_dot*", "gamma", "<k>/<k>(0)", "mu", "phi"], along_rows(crush)), "",
             f"The paper: \"{crush['quote']}\" Read as: the crushable system's steady mu within "
