@@ -162,7 +162,7 @@ plugin-clean: ## remove build/plugin/
 	$(MAKE) --no-print-directory -C $(ROOT)/yade_scripts/plugin clean
 
 ##@ Studies (long; resumable: run them again to continue)
-.PHONY: ensemble lite paper study-slow study-pressure study-onset study-accuracy study-dt-switch study-impact redraw-impact redraw-onset-rate redraw-paper-rates study-cluster-fraction study-readings redraw-readings study-paper redraw-paper stability verify-contact
+.PHONY: ensemble lite paper study-slow study-pressure study-onset study-accuracy study-dt-switch study-impact redraw-impact redraw-onset-rate redraw-paper-rates study-cluster-fraction study-readings redraw-readings study-paper redraw-paper redraw-all stability verify-contact
 ensemble: have-yade ## the default study with 8 seeds per rate (24 runs, ~20 min on 2 cores) -> reports/ensemble.md
 	@# its committed archive (results/ensemble/) is unpacked first: only what it lacks runs
 	$(call UNPACK_IF_ARCHIVED,ensemble)
@@ -272,6 +272,14 @@ redraw-paper: ## the paper-scene study's figures and reports from its committed 
 	for study in paper_study paper_study_dashpots; do \
 	  if [ -d results/$$study ]; then $(MAKE) --no-print-directory redraw STUDY=$$study || exit 1; fi; done
 	cd $(ROOT) && $(PYTHON) -m postproc.study paper_scene
+
+# the studies of their own archive (results/<study>/) beside those the targets above redraw
+REDRAWN_ARCHIVES = slow_rates slow_rates_dashpots cluster_fraction
+redraw-all: ## every committed report and its figures from the committed results/ only (no YADE, no run): git status stays empty
+	$(MAKE) --no-print-directory redraw-paper redraw-readings redraw-onset-rate redraw-paper-rates redraw-impact
+	$(MAKE) --no-print-directory redraw STUDY=pressure
+	for study in $(REDRAWN_ARCHIVES); do \
+	  if [ -d results/$$study ]; then $(MAKE) --no-print-directory redraw STUDY=$$study || exit 1; fi; done
 
 STABILITY_OUT = $(if $(VARIANT),results/stability_$(VARIANT),results)
 stability: have-yade ## pair-level dt scan and critical time steps against theory -> results/stability.json (VARIANT=v: results/stability_v/)
