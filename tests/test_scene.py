@@ -68,7 +68,7 @@ def test_paper_cell_size(material, packing):
     spec = scene_builder.load_spec("paper", 0)
     assert (spec.n_small, spec.N_small, spec.n_large, spec.N_large) == (20, 500, 20, 1000)
     assert spec.cluster_fraction == 0.80
-    diameters = [cluster_packing.cluster_diameter(n, material, packing["cluster"]["packing_fraction"])
+    diameters = [material.cluster_diameter(n, packing["cluster"]["packing_fraction"])
                  for n in scene_builder.cluster_sizes(spec)]
     L = scene_builder.cell_size(diameters, spec.cluster_fraction)
     assert abs(L - 233.4) < 0.05, L
@@ -82,7 +82,7 @@ def test_scene_counts_and_fraction(spec, scene, material, packing):
     sizes = [250] * 2 + [500] * 2
     assert len(scene.radii) == sum(sizes)
     assert np.array_equal(np.bincount(scene.cluster_id), sizes)
-    diameters = [cluster_packing.cluster_diameter(n, material, packing["cluster"]["packing_fraction"]) for n in sizes]
+    diameters = [material.cluster_diameter(n, packing["cluster"]["packing_fraction"]) for n in sizes]
     cluster_fraction = sum(math.pi / 4 * D ** 2 for D in diameters) / scene.L ** 2
     assert cluster_fraction == pytest.approx(0.80, rel=1e-12)
     summary = scene_builder.scene_summary(scene)
@@ -205,7 +205,7 @@ def test_a_preset_sets_its_own_cluster_fraction(tmp_path, material, packing):
         == (0.80, 0.70, 0.75)
     assert [scene_builder.cluster_seed(wide, i, k) for i in (0, 1) for k in range(6)] == \
         [scene_builder.cluster_seed(lite, i, k) for i in (0, 1) for k in range(6)]
-    diameters = [cluster_packing.cluster_diameter(n, material, packing["cluster"]["packing_fraction"])
+    diameters = [material.cluster_diameter(n, packing["cluster"]["packing_fraction"])
                  for n in scene_builder.cluster_sizes(wide)]
     assert scene_builder.cell_size(diameters, 0.70) / scene_builder.cell_size(diameters, 0.80) == \
         pytest.approx(math.sqrt(0.80 / 0.70), rel=1e-12)
