@@ -190,3 +190,20 @@ def test_the_uncrushable_clusters_are_set_beside_the_cells_at_their_i_with_their
     assert rows[0]["I_D"] == pytest.approx(rows[0]["I"]["mean"] * scale, rel=1e-12) and 20 < scale < 40
     text = "\n".join(pressure.crushable_text({"crushable": data}, tmp_path, tmp_path / "pressure.md"))
     assert "The uncrushable limit" in text and "| I_D |" in text
+
+
+def test_the_plain_disks_of_the_clusters_scenes_are_set_against_the_anchors_lines(anchor, tmp_path):
+    """Plain disks on the crushable study's cells with mu 0.02 above the anchor's known line: read against the
+    line fitted to the anchor at their I, mu - line is 0.02 (to the noise) and phi - line 0; the line's
+    error at I comes from its constants' covariance (at I = 0 it is the intercept's)."""
+    study = tmp_path / pressure.CRUSHABLE_STUDY
+    for seed in range(4):
+        write_run(study, -3.0, seed, mu_offset=0.02, consolidation=dict(CONSOLIDATED, bonds_before=0, bonds_after=0))
+    data = pressure.measure(anchor, None, study)
+    [row] = data["against_anchor"]
+    assert row["dmu"]["mean"] == pytest.approx(0.02, abs=0.003) and row["dphi"]["mean"] == pytest.approx(0.0, abs=0.002)
+    assert row["inside"] and row["stiffness"] == pytest.approx(1.0 / P)
+    fit = data["fits"]["mu"]["all"]
+    assert pressure.line_at(fit, 0.0)["se"] == pytest.approx(fit["se0"], rel=1e-12)
+    text = "\n".join(pressure.crushable_text(data, tmp_path, tmp_path / "pressure.md"))
+    assert "against the anchor's lines" in text and "| mu - line |" in text

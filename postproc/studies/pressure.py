@@ -118,7 +118,31 @@ def fit_line(cells, key, i_range=None):
     scale = max(1.0, float(np.sum(w * residual ** 2)) / dof) if dof > 0 else 1.0
     cov = np.linalg.inv(normal) * scale
     return {"c0": float(coef[0]), "c1": float(coef[1]), "se0": float(math.sqrt(cov[0, 0])),
-            "se1": float(math.sqrt(cov[1, 1])), "cells": len(chosen), "I_range": [float(x.min()), float(x.max())]}
+            "se1": float(math.sqrt(cov[1, 1])), "cov01": float(cov[0, 1]), "cells": len(chosen),
+            "I_range": [float(x.min()), float(x.max())]}
+
+
+def line_at(fit, inertial):
+    """The fitted line at I, with its standard error from the constants' covariance."""
+    var = fit["se0"] ** 2 + inertial ** 2 * fit["se1"] ** 2 + 2 * inertial * fit["cov01"]
+    return {"mean": fit["c0"] + fit["c1"] * inertial, "se": math.sqrt(max(var, 0.0))}
+
+
+def against_anchor(crushable, fits):
+    """Each plain-disk cell of the crushable study (the clusters' scenes, their P and kn / P) against the
+    anchor's lines fitted over all its cells, at the cell's I: what the scene and the stiffness do to the
+    disks alone."""
+    if not crushable or not fits["mu"]["all"] or not fits["phi"]["all"]:
+        return []
+    out = []
+    for c in (c for c in crushable["cells"] if c["variant"] == PLAIN):
+        inertial = c["I"]["mean"]
+        lines = {key: line_at(fits[key]["all"], inertial) for key in ("mu", "phi")}
+        low, high = fits["mu"]["all"]["I_range"]
+        out.append({"preset": c["preset"], "pressure": c["pressure"], "stiffness": c["stiffness"], "I": c["I"],
+                    "inside": low <= inertial <= high, "mu": c["mu"], "phi": c["phi"], "line": lines,
+                    "dmu": difference(c["mu"], lines["mu"]), "dphi": difference(c["phi"], lines["phi"])})
+    return out
 
 
 def published_value(name, key):
@@ -137,13 +161,14 @@ def measure(anchor_dir, arms_dir=None, crushable_dir=None):
     fits = {"mu": {"published_range": fit_line(cells, "mu", linear), "all": fit_line(cells, "mu")},
             "phi": {"published_range": fit_line(cells, "phi", linear), "all": fit_line(cells, "phi")}}
     mu_p = params.material_of(plain[0].info["physics"]["material"]).mu if plain else None
+    crushable = measure_crushable(crushable_dir) if crushable_dir is not None else None
     published = {name: {k: PUBLISHED[name][k]["value"] for k in ("mu_min", "b", "nu_max", "a", "I_range")
                         if k in PUBLISHED[name]} for name in (MU_REFERENCE, FRICTIONLESS, *PHI_REFERENCES)}
     return {"study": anchor_dir.name, "cells": cells, "fits": fits, "mu_p": mu_p, "published": published,
             "sources": {k: SOURCES[k]["citation"] for k in (DA_CRUZ, GDR_MIDI)},
             "window": WINDOW, "steady_level": STEADY_LEVEL, "steady_tolerance": STEADY_TOLERANCE, "held": HELD,
             "arms": measure_arms(arms_dir, cells, settings(plain[0])) if arms_dir is not None and plain else None,
-            "crushable": measure_crushable(crushable_dir) if crushable_dir is not None else None}
+            "crushable": crushable, "against_anchor": against_anchor(crushable, fits)}
 
 
 def settings(run):
@@ -447,6 +472,23 @@ def uncrushable_text(crush):
                    "phi - theirs"], uncrushable_rows(crush)), ""]
 
 
+def against_anchor_text(data):
+    rows = [[a["preset"], fmt(a["pressure"]), fmt(a["stiffness"], 3), estimate_text(a["I"]["mean"], a["I"]["se"])
+             + ("" if a["inside"] else " (beyond the anchor's I)"),
+             estimate_text(a["mu"]["mean"], a["mu"]["se"]), estimate_text(a["line"]["mu"]["mean"], a["line"]["mu"]["se"]),
+             estimate_text(a["dmu"]["mean"], a["dmu"]["se"]), estimate_text(a["phi"]["mean"], a["phi"]["se"]),
+             estimate_text(a["line"]["phi"]["mean"], a["line"]["phi"]["se"]),
+             estimate_text(a["dphi"]["mean"], a["dphi"]["se"])] for a in data.get("against_anchor") or []]
+    if not rows:
+        return []
+    anchor = data["cells"][0]["pressure"] if data["cells"] else float("nan")
+    return [f"The plain disks on the clusters' scenes against the anchor's lines (all its cells, kn / P = "
+            f"{fmt(1.0 / anchor, 4)}) at their own I: what the scene, its consolidation and a softer or stiffer "
+            "contact (kn / P) do to the disks alone, the reference every verdict above reads.", "",
+            table(["scene", "P", "kn / P", "I", "mu", "anchor's line", "mu - line", "phi", "anchor's line",
+                   "phi - line"], rows), ""]
+
+
 def crushable_text(data, figures, output):
     crush = data.get("crushable")
     if not crush:
@@ -466,7 +508,7 @@ def crushable_text(data, figures, output):
             f"{fmt(tol['behaves_as_phi'])} (postproc/paper.py), both differences' 95 % intervals inside (agrees), "
             "either wholly outside (disagrees), else inconclusive.", "",
             table(["scene", "P", "gamma_dot*", "I", "mu - plain disks'", "phi - plain disks'", "verdict"], verdict_rows(crush)), "",
-            *uncrushable_text(crush),
+            *uncrushable_text(crush), *against_anchor_text(data),
             f"![<k>, mu and phi against the strain]({link(figures / 'pressure_crushable.png', output)})", ""]
 
 
