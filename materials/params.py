@@ -165,13 +165,17 @@ class Material:
         """D(N) = sqrt(N <a> / phi / (pi/4)): the circle N disks of the 1:1 mix fill at packing_fraction."""
         return math.sqrt(n_disks * self.mean_disk_area / packing_fraction / (math.pi / 4))
 
+    @property
+    def mean_diameter(self):
+        """d_mean = (d_small + d_large) / 2, the number mean of the paper's 1:1 mixture."""
+        return 0.5 * (self.diameter_small + self.diameter_large)
+
     def inertial_time(self, pressure):
         """t_i = d_mean sqrt(rho / P) (2D): rho the disks' mass per disk area (mass_small over the small
-        disk's area: a disk's mass grows with its area), d_mean = (d_small + d_large) / 2 the number mean of
-        the paper's 1:1 mixture. The inertial number of a flow at gamma_dot is I = gamma_dot t_i."""
+        disk's area: a disk's mass grows with its area), d_mean the mean diameter (mean_diameter). The
+        inertial number of a flow at gamma_dot is I = gamma_dot t_i."""
         rho = self.mass_small / (math.pi * (0.5 * self.diameter_small) ** 2)
-        d_mean = 0.5 * (self.diameter_small + self.diameter_large)
-        return d_mean * math.sqrt(rho / pressure)
+        return self.mean_diameter * math.sqrt(rho / pressure)
 
     def as_dict(self):
         return {f.name: getattr(self, f.name) for f in fields(self)}

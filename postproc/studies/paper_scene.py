@@ -285,9 +285,10 @@ def models_section(data):
         return lines + ["Only one model has run so far.", ""]
     lines += [f"The bond-dashpot model (the arm) against {models['baseline']} (the baseline). " + readings.EFFECT_RULE
               + " An onset of a run that never reaches its threshold counts at the run's last strain. Where a "
-              "dashpot cell and today's model's cell ran at different time steps, the baseline names its dt, read from the time-step studies' runs of today's model at the dashpot "
-              "cells' dt where they reach the quantity (" + ", ".join(CLAIM_STUDIES) + "), else from its own "
-              "cell, and a comparison across two time steps says so.", ""]
+              "dashpot cell and today's model's cell ran at different time steps, the baseline names its dt, "
+              "read from the time-step studies' runs of today's model at the dashpot cells' dt where they "
+              "reach the quantity (" + ", ".join(CLAIM_STUDIES) + "), else from its own cell, and a comparison "
+              "across two time steps says so.", ""]
     return lines + readings.effect_tables(models)
 
 

@@ -380,7 +380,7 @@ def cluster_scale(run):
     counts = ((spec["n_small"], spec["N_small"]), (spec["n_large"], spec["N_large"]))
     diameter = (sum(n * material.cluster_diameter(size, fraction) for n, size in counts)
                 / sum(n for n, _ in counts))
-    return diameter / (0.5 * (material.diameter_small + material.diameter_large)) * math.sqrt(fraction)
+    return diameter / material.mean_diameter * math.sqrt(fraction)
 
 
 def uncrushable_comparisons(cells):

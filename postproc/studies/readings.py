@@ -151,16 +151,18 @@ def measure(study, alternates=()):
             values = {arm: {name: [fn(r) for r in rs] for name, fn in cell_fns.items()} for arm, rs in by_arm.items()}
             cell_pairs = paired_effects(by_arm, cell_fns) if BASELINE in values else {}
             if mismatch is not None:
+                arm_dt, own_dt = mismatch
                 alt_pairs = paired_effects(dict(by_arm, **{BASELINE: alt}), cell_fns) if alt else {}
                 chosen = {}
                 for name, fn in cell_fns.items():
                     v = [fn(r) for r in alt]
-                    chosen[name] = mismatch[0] if alt and np.all(np.isfinite(v)) else mismatch[1]
-                    if alt and chosen[name] == mismatch[0]:
+                    like = bool(alt) and bool(np.all(np.isfinite(v)))
+                    chosen[name] = arm_dt if like else own_dt
+                    if like:
                         values[BASELINE][name] = v
                         for arm in cell_pairs:
                             cell_pairs[arm][name] = alt_pairs[arm][name]
-                baseline_dt.setdefault(scene, {})[str(log_rate)] = {"arms": mismatch[0], "quantities": chosen}
+                baseline_dt.setdefault(scene, {})[str(log_rate)] = {"arms": arm_dt, "quantities": chosen}
             cells.setdefault(scene, {})[str(log_rate)] = {
                 arm: {name: summary(v) for name, v in q.items()}
                 for arm, q in values.items()}
@@ -219,7 +221,8 @@ def effect_tables(data):
             for log_rate, cell in rates.items():
                 base = data["cells"][scene][log_rate][data["baseline"]][name]
                 pairs = data.get("paired_effects", {}).get(scene, {}).get(log_rate, {})
-                rows.append([scene, f"10^{float(log_rate):g}", f"{fmt(base[0])} (n {base[2]}{dt_note(data, scene, log_rate, name)})"]
+                rows.append([scene, f"10^{float(log_rate):g}",
+                             f"{fmt(base[0])} (n {base[2]}{dt_note(data, scene, log_rate, name)})"]
                             + [effect_cell(cell[arm][name], pairs.get(arm, {}).get(name)) if arm in cell else "-"
                                for arm in arms])
         lines += [f"### {description}", "", table(["scene", "gamma_dot*", "baseline"] + arms, rows), ""]
@@ -227,7 +230,7 @@ def effect_tables(data):
 
 
 def dt_note(data, scene, log_rate, name):
-    """', dt 0.05' where the baseline was read at the arms' dt from other runs, ', dt 0.2 (the arms 0.05)'
+    """', dt 0.05' where the baseline was read at the arms' dt from other runs, ", dt 0.2 (the arm's 0.05)"
     where it could not be; '' in a cell whose arms and baseline ran at one dt."""
     cell = data.get("baseline_dt", {}).get(scene, {}).get(log_rate)
     if cell is None:
