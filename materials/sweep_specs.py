@@ -22,7 +22,7 @@ from materials import params
 
 # the columns yade_scripts/lib/sweeps/tables.py reads (REQUIRED + OPTIONAL; tests/test_sweep_specs.py checks they agree)
 KNOWN_COLUMNS = ("preset", "log_rate", "seed", "gamma_max", "description", "dt", "variant", "start",
-                 "cpus", "time", "mem", "local", "pressure", "consolidation", "material")
+                 "cpus", "time", "mem", "local", "pressure", "consolidation", "consolidation_test", "material")
 FORMS = ("grid", "from", "hand_written")
 KEYS = {"grid": ("comment", "columns", "fixed", "ditto", "grid"),
         "from": ("comment", "from", "set", "map"),

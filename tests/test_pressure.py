@@ -59,6 +59,9 @@ def lattice(tmp_path_factory, material):
      "'consolidation_hold' = 0.5 must be a number >= 1"),
     ({"pressure": PRESSURE, "consolidation_rate": 1e-4, "start": "affine", "consolidation_tolerance": 1.5},
      "'consolidation_tolerance' = 1.5 must be a number in (0, 1)"),
+    ({"pressure": PRESSURE, "consolidation_rate": 1e-4, "start": "affine", "consolidation_test": "median"},
+     "'consolidation_test' = 'median' must be one of each, mean"),
+    ({"pressure": PRESSURE, "consolidation_test": "mean"}, "'consolidation_test' = 'mean' is a key of consolidated runs only"),
     ({"pressure": PRESSURE, "consolidation_rate": 1e-4, "start": "rigid_clusters"},
      "'start' = 'rigid_clusters' cannot follow a consolidation"),
 ])
@@ -95,17 +98,35 @@ def test_constant_volume_keeps_its_identity_and_records_no_pressure_key(tmp_path
 
 def test_a_consolidation_is_in_the_identity_only_when_asked_for(tmp_path, lattice):
     """consolidation_rate = 0 (the default): the constant-pressure run of before, no consolidation key in
-    its run.json config or identity; > 0: its three keys in both, another identity."""
+    its run.json config or identity; > 0: its keys in both (consolidation_test where it is not the test of
+before it), another identity."""
     plain = run_config.load_run_config(write_run(tmp_path, "p", lattice, shear_rate=1e-3, gamma_max=0.1,
                                                  pressure=PRESSURE))
     consolidated = run_config.load_run_config(write_run(tmp_path, "c", lattice, shear_rate=1e-3, gamma_max=0.1,
                                                         pressure=PRESSURE, start="affine", consolidation_rate=1e-4))
     assert not set(run_config.CONSOLIDATION_KEYS) & set(plain.as_dict())
     assert not set(run_config.CONSOLIDATION_KEYS) & set(run_config.physics_of(plain)["run"])
-    assert set(run_config.CONSOLIDATION_KEYS) <= set(consolidated.as_dict())
-    assert set(run_config.CONSOLIDATION_KEYS) <= set(run_config.physics_of(consolidated)["run"])
+    recorded = set(run_config.CONSOLIDATION_KEYS) - set(run_config.RUN_KEYS_BEFORE)
+    assert recorded <= set(consolidated.as_dict())
+    assert recorded <= set(run_config.physics_of(consolidated)["run"])
     assert run_config.identity_hash(run_config.physics_of(plain)) != \
         run_config.identity_hash(run_config.physics_of(consolidated))
+
+
+def test_the_consolidation_test_enters_the_identity_only_when_it_is_not_the_test_of_before(tmp_path, lattice):
+    """consolidation_test "each" (every row of the hold within the tolerance: the only test before the key)
+    written or not: the same run.json config and identity, so that the consolidated runs made before the
+    key keep their folders; "mean": recorded, and another identity."""
+    keys = dict(shear_rate=1e-3, gamma_max=0.1, pressure=PRESSURE, start="affine", consolidation_rate=1e-4)
+    before, each, mean = (run_config.load_run_config(write_run(tmp_path, name, lattice, **dict(keys, **extra)))
+                          for name, extra in (("b", {}), ("e", {"consolidation_test": "each"}),
+                                              ("m", {"consolidation_test": "mean"})))
+    assert "consolidation_test" not in before.as_dict() and "consolidation_test" not in each.as_dict()
+    assert {k: v for k, v in each.as_dict().items() if k != "output"} == \
+        {k: v for k, v in before.as_dict().items() if k != "output"}
+    assert run_config.physics_of(each) == run_config.physics_of(before)
+    assert mean.as_dict()["consolidation_test"] == "mean" and run_config.physics_of(mean)["run"]["consolidation_test"] == "mean"
+    assert run_config.identity_hash(run_config.physics_of(mean)) != run_config.identity_hash(run_config.physics_of(before))
 
 
 CONSOLIDATED = dict(RUN, start="affine", consolidation_rate=1e-4)
@@ -153,6 +174,32 @@ def test_a_consolidation_that_never_holds_stops_the_run_with_exit_3(tmp_path, la
     lines = shear_lines(err)
     assert len(lines) == 1 and "consolidation failed: not consolidated after" in lines[0], lines
     assert not (tmp_path / "never" / "run.json").exists() and not (tmp_path / "never" / "timeseries.csv").exists()
+
+
+# Below the lattice's own row-to-row swing of Pyy (measured: 2e-4 to 1.8e-3 of P in the first rows held),
+# so that the two tests part.
+TIGHT = 3e-4
+
+
+def test_a_mean_consolidation_holds_the_hold_s_mean_where_each_row_would_not_be_held_yet(tmp_path, lattice):
+    """At consolidation_tolerance TIGHT, "mean" ends the consolidation once the last consolidation_hold rows
+    average within it although some row among them lies outside (measured: 20 rows, the window's rows
+    0.9982-1.0008 P, mean 0.99996 P); "each" goes on until every one of the last rows is within (26 rows).
+    The rows before the cell closes (Pyy 0.01-0.14 P) keep a mean window off P: a hold cannot start
+    while the clusters still come together."""
+    keys = dict(CONSOLIDATED, gamma_max=0.01, consolidation_tolerance=TIGHT)
+    ends = {}
+    for test in run_config.CONSOLIDATION_TESTS:
+        run = run_in_process(write_run(tmp_path, test, lattice, consolidation_test=test, **keys))
+        record = run.info["consolidation"]
+        pyy = np.array(record["rows"])[:, record["columns"].index("Pyy")]
+        window = pyy[-int(run.info["config"]["consolidation_hold"]):]
+        ends[test] = len(pyy)
+        assert abs(window.mean() - PRESSURE) <= TIGHT * PRESSURE
+        outside = np.abs(window - PRESSURE) > TIGHT * PRESSURE
+        assert outside.any() if test == "mean" else not outside.any(), (test, window / PRESSURE)
+        assert np.all(pyy[:2] < 0.5 * PRESSURE)
+    assert ends["mean"] < ends["each"], ends
 
 
 def test_a_constant_pressure_run_passes_its_energy_check_and_records_its_columns(tmp_path, lattice):

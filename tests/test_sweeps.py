@@ -1,5 +1,6 @@
 """Sweep tables and their executors: the parser, the Make rules, failure reporting, SLURM."""
 import json
+import re
 import shutil
 import subprocess
 import uuid
@@ -565,6 +566,30 @@ def test_a_consolidation_column_makes_a_run_of_its_own_and_needs_a_pressure(tmp_
     bad.write_text("preset log_rate seed gamma_max consolidation\ndemo -3.0 0 1 1e-4\n")
     with pytest.raises(tables.TableError, match=r"b.table:2: consolidation 0.0001 must be >= 0 .*only with a pressure"):
         tables.parse_table(bad)
+
+
+def test_a_consolidation_test_column_each_keeps_the_run_and_mean_makes_another(tmp_path):
+    """consolidation_test each (the test before the column): the folder name, identity and run file of
+    the line without it; mean: _mean in the name, the key in the run file, another identity; an
+    unknown test, or mean on a line without a consolidation, is refused naming the line."""
+    table = tmp_path / "t.table"
+    table.write_text("preset log_rate seed gamma_max pressure start consolidation consolidation_test\n"
+                     "demo -3.0 0 1 0.001 affine 1e-4 each\ndemo -3.0 0 1 0.001 affine 1e-4 mean\n")
+    (tmp_path / "before").mkdir()
+    untested = tmp_path / "before" / "t.table"
+    untested.write_text("preset log_rate seed gamma_max pressure start consolidation\ndemo -3.0 0 1 0.001 affine 1e-4\n")
+    each, mean = tables.parse_table(table)
+    (before,) = tables.parse_table(untested)
+    assert each.name == before.name and each.identity == before.identity
+    assert each.run_config() == before.run_config() and "consolidation_test" not in each.run_config()
+    assert mean.identity != each.identity and "_c0.0001_mean_affine_" in mean.name
+    assert mean.run_config()["consolidation_test"] == "mean"
+    for row, message in (("demo -3.0 0 1 0.001 affine 1e-4 median", "consolidation_test 'median' must be one of each, mean"),
+                         ("demo -3.0 0 1 0.001 affine 0 mean", "consolidation_test 'mean' only with a consolidation")):
+        bad = tmp_path / "b.table"
+        bad.write_text("preset log_rate seed gamma_max pressure start consolidation consolidation_test\n" + row + "\n")
+        with pytest.raises(tables.TableError, match="b.table:2: " + re.escape(message)):
+            tables.parse_table(bad)
 
 
 def test_a_material_column_names_another_material_file_and_the_default_is_the_default(tmp_path):

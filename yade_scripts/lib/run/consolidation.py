@@ -8,9 +8,11 @@ pressure"). A laboratory test consolidates first. Here the servo closes the cell
 with no shear (velGrad[0][1] = 0), its strain rate clamped to consolidation_rate,
 so that two clusters a distance D apart meet at about consolidation_rate x D:
 below the speed that breaks a bond on impact (reports/impact.md) when
-consolidation_rate x D is. The consolidation ends once Pyy has stayed within
-consolidation_tolerance x P for consolidation_hold inertial times t_i (a row every
-t_i, each within); the shear then starts from that packing as any run starts
+consolidation_rate x D is. The consolidation ends once Pyy has held P for
+consolidation_hold inertial times t_i (a row every t_i): each row within
+consolidation_tolerance x P (consolidation_test "each"), or the rows' mean ("mean":
+a few rigid grains, whose Pyy swings by more than the tolerance from one t_i to the
+next, docs/findings.md); the shear then starts from that packing as any run starts
 (start_shear), its time and strain counted from there.
 
 It fails (RunError: exit 3) if the servo cannot hold the cell (its height limits)
@@ -39,6 +41,22 @@ COLUMNS = ("time", "Pyy", "height", "phi", "intact_bonds", "kinetic_energy", "st
 
 class ConsolidationError(Exception):
     """The consolidation cannot reach or hold its pressure (the run stops with exit 3)."""
+
+
+def held_rows(config, pyy, hold_rows):
+    """How many of the last rows (Pyy values, oldest first) count as held: under "each", the trailing
+    rows each within the tolerance; under "mean", hold_rows once the last hold_rows have their mean within
+    it, else 0."""
+    band = config.consolidation_tolerance * config.pressure
+    if config.consolidation_test == "mean":
+        window = pyy[-hold_rows:]
+        return hold_rows if len(window) == hold_rows and abs(sum(window) / hold_rows - config.pressure) <= band else 0
+    held = 0
+    for value in reversed(pyy):
+        if abs(value - config.pressure) > band:
+            break
+        held += 1
+    return held
 
 
 def consolidate(run):
@@ -76,7 +94,7 @@ def consolidate(run):
         rows.append([O.time - start_time, pyy, cell_height(servo.width), servo.disk_area / cell_area(),
                      len(registry.bonds), kinetic, O.cell.velGrad[1, 1]])
         servo.refresh_stiffness(registry.bonds)
-        within = within + 1 if abs(pyy - config.pressure) <= config.consolidation_tolerance * config.pressure else 0
+        within = held_rows(config, [r[1] for r in rows], hold_rows)
         if time.time() - last_progress >= config.progress_interval_s:
             last_progress = time.time()
             print(f"{run.out.name}: consolidating, {O.time - start_time:.0f} t0 ({rows[-1][2] / start_height:.3f} of "

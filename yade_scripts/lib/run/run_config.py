@@ -34,13 +34,19 @@ IDENTITY_KEYS = ("shear_rate", "dt", "start", "record_interval", "seed")
 # run.json, identity hash and folder name are those of the runs made before the keys existed.
 CONSTANT_VOLUME = 0.0
 PRESSURE_KEYS = ("pressure", "servo_response", "servo_every", "max_height_ratio", "consolidation_rate",
-                 "consolidation_hold", "consolidation_tolerance")
+                 "consolidation_hold", "consolidation_tolerance", "consolidation_test")
 PRESSURE_IDENTITY_KEYS = ("pressure", "servo_response", "servo_every")
 # Consolidation before the shear (yade_scripts/lib/run/consolidation.py): consolidation_rate > 0 selects it.
 # Without it (NO_CONSOLIDATION) a constant-pressure run records none of these keys and its identity
 # holds none: the runs made before them keep their run.json, identity and folder.
 NO_CONSOLIDATION = 0.0
-CONSOLIDATION_KEYS = ("consolidation_rate", "consolidation_hold", "consolidation_tolerance")
+CONSOLIDATION_KEYS = ("consolidation_rate", "consolidation_hold", "consolidation_tolerance", "consolidation_test")
+# How the hold is tested (consolidation.py): "each" row of the hold within the tolerance, or the hold's
+# "mean" (a few rigid grains, whose Pyy swings by more than the tolerance from one t_i to the next).
+# "each" was the only test before the key: a run with it records the key nowhere, so that the
+# consolidated runs made before it keep their run.json, identity and folder.
+CONSOLIDATION_TESTS = ("each", "mean")
+RUN_KEYS_BEFORE = {"consolidation_test": "each"}
 # Keys that change neither the physics nor what a run records (exact_resume and sync_steps
 # move the reloads and sorted_reloads orders them, which reorders force sums: round-off
 # only; sort_trigger moves the collider's re-sorts, not the contacts it finds: round-off
@@ -93,7 +99,7 @@ def physics(run_keys, material, variant, scene_metadata):
     if is_constant_pressure(run_keys):
         run.update({key: run_keys[key] for key in PRESSURE_IDENTITY_KEYS})
         if is_consolidated(run_keys):
-            run.update({key: run_keys[key] for key in CONSOLIDATION_KEYS})
+            run.update({key: run_keys[key] for key in CONSOLIDATION_KEYS if not _as_before(key, run_keys)})
     return {
         "run": run,
         "material": _material_values(material.as_dict()),
@@ -101,6 +107,11 @@ def physics(run_keys, material, variant, scene_metadata):
         "scene": {"spec": scene_metadata.get("spec"), "packing": scene_metadata.get("packing"),
                   "material": _material_values(scene_metadata.get("material", {}))},
     }
+
+
+def _as_before(key, run_keys):
+    """Whether key is one added later that these run keys leave at (or without) its earlier behaviour."""
+    return key in RUN_KEYS_BEFORE and run_keys.get(key, RUN_KEYS_BEFORE[key]) == RUN_KEYS_BEFORE[key]
 
 
 def is_constant_pressure(run_keys):
@@ -160,6 +171,7 @@ class RunConfig:
     consolidation_rate: float
     consolidation_hold: float
     consolidation_tolerance: float
+    consolidation_test: str
 
     def as_dict(self):
         """The resolved keys as run.json records them; a constant-volume run without PRESSURE_KEYS,
@@ -167,8 +179,8 @@ class RunConfig:
         data = asdict(self)
         data["snapshot_strains"] = list(self.snapshot_strains)
         unused = PRESSURE_KEYS if not self.constant_pressure else () if self.consolidated else CONSOLIDATION_KEYS
-        for key in unused:
-            del data[key]
+        for key in unused + tuple(k for k in RUN_KEYS_BEFORE if _as_before(k, data)):
+            data.pop(key, None)
         return data
 
     @property
@@ -477,6 +489,8 @@ def _check_consolidation_keys(path, data, merged):
     if not _is_number(tolerance) or not 0 < tolerance < 1:
         _fail(path, "consolidation_tolerance", tolerance, "must be a number in (0, 1) (a fraction of pressure)")
     merged["consolidation_tolerance"] = float(tolerance)
+    if merged["consolidation_test"] not in CONSOLIDATION_TESTS:
+        _fail(path, "consolidation_test", merged["consolidation_test"], f"must be one of {', '.join(CONSOLIDATION_TESTS)}")
     if merged["start"] == "rigid_clusters":
         _fail(path, "start", merged["start"], "cannot follow a consolidation (use affine or rest): the "
                                               "consolidation moves the clusters from the scene's centres")

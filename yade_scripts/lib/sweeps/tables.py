@@ -22,7 +22,7 @@ from yade_scripts.lib.scene import scene_builder
 
 REQUIRED = ("preset", "log_rate", "seed", "gamma_max")
 OPTIONAL = ("description", "dt", "variant", "start", "cpus", "time", "mem", "local", "pressure", "consolidation",
-            "material")
+            "consolidation_test", "material")
 # local = no: a line meant for a cluster (sweep.sbatch runs it; make sweep leaves it out of `all`)
 LOCAL_VALUES = ("yes", "no")
 SLURM_DEFAULTS = {"cpus": "1", "time": "1-00:00:00", "mem": "2G"}
@@ -56,6 +56,8 @@ class SweepLine:
     pressure: float = run_config.CONSTANT_VOLUME
     # a constant-pressure line's consolidation_rate (run_config's); 0: none
     consolidation: float = run_config.NO_CONSOLIDATION
+    # a consolidated line's consolidation_test (run_config's); its default is the test of before the key
+    consolidation_test: str = run_config.RUN_KEYS_BEFORE["consolidation_test"]
     # a material file's stem in materials/ ("paper": materials/paper.toml); None: run_defaults' material
     material: str = None
 
@@ -74,7 +76,8 @@ class SweepLine:
         keys = {"shear_rate": self.shear_rate, "dt": self.dt, "start": self.start,
                 "record_interval": defaults["record_interval"], "seed": self.seed,
                 **{k: defaults[k] for k in run_config.PRESSURE_IDENTITY_KEYS + run_config.CONSOLIDATION_KEYS},
-                "pressure": self.pressure, "consolidation_rate": self.consolidation}
+                "pressure": self.pressure, "consolidation_rate": self.consolidation,
+                "consolidation_test": self.consolidation_test}
         material = params.load_material(self.material_path)
         return run_config.physics(keys, material, params.load_variant(self.variant),
                                   scene_builder.preset_scene_parameters(self.preset, self.seed))
@@ -93,6 +96,8 @@ class SweepLine:
         pressure = "" if self.pressure == run_config.CONSTANT_VOLUME else f"_p{self.pressure:g}"
         if self.consolidation != run_config.NO_CONSOLIDATION:
             pressure += f"_c{self.consolidation:g}"
+        if self.consolidation_test != run_config.RUN_KEYS_BEFORE["consolidation_test"]:
+            pressure += f"_{self.consolidation_test}"
         if self.material is not None:
             pressure += f"_m{self.material}"
         return (f"{self.preset}_rate{self.log_rate:+.1f}_seed{self.seed:02d}_{self.variant}_dt{self.dt:g}"
@@ -142,6 +147,8 @@ class SweepLine:
             # constant-volume lines write no pressure key: their run files stay as they were
             **({} if self.pressure == run_config.CONSTANT_VOLUME else {"pressure": self.pressure}),
             **({} if self.consolidation == run_config.NO_CONSOLIDATION else {"consolidation_rate": self.consolidation}),
+            **({} if self.consolidation_test == run_config.RUN_KEYS_BEFORE["consolidation_test"]
+               else {"consolidation_test": self.consolidation_test}),
             **({} if self.material is None else {"material": str(self.material_path.relative_to(paths.ROOT))}),
         }
 
@@ -220,6 +227,7 @@ def parse_table(table):
             pressure=_number(values.get("pressure", str(run_config.CONSTANT_VOLUME)), float, where, "pressure"),
             consolidation=_number(values.get("consolidation", str(run_config.NO_CONSOLIDATION)), float, where,
                                   "consolidation"),
+            consolidation_test=values.get("consolidation_test", run_config.RUN_KEYS_BEFORE["consolidation_test"]),
             material=_material_stem(values.get("material"), defaults),
         )
         if line.preset not in known_presets:
@@ -232,6 +240,13 @@ def parse_table(table):
                 or (line.consolidation and line.pressure == run_config.CONSTANT_VOLUME):
             raise TableError(f"{where}: consolidation {line.consolidation:g} must be >= 0 (0: none), and only "
                              f"with a pressure")
+        if line.consolidation_test not in run_config.CONSOLIDATION_TESTS:
+            raise TableError(f"{where}: consolidation_test {line.consolidation_test!r} must be one of "
+                             f"{', '.join(run_config.CONSOLIDATION_TESTS)}")
+        if line.consolidation == run_config.NO_CONSOLIDATION \
+                and line.consolidation_test != run_config.RUN_KEYS_BEFORE["consolidation_test"]:
+            raise TableError(f"{where}: consolidation_test {line.consolidation_test!r} only with a consolidation "
+                             f"(consolidation > 0)")
         if line.material is not None and not line.material_path.is_file():
             raise TableError(f"{where}: material '{line.material}': no file {line.material_path.relative_to(paths.ROOT)}")
         if not SLURM_TIME.match(line.time) or not SLURM_MEM.match(line.mem):
