@@ -197,7 +197,7 @@ redraw-readings: ## the readings studies' reports from their committed results/ 
 	cd $(ROOT) && for study in readings readings_compiled; do \
 	  if [ -d results/$$study ]; then $(PYTHON) -m postproc.study $$study --archive || exit 1; fi; done
 
-ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow accuracy_dt_onset $(if $(PLUGIN_BUILT),accuracy_dt_dashpots accuracy_dt_dashpots_lite accuracy_dt_dashpots_step)
+ACCURACY_DT_STUDIES := accuracy_dt accuracy_dt_lite accuracy_dt_slow accuracy_dt_demo_slow accuracy_dt_demo_fast accuracy_dt_onset $(if $(PLUGIN_BUILT),accuracy_dt_dashpots accuracy_dt_dashpots_lite accuracy_dt_dashpots_step)
 study-impact: have-yade ## two clusters thrown at each other (both models) and the approach speeds of the sheared scenes' first contacts -> results/impact/, reports/impact.md
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/impact.py
 	cd $(ROOT) && $(YADE) -n -x yade_scripts/approach.py
