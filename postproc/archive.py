@@ -9,9 +9,13 @@ enough to commit, so that the study survives a move to a fresh machine.
 
 pack writes, for every usable run (postproc.runs: finished, or running with
 rows; a failed run is not packed), a folder of the same name with
-- run.json as is;
+- run.json.gz: run.json's bytes, gzipped with mtime 0 (lossless; a
+  consolidated run's record of its consolidation, a row per inertial time,
+  makes its run.json 130 kB; an archive packed before this holds run.json as
+  is, read alike and rewritten at its next pack);
 - timeseries.csv.gz: the csv's bytes, gzipped with mtime 0 (lossless);
-- snapshots/gamma_<g>.npz reduced to runfolder.ARCHIVED_KEYS: the scalars,
+- snapshots/gamma_<g>.npz (but in WITHOUT_SNAPSHOTS: studies whose reports
+  read none) reduced to runfolder.ARCHIVED_KEYS: the scalars,
   radii as float32, bonds in the smallest unsigned and cluster_id in the
   smallest signed integer type that holds them. No cluster_id.npy: every
   snapshot carries cluster_id, which Run.cluster_id reads when the file is
@@ -32,7 +36,7 @@ size is printed; over --max-mb (10^6 bytes) nothing is written and pack
 exits 2 with one line.
 
 unpack copies every archived run absent from runs/<study>/ there (a present
-folder is never touched), with timeseries.csv decompressed (the run-folder
+folder is never touched), with run.json and timeseries.csv decompressed (the run-folder
 format, which the Makefile's figure target watches), and writes the sweep's
 stamp (.done-gamma<gamma_max>) of each finished run, so that `make sweep`
 sees it done and leaves it out (yade_scripts/lib/sweeps/). An unpacked run
@@ -51,7 +55,7 @@ from pathlib import Path
 import numpy as np
 
 from postproc.base import paths
-from postproc.base.runfolder import (ARCHIVED_KEYS, ARCHIVED_SCALARS, FIELD_KEYS, RUN_JSON, SNAPSHOTS,
+from postproc.base.runfolder import (ARCHIVED_KEYS, ARCHIVED_SCALARS, FIELD_KEYS, RUN_JSON_ARCHIVED, SNAPSHOTS,
                                 TIMESERIES_ARCHIVED, RunFolder)
 from postproc.runs import SkippedFolder, read_run, scan_study, usable_runs
 
@@ -63,6 +67,9 @@ FLOAT_KEYS = ("radii",) + FIELD_KEYS        # stored as float32: drawn and summe
 # (cluster_fraction: each run's disk positions at gamma 0, from which postproc.first_contact dates the
 # clusters' first touches)
 EVERY_RUN_FIELDS = {"cluster_fraction": ((0.0,), ("positions",))}
+# studies whose reports and figures read the time series and run.json only (postproc.studies.pressure):
+# their archives keep no snapshot
+WITHOUT_SNAPSHOTS = ("pressure_anchor", "pressure_anchor_arms", "pressure_crushable")
 # the zip members' date and mode: fixed, so that the bytes depend on the arrays only
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 ZIP_MODE = 0o644 << 16
@@ -166,11 +173,16 @@ def keeps_fields(run, strain, carriers):
     return keys if keys and run.has_fields(strain, keys) else ()
 
 
-def archived_files(run, carriers):
-    """{relative path: bytes} of a run's archived folder."""
-    files = {RUN_JSON: run.folder.run_json.read_bytes(),
+def archived_snapshots(run, snapshots):
+    """{strain: path} of the run's snapshots its archive keeps ({} where the study keeps none)."""
+    return run.snapshot_files() if snapshots else {}
+
+
+def archived_files(run, carriers, snapshots=True):
+    """{relative path: bytes} of a run's archived folder (snapshots: whether it keeps them)."""
+    files = {RUN_JSON_ARCHIVED: gzip_bytes(run.folder.run_json_bytes()),
              TIMESERIES_ARCHIVED: gzip_bytes(timeseries_bytes(run))}
-    for strain, path in run.snapshot_files().items():
+    for strain, path in archived_snapshots(run, snapshots).items():
         with_fields = keeps_fields(run, strain, carriers)
         with np.load(path) as npz:
             missing = [k for k in ARCHIVED_KEYS if k not in npz.files and (k in with_fields or k not in FIELD_KEYS)]
@@ -181,20 +193,21 @@ def archived_files(run, carriers):
     return files
 
 
-def up_to_date(run, target, carriers):
+def up_to_date(run, target, carriers, snapshots=True):
     """Whether target already holds this run as pack would write it, judged without reading
     the run's snapshots: same run.json and time series, same snapshots with the same fields,
-    written in this module's format (FORMAT_TAG)."""
+    written in this module's format (FORMAT_TAG), and no file pack would not write."""
     archived = RunFolder(target)
-    if not archived.run_json.is_file() or archived.run_json.read_bytes() != run.folder.run_json.read_bytes():
+    if archived.run_json.is_file() or not archived.run_json_archived.is_file() or \
+            archived.run_json_archived.read_bytes() != gzip_bytes(run.folder.run_json_bytes()):
         return False
     if not archived.timeseries_archived.is_file() or \
             archived.timeseries_archived.read_bytes() != gzip_bytes(timeseries_bytes(run)):
         return False
     present = sorted(p.name for p in archived.snapshots.glob("*.npz")) if archived.snapshots.is_dir() else []
-    if present != sorted(p.name for p in run.snapshot_files().values()):
+    if present != sorted(p.name for p in archived_snapshots(run, snapshots).values()):
         return False
-    for strain, path in run.snapshot_files().items():
+    for strain, path in archived_snapshots(run, snapshots).items():
         try:
             with zipfile.ZipFile(archived.snapshots / path.name) as npz:
                 names = [Path(n).stem for n in npz.namelist()]
@@ -221,7 +234,7 @@ def archived_runs(archive_dir):
     archive_dir = Path(archive_dir)
     if not archive_dir.is_dir():
         return {}
-    return {p.name: p for p in sorted(archive_dir.iterdir()) if RunFolder(p).run_json.is_file()}
+    return {p.name: p for p in sorted(archive_dir.iterdir()) if RunFolder(p).readable_run_json.is_file()}
 
 
 def write_if_changed(path, data):
@@ -264,6 +277,7 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
                     and reached(existing[r.name]) > r.gamma_end)
     used = [r for r in used if r.name not in behind]
     carriers = field_carriers(used, EVERY_RUN_FIELDS.get(archive_dir.name, ((), ())))
+    snapshots = archive_dir.name not in WITHOUT_SNAPSHOTS
     source_names = {p.name for p in study_dir.iterdir() if p.is_dir()} - not_listed
     used_names = {r.name for r in used}
     dropped = sorted(n for n in existing if n in source_names and n not in used_names and n not in behind)
@@ -272,13 +286,13 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
     planned, sizes, snapshot_sizes, with_fields = {}, {}, {True: [], False: []}, set()
     for run in used:
         target = archive_dir / run.name
-        if up_to_date(run, target, carriers):
+        if up_to_date(run, target, carriers, snapshots):
             files = {str(p.relative_to(target)): p.stat().st_size for p in target.rglob("*") if p.is_file()}
         else:
-            planned[run.name] = archived_files(run, carriers)
+            planned[run.name] = archived_files(run, carriers, snapshots)
             files = {name: len(data) for name, data in planned[run.name].items()}
         sizes[run.name] = sum(files.values())
-        for strain, path in run.snapshot_files().items():
+        for strain, path in archived_snapshots(run, snapshots).items():
             kept = keeps_fields(run, strain, carriers)
             snapshot_sizes[bool(kept)].append(files[f"{SNAPSHOTS}/{path.name}"])
             if kept:
@@ -294,6 +308,9 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
         for stale in (p for p in target.rglob("*") if p.is_file()) if target.is_dir() else ():
             if str(stale.relative_to(target)) not in keep:
                 stale.unlink()
+        for folder in (target / SNAPSHOTS,):
+            if folder.is_dir() and not any(folder.iterdir()):
+                folder.rmdir()
         written += sum(write_if_changed(target / rel, data) for rel, data in files.items())
     for name in dropped + unlisted:
         shutil.rmtree(existing[name])
@@ -356,8 +373,11 @@ def unpack(archive_dir, study_dir):
         shutil.rmtree(tmp, ignore_errors=True)
         shutil.copytree(source, tmp)
         archived = RunFolder(tmp)
-        archived.timeseries.write_bytes(gzip.decompress(archived.timeseries_archived.read_bytes()))
-        archived.timeseries_archived.unlink()
+        for packed, plain in ((archived.run_json_archived, archived.run_json),
+                              (archived.timeseries_archived, archived.timeseries)):
+            if packed.is_file():
+                plain.write_bytes(gzip.decompress(packed.read_bytes()))
+                packed.unlink()
         tmp.rename(target)
         copied.append(name)
     for name in copied:

@@ -261,13 +261,13 @@ def read_run(folder):
     """A Run from a folder, or a SkippedFolder saying why it cannot be read."""
     folder = Path(folder)
     files = RunFolder(folder)
-    absent = [p.name for p in (files.run_json, files.readable_timeseries) if not p.is_file()]
+    absent = [p.name for p in (files.readable_run_json, files.readable_timeseries) if not p.is_file()]
     if absent:
         return SkippedFolder(folder, "no " + " and no ".join(absent))
     try:
-        info = json.loads(files.run_json.read_text())
+        info = files.info()
         float(info["config"]["shear_rate"])
-    except (json.JSONDecodeError, KeyError, TypeError, ValueError) as error:
+    except (json.JSONDecodeError, KeyError, TypeError, ValueError, EOFError, OSError) as error:
         return SkippedFolder(folder, f"{RUN_JSON} unreadable ({type(error).__name__}: {error})")
     try:
         frame, notes = read_timeseries(files.readable_timeseries)

@@ -4,6 +4,7 @@ what it keeps, the figures and report from it, the budget, and unpacking into a 
 The study comes from postproc/synthetic_study.py: two rates x seeds 0, 1 finished, plus a
 running (partial, usable) run and a failed one, which must not be packed.
 """
+import gzip
 import json
 import os
 import re
@@ -24,9 +25,9 @@ from test_readings import ARMS, K_FACTOR, relabel  # noqa: E402
 
 from postproc import archive, cli, report  # noqa: E402
 from postproc.base import paths  # noqa: E402
-from postproc.base.runfolder import FIELD_KEYS, TIMESERIES_ARCHIVED, RunFolder  # noqa: E402
+from postproc.base.runfolder import FIELD_KEYS, RUN_JSON_ARCHIVED, TIMESERIES_ARCHIVED, RunFolder  # noqa: E402
 from postproc.figures import all as all_figures, fig2_snapshots, fig5_stress_field  # noqa: E402
-from postproc.runs import open_study  # noqa: E402
+from postproc.runs import open_study, read_run  # noqa: E402
 from postproc.stress_field import smoothed_field  # noqa: E402
 from postproc.studies import readings  # noqa: E402
 from yade_scripts.lib.sweeps import executors  # noqa: E402
@@ -88,11 +89,11 @@ def test_the_archive_keeps_what_the_readers_need_and_no_more(study_dir, archive_
                      "synthetic_rate-3_seed01", "synthetic_rate-3_seed02"]      # the failed seed 3 is not packed
     run = archive_dir / "synthetic_rate-3_seed00"
     assert sorted(str(p.relative_to(run)) for p in run.rglob("*") if p.is_file()) == [
-        "run.json", "snapshots/gamma_0.5.npz", "snapshots/gamma_0.npz", "snapshots/gamma_1.npz",
+        RUN_JSON_ARCHIVED, "snapshots/gamma_0.5.npz", "snapshots/gamma_0.npz", "snapshots/gamma_1.npz",
         "snapshots/gamma_5.npz", TIMESERIES_ARCHIVED]
-    assert (run / "run.json").read_bytes() == (study_dir / run.name / "run.json").read_bytes()
-    gz = (run / TIMESERIES_ARCHIVED).read_bytes()
-    assert gz[4:8] == b"\0\0\0\0"                                           # gzip mtime 0
+    assert gzip.decompress((run / RUN_JSON_ARCHIVED).read_bytes()) == (study_dir / run.name / "run.json").read_bytes()
+    for packed in (TIMESERIES_ARCHIVED, RUN_JSON_ARCHIVED):
+        assert (run / packed).read_bytes()[4:8] == b"\0\0\0\0"                   # gzip mtime 0
     with zipfile.ZipFile(run / "snapshots/gamma_1.npz") as npz:
         assert {i.date_time for i in npz.infolist()} == {archive.ZIP_DATE}
     for name in names:
@@ -127,6 +128,37 @@ def test_a_study_that_reads_every_scene_keeps_every_runs_fields_at_its_strains(s
 
 
 FAILED_RUN = "synthetic_rate-2.5_seed03"
+
+
+def test_a_study_whose_reports_read_no_snapshot_keeps_none_and_reads_the_same(study_dir, tmp_path):
+    """The constant-pressure studies' reports read run.json and the time series only: packed under such
+    a name, no run keeps a snapshot, every run reads back with the same record and rows as from its
+    folder, and packing again writes nothing."""
+    name = archive.WITHOUT_SNAPSHOTS[0]
+    target = tmp_path / name
+    archive.pack(study_dir, target)
+    assert not list(target.rglob("*.npz")) and not list(target.glob("*/snapshots"))
+    for run in open_study(target).used:
+        original = read_run(study_dir / run.name)
+        assert run.info == original.info and run.timeseries.equals(original.timeseries)
+        assert run.snapshot_strains() == []
+    assert archive.pack(study_dir, target)["files_written"] == 0
+
+
+def test_an_archive_packed_with_run_json_as_is_reads_alike_and_is_rewritten_once(study_dir, archive_dir, tmp_path):
+    """An archive packed before run.json.gz holds run.json as is: it reads as the new one does, unpacks to
+    the same run folders, and its next pack writes run.json.gz in place of each run.json."""
+    old = tmp_path / "old" / archive_dir.name
+    shutil.copytree(archive_dir, old)
+    for packed in old.glob(f"*/{RUN_JSON_ARCHIVED}"):
+        (packed.parent / "run.json").write_bytes(gzip.decompress(packed.read_bytes()))
+        packed.unlink()
+    assert [r.info for r in open_study(old).used] == [r.info for r in open_study(archive_dir).used]
+    archive.unpack(old, tmp_path / "from_old")
+    archive.unpack(archive_dir, tmp_path / "from_new")
+    assert files_of(tmp_path / "from_old") == files_of(tmp_path / "from_new")
+    result = archive.pack(study_dir, old)
+    assert len(result["repacked"]) == result["runs"] and files_of(old) == files_of(archive_dir)
 
 
 def test_packing_an_unpacked_study_gives_the_archive_back(archive_dir, tmp_path):

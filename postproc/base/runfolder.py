@@ -13,14 +13,19 @@ sweep summary, the tests) take names from here; nothing else spells them.
     <run>/.done-gamma<g>      stamp of a sweep line finished to gamma_max = g
 
 The archived form of a run folder (postproc/archive.py, results/<study>/<run>/)
-holds run.json as is, timeseries.csv.gz (the csv, gzipped) and snapshots
-reduced to ARCHIVED_KEYS, with the FIELD_KEYS only in some runs (no
-cluster_id.npy: the snapshots carry cluster_id). The readers take either form.
+holds run.json.gz (run.json, gzipped; run.json as is in archives packed before
+it), timeseries.csv.gz (the csv, gzipped) and snapshots reduced to
+ARCHIVED_KEYS, with the FIELD_KEYS only in some runs (no cluster_id.npy: the
+snapshots carry cluster_id; no snapshots in the studies whose reports read
+none). The readers take either form.
 """
+import gzip
+import json
 import re
 from pathlib import Path
 
 RUN_JSON = "run.json"
+RUN_JSON_ARCHIVED = RUN_JSON + ".gz"
 TIMESERIES = "timeseries.csv"
 TIMESERIES_ARCHIVED = TIMESERIES + ".gz"
 SNAPSHOTS = "snapshots"
@@ -77,6 +82,26 @@ class RunFolder:
     @property
     def run_json(self):
         return self.path / RUN_JSON
+
+    @property
+    def run_json_archived(self):
+        return self.path / RUN_JSON_ARCHIVED
+
+    @property
+    def readable_run_json(self):
+        """The run.json to read: run.json, else the archive's run.json.gz."""
+        return self.run_json if self.run_json.is_file() or not self.run_json_archived.is_file() \
+            else self.run_json_archived
+
+    def run_json_bytes(self):
+        """run.json's bytes, from run.json or (decompressed) the archive's run.json.gz; OSError if neither."""
+        path = self.readable_run_json
+        data = path.read_bytes()
+        return gzip.decompress(data) if path.name == RUN_JSON_ARCHIVED else data
+
+    def info(self):
+        """run.json, parsed (from either form)."""
+        return json.loads(self.run_json_bytes())
 
     @property
     def timeseries(self):

@@ -124,12 +124,12 @@ def measured_run(line):
     runs/ or in its study's archive in results/ (the recorded wall time, which holds the consolidation's,
     times the threads), or None when neither holds a timed run of it."""
     for folder in (line.run_dir, paths.RESULTS / line.study / line.name):
-        path = RunFolder(folder).run_json
-        if not path.exists():
+        files = RunFolder(folder)
+        if not files.readable_run_json.exists():
             continue
         try:
-            info = json.loads(path.read_text())
-        except ValueError:
+            info = files.info()
+        except (ValueError, EOFError, OSError):
             continue
         if info.get("identity") == line.identity and info.get("wall_time_s") and info.get("steps_done"):
             consolidated = int((info.get("consolidation") or {}).get("steps") or 0)
