@@ -159,13 +159,6 @@ def field_carriers(runs, every_run=((), ())):
     return carriers
 
 
-def timeseries_bytes(run):
-    """The run's timeseries.csv as bytes (decompressed if the folder holds only the .gz)."""
-    path = run.folder.readable_timeseries
-    data = path.read_bytes()
-    return gzip.decompress(data) if path.name == TIMESERIES_ARCHIVED else data
-
-
 def keeps_fields(run, strain, carriers):
     """The fields the archive keeps of this snapshot (a tuple, () for none): a carrier's, when it has
     them (a study unpacked from an archive has them only where the archive kept them)."""
@@ -181,7 +174,7 @@ def archived_snapshots(run, snapshots):
 def archived_files(run, carriers, snapshots=True):
     """{relative path: bytes} of a run's archived folder (snapshots: whether it keeps them)."""
     files = {RUN_JSON_ARCHIVED: gzip_bytes(run.folder.run_json_bytes()),
-             TIMESERIES_ARCHIVED: gzip_bytes(timeseries_bytes(run))}
+             TIMESERIES_ARCHIVED: gzip_bytes(run.folder.timeseries_bytes())}
     for strain, path in archived_snapshots(run, snapshots).items():
         with_fields = keeps_fields(run, strain, carriers)
         with np.load(path) as npz:
@@ -202,7 +195,7 @@ def up_to_date(run, target, carriers, snapshots=True):
             archived.run_json_archived.read_bytes() != gzip_bytes(run.folder.run_json_bytes()):
         return False
     if not archived.timeseries_archived.is_file() or \
-            archived.timeseries_archived.read_bytes() != gzip_bytes(timeseries_bytes(run)):
+            archived.timeseries_archived.read_bytes() != gzip_bytes(run.folder.timeseries_bytes()):
         return False
     present = sorted(p.name for p in archived.snapshots.glob("*.npz")) if archived.snapshots.is_dir() else []
     if present != sorted(p.name for p in archived_snapshots(run, snapshots).values()):

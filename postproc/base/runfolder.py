@@ -73,6 +73,18 @@ def checkpoint_name(iteration):
     return f"checkpoint_{iteration}.yade.gz"
 
 
+def readable(plain, packed):
+    """The file to read of a run folder's plain file and its archived (gzipped) form: the plain one
+    where it exists or neither does."""
+    return plain if plain.is_file() or not packed.is_file() else packed
+
+
+def plain_bytes(path):
+    """A file's bytes, decompressed where it is a gzipped archived file (.gz)."""
+    data = path.read_bytes()
+    return gzip.decompress(data) if path.suffix == ".gz" else data
+
+
 class RunFolder:
     """The paths of one run folder."""
 
@@ -90,14 +102,11 @@ class RunFolder:
     @property
     def readable_run_json(self):
         """The run.json to read: run.json, else the archive's run.json.gz."""
-        return self.run_json if self.run_json.is_file() or not self.run_json_archived.is_file() \
-            else self.run_json_archived
+        return readable(self.run_json, self.run_json_archived)
 
     def run_json_bytes(self):
         """run.json's bytes, from run.json or (decompressed) the archive's run.json.gz; OSError if neither."""
-        path = self.readable_run_json
-        data = path.read_bytes()
-        return gzip.decompress(data) if path.name == RUN_JSON_ARCHIVED else data
+        return plain_bytes(self.readable_run_json)
 
     def info(self):
         """run.json, parsed (from either form)."""
@@ -114,8 +123,11 @@ class RunFolder:
     @property
     def readable_timeseries(self):
         """The time series to read: timeseries.csv, else the archive's timeseries.csv.gz."""
-        return self.timeseries if self.timeseries.is_file() or not self.timeseries_archived.is_file() \
-            else self.timeseries_archived
+        return readable(self.timeseries, self.timeseries_archived)
+
+    def timeseries_bytes(self):
+        """timeseries.csv's bytes, from the csv or (decompressed) the archive's .gz; OSError if neither."""
+        return plain_bytes(self.readable_timeseries)
 
     @property
     def snapshots(self):
