@@ -301,9 +301,8 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
         for stale in (p for p in target.rglob("*") if p.is_file()) if target.is_dir() else ():
             if str(stale.relative_to(target)) not in keep:
                 stale.unlink()
-        for folder in (target / SNAPSHOTS,):
-            if folder.is_dir() and not any(folder.iterdir()):
-                folder.rmdir()
+        if (target / SNAPSHOTS).is_dir() and not any((target / SNAPSHOTS).iterdir()):
+            (target / SNAPSHOTS).rmdir()
         written += sum(write_if_changed(target / rel, data) for rel, data in files.items())
     for name in dropped + unlisted:
         shutil.rmtree(existing[name])

@@ -9,6 +9,7 @@ import pytest
 
 import slurm_cluster
 from materials import params
+from postproc.archive import archived_runs
 from postproc.base import paths
 from postproc.base.runfolder import RunFolder
 from yade_scripts.lib.cli import sweep
@@ -431,12 +432,7 @@ def test_every_committed_table_parses(table):
     assert tables.parse_table(table)
 
 
-def archived_run_names(archive):
-    """The runs of a committed archive: its folders holding a run.json (or, packed since, run.json.gz)."""
-    return {p.name for p in archive.iterdir() if p.is_dir() and RunFolder(p).readable_run_json.is_file()}
-
-
-ARCHIVES = sorted(p for p in paths.RESULTS.iterdir() if p.is_dir() and archived_run_names(p)) \
+ARCHIVES = sorted(p for p in paths.RESULTS.iterdir() if p.is_dir() and archived_runs(p)) \
     if paths.RESULTS.is_dir() else []
 
 
@@ -446,7 +442,7 @@ def test_every_committed_archive_holds_only_runs_its_table_names(archive):
     # changed (make archive leaves it out) would be read beside the line's new run
     table = paths.MATERIALS / "sweeps" / f"{archive.name}.table"
     assert table.is_file(), f"{archive.name}: no table of that name"
-    assert archived_run_names(archive) <= {line.name for line in tables.parse_table(table)}
+    assert set(archived_runs(archive)) <= {line.name for line in tables.parse_table(table)}
 
 
 def test_names_prints_each_lines_run_folder(study_table, capsys):

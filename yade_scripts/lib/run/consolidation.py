@@ -43,16 +43,15 @@ class ConsolidationError(Exception):
     """The consolidation cannot reach or hold its pressure (the run stops with exit 3)."""
 
 
-def held_rows(config, pyy, hold_rows):
-    """How many of the last rows (Pyy values, oldest first) count as held: under "each", the trailing
-    rows each within the tolerance; under "mean", hold_rows once the last hold_rows have their mean within
-    it, else 0."""
+def held_rows(config, window, hold_rows):
+    """How many of the window's rows (the last hold_rows Pyy values or fewer, oldest first) count as held:
+    under "each", the trailing rows each within the tolerance; under "mean", hold_rows once the window is
+    full and its mean is within it, else 0."""
     band = config.consolidation_tolerance * config.pressure
     if config.consolidation_test == "mean":
-        window = pyy[-hold_rows:]
         return hold_rows if len(window) == hold_rows and abs(sum(window) / hold_rows - config.pressure) <= band else 0
     held = 0
-    for value in reversed(pyy):
+    for value in reversed(window):
         if abs(value - config.pressure) > band:
             break
         held += 1
@@ -94,7 +93,7 @@ def consolidate(run):
         rows.append([O.time - start_time, pyy, cell_height(servo.width), servo.disk_area / cell_area(),
                      len(registry.bonds), kinetic, O.cell.velGrad[1, 1]])
         servo.refresh_stiffness(registry.bonds)
-        within = held_rows(config, [r[1] for r in rows], hold_rows)
+        within = held_rows(config, [r[1] for r in rows[-hold_rows:]], hold_rows)
         if time.time() - last_progress >= config.progress_interval_s:
             last_progress = time.time()
             print(f"{run.out.name}: consolidating, {O.time - start_time:.0f} t0 ({rows[-1][2] / start_height:.3f} of "

@@ -31,6 +31,9 @@ SLURM_MEM = re.compile(r"^\d+[KMGT]?$")
 # The plan's height strain of a consolidation: the demo scene closed by 0.03 (clusters that stay whole,
 # P d / Fn0 = 0.01) to 0.235 (crushed, P d / Fn0 = 0.5; docs/findings.md, constant pressure).
 CONSOLIDATION_STRAIN = 0.25
+# a consolidated line's consolidation_test where its column is absent: the test of before the column
+# (run_config records it nowhere, so such a line names the run it named before)
+TEST_BEFORE = run_config.RUN_KEYS_BEFORE["consolidation_test"]
 
 
 class TableError(ValueError):
@@ -57,7 +60,7 @@ class SweepLine:
     # a constant-pressure line's consolidation_rate (run_config's); 0: none
     consolidation: float = run_config.NO_CONSOLIDATION
     # a consolidated line's consolidation_test (run_config's); its default is the test of before the key
-    consolidation_test: str = run_config.RUN_KEYS_BEFORE["consolidation_test"]
+    consolidation_test: str = TEST_BEFORE
     # a material file's stem in materials/ ("paper": materials/paper.toml); None: run_defaults' material
     material: str = None
 
@@ -96,7 +99,7 @@ class SweepLine:
         pressure = "" if self.pressure == run_config.CONSTANT_VOLUME else f"_p{self.pressure:g}"
         if self.consolidation != run_config.NO_CONSOLIDATION:
             pressure += f"_c{self.consolidation:g}"
-        if self.consolidation_test != run_config.RUN_KEYS_BEFORE["consolidation_test"]:
+        if self.consolidation_test != TEST_BEFORE:
             pressure += f"_{self.consolidation_test}"
         if self.material is not None:
             pressure += f"_m{self.material}"
@@ -147,8 +150,7 @@ class SweepLine:
             # constant-volume lines write no pressure key: their run files stay as they were
             **({} if self.pressure == run_config.CONSTANT_VOLUME else {"pressure": self.pressure}),
             **({} if self.consolidation == run_config.NO_CONSOLIDATION else {"consolidation_rate": self.consolidation}),
-            **({} if self.consolidation_test == run_config.RUN_KEYS_BEFORE["consolidation_test"]
-               else {"consolidation_test": self.consolidation_test}),
+            **({} if self.consolidation_test == TEST_BEFORE else {"consolidation_test": self.consolidation_test}),
             **({} if self.material is None else {"material": str(self.material_path.relative_to(paths.ROOT))}),
         }
 
@@ -227,7 +229,7 @@ def parse_table(table):
             pressure=_number(values.get("pressure", str(run_config.CONSTANT_VOLUME)), float, where, "pressure"),
             consolidation=_number(values.get("consolidation", str(run_config.NO_CONSOLIDATION)), float, where,
                                   "consolidation"),
-            consolidation_test=values.get("consolidation_test", run_config.RUN_KEYS_BEFORE["consolidation_test"]),
+            consolidation_test=values.get("consolidation_test", TEST_BEFORE),
             material=_material_stem(values.get("material"), defaults),
         )
         if line.preset not in known_presets:
@@ -244,7 +246,7 @@ def parse_table(table):
             raise TableError(f"{where}: consolidation_test {line.consolidation_test!r} must be one of "
                              f"{', '.join(run_config.CONSOLIDATION_TESTS)}")
         if line.consolidation == run_config.NO_CONSOLIDATION \
-                and line.consolidation_test != run_config.RUN_KEYS_BEFORE["consolidation_test"]:
+                and line.consolidation_test != TEST_BEFORE:
             raise TableError(f"{where}: consolidation_test {line.consolidation_test!r} only with a consolidation "
                              f"(consolidation > 0)")
         if line.material is not None and not line.material_path.is_file():
