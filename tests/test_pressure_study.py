@@ -20,11 +20,13 @@ ROWS = 201
 
 
 def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01, gamma_max=5.0, mu_offset=0.0,
-              material_file="materials/paper.toml", dt=0.1, variant="plain_disks", consolidation=None, scene=None):
+              material_file="materials/paper.toml", dt=0.1, variant="plain_disks", consolidation=None, scene=None,
+              k_start=375.0):
     """A finished plain-disk run at constant pressure whose mu and phi follow the known lines at its I
     (times a per-row noise), with -Pxy drifting by `drift` x mu over the run and <Pyy> = pressure_factor x P;
     mu_offset shifts mu (an arm's change), material_file and dt are what its run.json says; scene: its
-    physics' scene record (spec and packing), where a test needs the clusters' sizes."""
+    physics' scene record (spec and packing), where a test needs the clusters' sizes; k_start: a cluster
+    run's first <k>, which falls to 2 as exp(-gamma)."""
     material = params.load_material()
     rate = 10.0 ** log_rate
     pyy = pressure_factor * P
@@ -38,8 +40,8 @@ def write_run(study, log_rate, seed, drift=0.0, pressure_factor=1.0, noise=0.01,
                    Pyy=pyy * np.ones(ROWS), Pxy=-mu * pyy, fragments=1500 * np.ones(ROWS),
                    mean_fragment_size=np.ones(ROWS), largest_fragment=np.ones(ROWS), mu=mu, phi=phi,
                    inertial_number=rate * material.inertial_time(P) * np.ones(ROWS))
-    if variant != "plain_disks":  # clusters breaking: <k> from 375 down to 2 over the run
-        columns["mean_fragment_size"] = 2.0 + 373.0 * np.exp(-gamma)
+    if variant != "plain_disks":  # clusters breaking: <k> from k_start down to 2 over the run
+        columns["mean_fragment_size"] = 2.0 + (k_start - 2.0) * np.exp(-gamma)
     folder = study / f"demo_rate{log_rate:g}_seed{seed:02d}_{variant}_dt{dt:g}_p0.001_{Path(material_file).stem}_affine"
     files = RunFolder(folder)
     folder.mkdir(parents=True)
@@ -161,6 +163,32 @@ def test_the_crushed_system_against_the_plain_disks_gets_its_verdict(tmp_path, o
     assert len(curve["gamma"]) == len(curve["k_ratio"]) >= 40 and curve["k_ratio"][0] > curve["k_ratio"][-1]
     figure.draw_crushable({"crushable": data}, tmp_path)
     assert (tmp_path / "pressure_crushable.png").is_file()
+
+
+def test_k_at_constant_pressure_is_set_beside_constant_volume_over_the_scene_s_k(tmp_path):
+    """Crushable runs at constant pressure whose consolidation left <k> at 20 (of the scene's 375), beside
+    constant-volume runs on the same scenes, rate and dt (<k> from 375): both read over the constant-volume
+    run's first row, (2 + 18 e^-gamma) / 375 against (2 + 373 e^-gamma) / 375, paired by scene; a run at
+    another dt has no pair, so its cell has no such reading."""
+    study, volume = tmp_path / pressure.CRUSHABLE_STUDY, tmp_path / pressure.VOLUME_STUDY
+    for seed in range(3):
+        write_run(study, -3.0, seed, variant=pressure.CRUSHABLE, consolidation=CONSOLIDATED, k_start=20.0)
+        write_run(study, -2.0, seed, variant=pressure.CRUSHABLE, consolidation=CONSOLIDATED, dt=0.05)
+        write_run(volume, -3.0, seed, variant=pressure.CRUSHABLE)
+        write_run(volume, -2.0, seed, variant=pressure.CRUSHABLE)
+    data = pressure.measure_crushable(study, volume_dir=volume)
+    by_rate = {c["log_rate"]: c["constant_volume"] for c in data["cells"]}
+    assert by_rate[-2.0] is None
+    cv = by_rate[-3.0]
+    assert cv["seeds"] == [0, 1, 2] and cv["scene_k"]["mean"] == pytest.approx(375.0)
+    assert list(cv["rows"]) == ["0", "0.1", "0.5", "1", "5"]
+    for strain, row in cv["rows"].items():
+        g = float(strain)
+        assert row["pressure"]["mean"] == pytest.approx((2 + 18 * math.exp(-g)) / 375, rel=1e-3)
+        assert row["volume"]["mean"] == pytest.approx((2 + 373 * math.exp(-g)) / 375, rel=1e-3)
+        assert row["difference"]["mean"] == pytest.approx(row["pressure"]["mean"] - row["volume"]["mean"], rel=1e-9)
+    text = "\n".join(pressure.crushable_text({"crushable": data}, tmp_path, tmp_path / "pressure.md"))
+    assert "against constant volume" in text and f"study {pressure.VOLUME_STUDY}" in text
 
 
 LITE = {"spec": {"n_small": 6, "N_small": 500, "n_large": 6, "N_large": 1000},

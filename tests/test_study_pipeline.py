@@ -61,9 +61,9 @@ def test_a_missing_study_folder_is_one_line_and_exit_2(capsys):
 
 def test_the_pressure_study_reads_its_anchors_folder_and_draws_from_its_json():
     """`make redraw STUDY=pressure` measures results/pressure_anchor (the folder the study reads, not one of
-    its own name) and the optional ones that exist (the anchor's arms, the crushable cells), and draws from
-    the json alone; its table's name gives the same pipeline."""
-    optional = [f"results/{name}" for name in ("pressure_anchor_arms", "pressure_crushable")
+    its own name) and the optional ones that exist (the anchor's arms, the crushable cells, the
+    constant-volume runs), and draws from the json alone; its table's name gives the same pipeline."""
+    optional = [f"results/{name}" for name in ("pressure_anchor_arms", "pressure_crushable", "ensemble")
                 if (paths.RESULTS / name).is_dir()]
     assert [c[1:] for _, c in study.steps("pressure", archive=True)] == [
         ["-m", "postproc.studies.pressure", "results/pressure_anchor", *optional], ["-m", "postproc.figures.pressure"]]

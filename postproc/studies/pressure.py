@@ -12,7 +12,10 @@ agree: STEADY_LEVEL, STEADY_TOLERANCE). Per rate: mean +- standard
 error over seeds. The published forms mu = mu_min + b I and phi = phi_max - a I are fitted to the
 cells' means (weighted by their standard errors) over the range the published lines hold
 (postproc/published_rheology.py: da Cruz et al. 2005, 10^-2 <= I <= 0.2) and over every cell,
-and set beside da Cruz et al. (mu_p = 0.4) and GDR MiDi (phi only). Writes
+and set beside da Cruz et al. (mu_p = 0.4) and GDR MiDi (phi only). With the clusters' study
+(pressure_crushable): each cell's steady reading, its readings along the strain, the verdict on "behaves
+as non-crushable" against the plain disks, the uncrushable limit and, where the constant-volume study
+(ensemble) ran the same scenes, rate and dt, <k> against constant volume. Writes
 figures/pressure/pressure.json and reports/pressure.md; the charts are postproc/figures/pressure.py.
 YADE-free.
 """
@@ -150,7 +153,7 @@ def published_value(name, key):
     return entry["value"]
 
 
-def measure(anchor_dir, arms_dir=None, crushable_dir=None):
+def measure(anchor_dir, arms_dir=None, crushable_dir=None, volume_dir=None):
     study = open_study(anchor_dir, finished_only=True)
     plain = [r for r in study.used if r.config.get("variant") == PLAIN and float(r.config.get("pressure", 0)) > 0]
     by_rate = {}
@@ -161,7 +164,7 @@ def measure(anchor_dir, arms_dir=None, crushable_dir=None):
     fits = {"mu": {"published_range": fit_line(cells, "mu", linear), "all": fit_line(cells, "mu")},
             "phi": {"published_range": fit_line(cells, "phi", linear), "all": fit_line(cells, "phi")}}
     mu_p = params.material_of(plain[0].info["physics"]["material"]).mu if plain else None
-    crushable = measure_crushable(crushable_dir) if crushable_dir is not None else None
+    crushable = measure_crushable(crushable_dir, volume_dir=volume_dir) if crushable_dir is not None else None
     published = {name: {k: PUBLISHED[name][k]["value"] for k in ("mu_min", "b", "nu_max", "a", "I_range")
                         if k in PUBLISHED[name]} for name in (MU_REFERENCE, FRICTIONLESS, *PHI_REFERENCES)}
     return {"study": anchor_dir.name, "cells": cells, "fits": fits, "mu_p": mu_p, "published": published,
@@ -278,6 +281,10 @@ SIGNIFICANT = 2.0  # an arm moves a reading where the change exceeds this many c
 
 STRAINS = (0.1, 0.5, 1.0, 5.0)  # where the report reads <k>/<k>(0), mu and phi along the strain
 CURVE_BLOCK = 0.1  # the figure's curves: means over strain blocks this wide
+# the constant-volume runs set beside the constant-pressure ones: the ensemble study's demo scenes at the
+# pressure runs' dt, paired by scene file (VOLUME_KEYS)
+VOLUME_STUDY = "ensemble"
+VOLUME_KEYS = ("scene", "variant", "dt")  # and the rate (Run.log_rate)
 
 
 def curves(runs):
@@ -306,8 +313,8 @@ def consolidation_reading(runs):
 
 
 def along_strain(runs):
-    """<k>/<k>(0), mu and phi at STRAINS (each run's nearest row), mean +- SE; a strain some run does not
-    reach is left out."""
+    """<k>/<k>(0), mu, phi and the largest fragment (disks) at STRAINS (each run's nearest row), mean +- SE;
+    a strain some run does not reach is left out."""
     out = {}
     for strain in STRAINS:
         reached = [r for r in runs if r.gamma_end >= strain - 0.5 * r.record_interval]
@@ -315,14 +322,48 @@ def along_strain(runs):
             continue
         rows = [int(np.argmin(np.abs(r.column("gamma") - strain))) for r in reached]
         k = [r.column("mean_fragment_size")[i] / r.column("mean_fragment_size")[0] for r, i in zip(reached, rows)]
-        out[fmt(strain)] = {"k_ratio": mean_se(k), "mu": mean_se([r.column("mu")[i] for r, i in zip(reached, rows)]),
-                            "phi": mean_se([r.column("phi")[i] for r, i in zip(reached, rows)])}
+        out[fmt(strain)] = {"k_ratio": mean_se(k), **{key: mean_se([r.column(column)[i] for r, i in zip(reached, rows)])
+                                                      for key, column in (("mu", "mu"), ("phi", "phi"),
+                                                                          ("largest", "largest_fragment"))}}
     return out
 
 
-def crushable_cells(study_dir):
+def nearest(run, name, strain):
+    """The column's value at the run's row nearest the strain."""
+    return float(run.column(name)[int(np.argmin(np.abs(run.column("gamma") - strain)))])
+
+
+def volume_key(run):
+    return (*(str(run.config[k]) for k in VOLUME_KEYS), run.log_rate)
+
+
+def against_constant_volume(runs, volume_runs):
+    """<k>(gamma) at constant pressure against constant volume: each run beside the constant-volume run of
+    its scene file, model, rate and dt (VOLUME_KEYS), both over the scene's <k> (the constant-volume run's
+    first row: the pressure run's first row already follows its consolidation, which breaks bonds), at 0
+    and STRAINS where every pair reached; mean +- SE over the pairs, and the paired difference. None where
+    no run has a pair."""
+    by_key = {volume_key(v): v for v in volume_runs}
+    pairs = [(r, by_key[volume_key(r)]) for r in runs if volume_key(r) in by_key]
+    if not pairs:
+        return None
+    rows = {}
+    for strain in (0.0, *STRAINS):
+        if any(min(p.gamma_end, v.gamma_end) < strain - 0.5 * p.record_interval for p, v in pairs):
+            continue
+        scene = [v.column("mean_fragment_size")[0] for _, v in pairs]
+        at = [np.array([nearest(run, "mean_fragment_size", strain) for run in side]) / scene for side in zip(*pairs)]
+        rows[fmt(strain)] = {"pressure": mean_se(at[0]), "volume": mean_se(at[1]), "difference": mean_se(at[0] - at[1])}
+    volume = pairs[0][1]
+    return {"seeds": sorted(p.seed for p, _ in pairs), "start": volume.config.get("start"),
+            "scene_k": mean_se([v.column("mean_fragment_size")[0] for _, v in pairs]), "rows": rows}
+
+
+def crushable_cells(study_dir, volume_dir=None):
     """One cell per scene, variant, pressure and rate: the steady reading (run_reading), the consolidation,
-    the readings along the strain and the scene's cluster scale (cluster_scale)."""
+    the readings along the strain, the scene's cluster scale (cluster_scale) and, for the crushable model
+    where the constant-volume study has its scenes, <k> against constant volume (against_constant_volume)."""
+    volume_runs = open_study(volume_dir, finished_only=True).used if volume_dir is not None else []
     study = open_study(study_dir, finished_only=True)
     groups = {}
     for run in study.used:
@@ -334,7 +375,8 @@ def crushable_cells(study_dir):
         material = params.material_of(runs[0].info["physics"]["material"])
         c.update(preset=preset, variant=variant, strength=pressure * material.diameter_small / material.Fn0,
                  stiffness=material.kn / pressure, consolidation=consolidation_reading(runs),
-                 along=along_strain(runs), curves=curves(runs), cluster_scale=cluster_scale(runs[0]))
+                 along=along_strain(runs), curves=curves(runs), cluster_scale=cluster_scale(runs[0]),
+                 constant_volume=against_constant_volume(runs, volume_runs) if variant == CRUSHABLE else None)
         cells.append(c)
     return cells
 
@@ -402,9 +444,9 @@ def uncrushable_comparisons(cells):
     return out
 
 
-def measure_crushable(study_dir, crushable=CRUSHABLE):
-    cells = crushable_cells(study_dir)
-    return {"study": study_dir.name, "cells": cells, "verdicts": non_crushable_verdicts(cells, crushable, PLAIN),
+def measure_crushable(study_dir, crushable=CRUSHABLE, volume_dir=None):
+    cells = crushable_cells(study_dir, volume_dir)
+    return {"study": study_dir.name, "cells": cells, "volume_study": volume_dir.name if volume_dir else None, "verdicts": non_crushable_verdicts(cells, crushable, PLAIN),
             "uncrushable": uncrushable_comparisons(cells), "same_i": SAME_I,
             "quote": PAPER["non_crushable"]["quote"], "tolerances": {k: TOLERANCES[k] for k in
                                                                      ("behaves_as_mu", "behaves_as_phi")}}
@@ -435,7 +477,7 @@ def along_rows(data):
         for strain, r in c["along"].items():
             rows.append([c["preset"], c["variant"], fmt(c["pressure"]), rate_text(c["log_rate"]), strain,
                          estimate_text(r["k_ratio"]["mean"], r["k_ratio"]["se"]),
-                         estimate_text(r["mu"]["mean"], r["mu"]["se"]), estimate_text(r["phi"]["mean"], r["phi"]["se"])])
+                         *(estimate_text(r[k]["mean"], r[k]["se"]) for k in ("mu", "phi", "largest"))])
     return rows
 
 
@@ -444,6 +486,30 @@ def verdict_rows(data):
              estimate_text(v["diff"]["mu"]["mean"], v["diff"]["mu"]["se"]) + f" (within +-{fmt(v['diff']['mu']['tolerance'], 2)})",
              estimate_text(v["diff"]["phi"]["mean"], v["diff"]["phi"]["se"]) + f" (within +-{fmt(v['diff']['phi']['tolerance'], 2)})",
              v["verdict"]] for v in data["verdicts"]]
+
+
+def volume_rows(data):
+    rows = []
+    for c in data["cells"]:
+        cv = c.get("constant_volume")
+        for strain, r in (cv or {}).get("rows", {}).items():
+            rows.append([c["preset"], fmt(c["pressure"]), rate_text(c["log_rate"]), str(len(cv["seeds"])),
+                         estimate_text(cv["scene_k"]["mean"], cv["scene_k"]["se"]), strain,
+                         *(estimate_text(r[k]["mean"], r[k]["se"]) for k in ("pressure", "volume", "difference"))])
+    return rows
+
+
+def volume_text(crush):
+    rows = volume_rows(crush)
+    if not rows:
+        return []
+    return [f"<k>(gamma) at constant pressure against constant volume: each crushable run beside the run of study "
+            f"{crush['volume_study']} on the same scene file, model, rate and dt, sheared at constant volume from "
+            "the scene as packed (no consolidation); both read over the scene's <k> (the constant-volume run's "
+            "first row), since the constant-pressure run's own first row follows its consolidation. Mean +- SE "
+            "over the pairs; the difference is paired.", "",
+            table(["scene", "P", "gamma_dot*", "pairs", "<k> of the scene", "gamma", "<k>/<k>_scene, constant P",
+                   "constant volume", "difference"], rows), ""]
 
 
 def uncrushable_rows(data):
@@ -497,12 +563,14 @@ def crushable_text(data, figures, output):
     return ["## Crushable clusters at constant pressure", "",
             f"Study {crush['study']}. Per cell (model, P, rate): P d / Fn0 (the strength number) and kn / P, I at the "
             "pressure carried, the bonds the consolidation broke (a fraction of those before it), <k>/<k>(0) at "
-            f"gamma {fmt(STRAINS[-1])}, and mu and phi over the last {fmt(100 * WINDOW, 2)} % of the strain (steady: as "
+            f"gamma {fmt(STRAINS[-1])} (<k>(0): the first row of the shear, after the consolidation), and mu and phi over the last {fmt(100 * WINDOW, 2)} % of the strain (steady: as "
             "for the anchor); mean +- standard error over seeds.", "",
             table(["scene", "model", "P", "P d / Fn0", "kn / P", "gamma_dot*", "I", "bonds lost consolidating",
                    f"<k>/<k>(0) at {fmt(STRAINS[-1])}", "mu", "phi", "steady", "runs", "to gamma"], crushable_rows(crush)), "",
             "Along the strain (each run's nearest row):", "",
-            table(["scene", "model", "P", "gamma_dot*", "gamma", "<k>/<k>(0)", "mu", "phi"], along_rows(crush)), "",
+            table(["scene", "model", "P", "gamma_dot*", "gamma", "<k>/<k>(0)", "mu", "phi", "largest fragment"],
+                  along_rows(crush)), "",
+            *volume_text(crush),
             f"The paper: \"{crush['quote']}\" Read as: the crushable system's steady mu within "
             f"{fmt(100 * tol['behaves_as_mu'], 2)} % of the plain disks' at the same P and rate, and its phi within "
             f"{fmt(tol['behaves_as_phi'])} (postproc/paper.py), both differences' 95 % intervals inside (agrees), "
@@ -590,7 +658,8 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("folders", nargs="*", type=Path,
                    help=f"the study folders (default: runs/{ANCHOR}); the anchor is the one named {ANCHOR}, "
-                        f"its arms (optional) {ARMS}")
+                        f"its arms (optional) {ARMS}, the clusters' cells {CRUSHABLE_STUDY} and the "
+                        f"constant-volume runs {VOLUME_STUDY}")
     p.add_argument("--figures", default=None, help=f"where the json goes (default figures/{NAME})")
     p.add_argument("--output", default=None, help=f"the report (default reports/{NAME}.md)")
     args = p.parse_args(argv)
@@ -600,7 +669,9 @@ def main(argv=None):
         raise SystemExit(f"{NAME}: no {ANCHOR} folder among {', '.join(map(str, folders))} (make study-pressure)")
     arms = next((f for f in folders if f.name == ARMS and f.is_dir()), None)
     crushable = next((f for f in folders if f.name == CRUSHABLE_STUDY and f.is_dir()), None)
-    cli.write_result_and_report(NAME, measure(anchor, arms, crushable), args.figures, args.output, report_text)
+    volume = next((f for f in folders if f.name == VOLUME_STUDY and f.is_dir()), None)
+    cli.write_result_and_report(NAME, measure(anchor, arms, crushable, volume), args.figures, args.output,
+                                report_text)
     return 0
 
 

@@ -37,9 +37,10 @@ KINDS = {
                              reads=("cluster_fraction",)),
     # Figs. 3, 4 and 6 at the paper's rates, each from the largest scene that ran it (the onset table's archives)
     "paper_rates": Kind("postproc.studies.paper_rates", ("postproc.figures.paper_rates",), report=False, runs=False),
-    # constant pressure: the plain-disk anchor's folder (the crushable cases' to come beside it)
+    # constant pressure: the plain-disk anchor, its arms, the clusters' cells and the constant-volume runs
+    # their <k> is set beside
     "pressure": Kind("postproc.studies.pressure", ("postproc.figures.pressure",), report=False,
-                     reads=("pressure_anchor",), optional=("pressure_anchor_arms", "pressure_crushable")),
+                     reads=("pressure_anchor",), optional=("pressure_anchor_arms", "pressure_crushable", "ensemble")),
 }
 
 # (study name pattern, kind), first match wins
