@@ -347,16 +347,15 @@ def against_constant_volume(runs, volume_runs):
     pairs = [(r, by_key[volume_key(r)]) for r in runs if volume_key(r) in by_key]
     if not pairs:
         return None
+    scene = np.array([v.column("mean_fragment_size")[0] for _, v in pairs])
     rows = {}
     for strain in (0.0, *STRAINS):
         if any(min(p.gamma_end, v.gamma_end) < strain - 0.5 * p.record_interval for p, v in pairs):
             continue
-        scene = [v.column("mean_fragment_size")[0] for _, v in pairs]
         at = [np.array([nearest(run, "mean_fragment_size", strain) for run in side]) / scene for side in zip(*pairs)]
         rows[fmt(strain)] = {"pressure": mean_se(at[0]), "volume": mean_se(at[1]), "difference": mean_se(at[0] - at[1])}
-    volume = pairs[0][1]
-    return {"seeds": sorted(p.seed for p, _ in pairs), "start": volume.config.get("start"),
-            "scene_k": mean_se([v.column("mean_fragment_size")[0] for _, v in pairs]), "rows": rows}
+    return {"seeds": sorted(p.seed for p, _ in pairs), "start": pairs[0][1].config.get("start"),
+            "scene_k": mean_se(scene), "rows": rows}
 
 
 def crushable_cells(study_dir, volume_dir=None):
