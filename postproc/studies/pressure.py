@@ -291,8 +291,8 @@ def curves(runs):
     """<k>/<k>(0), mu and phi against the strain: the runs' mean over blocks of CURVE_BLOCK on the strains
     all of them reach (the figure's lines)."""
     out = {}
-    for key, quantity in (("k_ratio", lambda r: r.column("mean_fragment_size") / r.column("mean_fragment_size")[0]),
-                          ("mu", lambda r: r.column("mu")), ("phi", lambda r: r.column("phi"))):
+    for key, quantity in (("k_ratio", estimates.k_ratio), ("mu", lambda r: r.column("mu")),
+                          ("phi", lambda r: r.column("phi"))):
         curve = estimates.ensemble(runs, quantity)
         centres, means = estimates.block_average(curve.gamma, curve.mean, CURVE_BLOCK)
         out[key] = means.tolist()
@@ -317,42 +317,45 @@ def along_strain(runs):
     a strain some run does not reach is left out."""
     out = {}
     for strain in STRAINS:
-        reached = [r for r in runs if r.gamma_end >= strain - 0.5 * r.record_interval]
-        if len(reached) < len(runs):
+        if not all(reaches(r, strain) for r in runs):
             continue
-        rows = [int(np.argmin(np.abs(r.column("gamma") - strain))) for r in reached]
-        k = [r.column("mean_fragment_size")[i] / r.column("mean_fragment_size")[0] for r, i in zip(reached, rows)]
-        out[fmt(strain)] = {"k_ratio": mean_se(k), **{key: mean_se([r.column(column)[i] for r, i in zip(reached, rows)])
-                                                      for key, column in (("mu", "mu"), ("phi", "phi"),
-                                                                          ("largest", "largest_fragment"))}}
+        rows = [nearest_row(r, strain) for r in runs]
+        out[fmt(strain)] = {key: mean_se([column(r)[i] for r, i in zip(runs, rows)]) for key, column in
+                            (("k_ratio", estimates.k_ratio), ("mu", lambda r: r.column("mu")),
+                             ("phi", lambda r: r.column("phi")), ("largest", lambda r: r.column("largest_fragment")))}
     return out
 
 
-def nearest(run, name, strain):
-    """The column's value at the run's row nearest the strain."""
-    return float(run.column(name)[int(np.argmin(np.abs(run.column("gamma") - strain)))])
+def reaches(run, strain):
+    """The run recorded a row within half a record interval of the strain, or beyond it."""
+    return run.gamma_end >= strain - 0.5 * run.record_interval
+
+
+def nearest_row(run, strain):
+    """The index of the run's row nearest the strain."""
+    return int(np.argmin(np.abs(run.column("gamma") - strain)))
 
 
 def volume_key(run):
     return (*(str(run.config[k]) for k in VOLUME_KEYS), run.log_rate)
 
 
-def against_constant_volume(runs, volume_runs):
+def against_constant_volume(runs, volume_by_key):
     """<k>(gamma) at constant pressure against constant volume: each run beside the constant-volume run of
-    its scene file, model, rate and dt (VOLUME_KEYS), both over the scene's <k> (the constant-volume run's
-    first row: the pressure run's first row already follows its consolidation, which breaks bonds), at 0
-    and STRAINS where every pair reached; mean +- SE over the pairs, and the paired difference. None where
-    no run has a pair."""
-    by_key = {volume_key(v): v for v in volume_runs}
-    pairs = [(r, by_key[volume_key(r)]) for r in runs if volume_key(r) in by_key]
+    its scene file, model, rate and dt (volume_by_key: those runs by volume_key), both over the scene's <k>
+    (the constant-volume run's first row: the pressure run's first row already follows its consolidation,
+    which breaks bonds), at 0 and STRAINS where every run of the pairs reached; mean +- SE over the pairs,
+    and the paired difference. None where no run has a pair."""
+    pairs = [(r, volume_by_key[volume_key(r)]) for r in runs if volume_key(r) in volume_by_key]
     if not pairs:
         return None
     scene = np.array([v.column("mean_fragment_size")[0] for _, v in pairs])
     rows = {}
     for strain in (0.0, *STRAINS):
-        if any(min(p.gamma_end, v.gamma_end) < strain - 0.5 * p.record_interval for p, v in pairs):
+        if not all(reaches(run, strain) for pair in pairs for run in pair):
             continue
-        at = [np.array([nearest(run, "mean_fragment_size", strain) for run in side]) / scene for side in zip(*pairs)]
+        at = [np.array([run.column("mean_fragment_size")[nearest_row(run, strain)] for run in side]) / scene
+              for side in zip(*pairs)]
         rows[fmt(strain)] = {"pressure": mean_se(at[0]), "volume": mean_se(at[1]), "difference": mean_se(at[0] - at[1])}
     return {"seeds": sorted(p.seed for p, _ in pairs), "start": pairs[0][1].config.get("start"),
             "scene_k": mean_se(scene), "rows": rows}
@@ -362,7 +365,8 @@ def crushable_cells(study_dir, volume_dir=None):
     """One cell per scene, variant, pressure and rate: the steady reading (run_reading), the consolidation,
     the readings along the strain, the scene's cluster scale (cluster_scale) and, for the crushable model
     where the constant-volume study has its scenes, <k> against constant volume (against_constant_volume)."""
-    volume_runs = open_study(volume_dir, finished_only=True).used if volume_dir is not None else []
+    volume_by_key = {volume_key(v): v for v in open_study(volume_dir, finished_only=True).used} \
+        if volume_dir is not None else {}
     study = open_study(study_dir, finished_only=True)
     groups = {}
     for run in study.used:
@@ -375,7 +379,7 @@ def crushable_cells(study_dir, volume_dir=None):
         c.update(preset=preset, variant=variant, strength=pressure * material.diameter_small / material.Fn0,
                  stiffness=material.kn / pressure, consolidation=consolidation_reading(runs),
                  along=along_strain(runs), curves=curves(runs), cluster_scale=cluster_scale(runs[0]),
-                 constant_volume=against_constant_volume(runs, volume_runs) if variant == CRUSHABLE else None)
+                 constant_volume=against_constant_volume(runs, volume_by_key) if variant == CRUSHABLE else None)
         cells.append(c)
     return cells
 
@@ -445,7 +449,8 @@ def uncrushable_comparisons(cells):
 
 def measure_crushable(study_dir, crushable=CRUSHABLE, volume_dir=None):
     cells = crushable_cells(study_dir, volume_dir)
-    return {"study": study_dir.name, "cells": cells, "volume_study": volume_dir.name if volume_dir else None, "verdicts": non_crushable_verdicts(cells, crushable, PLAIN),
+    return {"study": study_dir.name, "cells": cells, "volume_study": volume_dir.name if volume_dir else None,
+            "verdicts": non_crushable_verdicts(cells, crushable, PLAIN),
             "uncrushable": uncrushable_comparisons(cells), "same_i": SAME_I,
             "quote": PAPER["non_crushable"]["quote"], "tolerances": {k: TOLERANCES[k] for k in
                                                                      ("behaves_as_mu", "behaves_as_phi")}}
@@ -562,8 +567,9 @@ def crushable_text(data, figures, output):
     return ["## Crushable clusters at constant pressure", "",
             f"Study {crush['study']}. Per cell (model, P, rate): P d / Fn0 (the strength number) and kn / P, I at the "
             "pressure carried, the bonds the consolidation broke (a fraction of those before it), <k>/<k>(0) at "
-            f"gamma {fmt(STRAINS[-1])} (<k>(0): the first row of the shear, after the consolidation), and mu and phi over the last {fmt(100 * WINDOW, 2)} % of the strain (steady: as "
-            "for the anchor); mean +- standard error over seeds.", "",
+            f"gamma {fmt(STRAINS[-1])} (<k>(0): the first row of the shear, after the consolidation), and mu and phi "
+            f"over the last {fmt(100 * WINDOW, 2)} % of the strain (steady: as for the anchor); mean +- standard "
+            "error over seeds.", "",
             table(["scene", "model", "P", "P d / Fn0", "kn / P", "gamma_dot*", "I", "bonds lost consolidating",
                    f"<k>/<k>(0) at {fmt(STRAINS[-1])}", "mu", "phi", "steady", "runs", "to gamma"], crushable_rows(crush)), "",
             "Along the strain (each run's nearest row):", "",
