@@ -33,6 +33,7 @@ from yade import Omega
 from yade.minieigenHP import Vector3
 
 from materials import params
+from postproc.base import paths
 from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.checks.pair_checks import KINEMATIC, PairScene
 from yade_scripts.lib.law import contact_law, dashpots
@@ -212,6 +213,13 @@ def _environment(with_prefix):
     if with_prefix:
         env["YADE_PREFIX"] = contact_law.PLUGIN_PREFIX
     return env
+
+
+def test_the_law_looks_for_the_plugin_where_the_makefile_builds_it():
+    # a wrong prefix here turns every plugin test into a skip and every compiled run into a refusal
+    lines = [line for line in (paths.ROOT / "Makefile").read_text().splitlines() if line.startswith("PLUGIN_PREFIX :=")]
+    assert [line.split(":=", 1)[1].strip().replace("$(ROOT)", str(paths.ROOT)) for line in lines] \
+        == [contact_law.PLUGIN_PREFIX]
 
 
 @pytest.mark.skipif(not contact_law.plugin_built(), reason="the compiled dashpot law is not built "

@@ -20,6 +20,9 @@ SCENES = ROOT / "scenes"
 # (a step up to 1.25x faster on the larger scenes, results identical: make bench-alloc)
 JEMALLOC = Path("/usr/lib/x86_64-linux-gnu/libjemalloc.so.2")
 RUNS = ROOT / "runs"
+# the optional compiled law's shadow prefix (make plugin; the Makefile's PLUGIN_PREFIX, checked by
+# tests/test_plugin.py): YADE booted with YADE_PREFIX set to it registers the plugin's classes
+PLUGIN_PREFIX = ROOT / "build" / "plugin" / "prefix"
 FIGURES = ROOT / "figures"
 # one report per study: reports/<study>.md, beside figures/<study>/
 REPORTS = ROOT / "reports"

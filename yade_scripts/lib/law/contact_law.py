@@ -39,6 +39,7 @@ from yade.wrapper import (
 from yade.minieigenHP import Vector3
 
 from materials import params
+from postproc.base import paths
 
 O = Omega()
 
@@ -46,8 +47,7 @@ O = Omega()
 # YADE booted with YADE_PREFIX pointing at the plugin's prefix.
 COMPILED_BOND_LAW = "Law2_ScGeom6D_CohFrictPhys_DashpotCohesion"
 COMPILED_CONTACT_LAW = "Law2_ScGeom_FrictViscoPhys_CundallStrackViscoDashpot"
-PLUGIN_PREFIX = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
-                             "build", "plugin", "prefix")
+PLUGIN_PREFIX = str(paths.PLUGIN_PREFIX)
 
 
 COMPACTOR = "SceneCompactor"
