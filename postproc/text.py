@@ -85,6 +85,11 @@ def seeds_text(seeds):
     return ", ".join(groups)
 
 
+def n_runs(n):
+    """'1 run', '5 runs'."""
+    return f"{n} run" + ("" if n == 1 else "s")
+
+
 def runs_text(runs):
     """'10^-3: seeds 0, 1 (2 runs, 1 partial)'."""
     by_rate = {}
@@ -94,7 +99,7 @@ def runs_text(runs):
     for log_rate, rs in sorted(by_rate.items()):
         partial = sum(r.partial for r in rs)
         parts.append(f"{rate_text(log_rate)}: seeds {seeds_text(r.seed for r in rs)} "
-                     f"({len(rs)} runs" + (f", {partial} partial" if partial else "") + ")")
+                     f"({n_runs(len(rs))}" + (f", {partial} partial" if partial else "") + ")")
     return "; ".join(parts)
 
 

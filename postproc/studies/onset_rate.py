@@ -22,7 +22,7 @@ from postproc.studies import impact
 from postproc.ensemble import mean_and_sem
 from postproc.paper import PAPER
 from postproc.runs import open_study
-from postproc.text import fmt, link, rate_text, table
+from postproc.text import fmt, link, n_runs, rate_text, table
 
 NAME = "onset_rate"
 # the committed archives that hold runs of a scene at a rate (a study of the time step included)
@@ -164,7 +164,7 @@ def cell_text(entry, wrong=False):
                 f"their first record: an upper bound)")
     else:
         text = f"{fmt(entry['mean'], 2)} +- {fmt(entry['se'], 1)}" if entry["runs"] > 1 else fmt(entry["mean"], 2)
-        text += f" ({entry['runs']} runs" + (f", {entry['censored']} not reached: a lower bound)" if entry["censored"]
+        text += f" ({n_runs(entry['runs'])}" + (f", {entry['censored']} not reached: a lower bound)" if entry["censored"]
                                               else ")")
     return text + (" (dt!)" if wrong else "")
 
