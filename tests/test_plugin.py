@@ -216,7 +216,7 @@ def _environment(with_prefix):
 
 
 def test_the_law_looks_for_the_plugin_where_the_makefile_builds_it():
-    # a wrong prefix here turns every plugin test into a skip and every compiled run into a refusal
+    # a wrong prefix here turns the compiled-law tests into skips and says 'not built' where it is
     lines = [line for line in (paths.ROOT / "Makefile").read_text().splitlines() if line.startswith("PLUGIN_PREFIX :=")]
     assert [line.split(":=", 1)[1].strip().replace("$(ROOT)", str(paths.ROOT)) for line in lines] \
         == [contact_law.PLUGIN_PREFIX]
