@@ -156,11 +156,11 @@ def crossover_text(data):
 def cell_text(entry, wrong=False):
     """'0.052 +- 0.004 (5 runs)', with the runs that never got there; '(dt!)' where the dt reads it wrong."""
     if entry["censored"] == entry["runs"]:
-        text = f"> {fmt(entry['mean'], 2)} ({entry['runs']} runs, none reached it)"
+        text = f"> {fmt(entry['mean'], 2)} ({n_runs(entry['runs'])}, none reached it)"
     elif entry.get("first_row") == entry["runs"]:
-        text = f"<= {fmt(entry['first_strain'], 2)} ({entry['runs']} runs, every one by its first record)"
+        text = f"<= {fmt(entry['first_strain'], 2)} ({n_runs(entry['runs'])}, every one by its first record)"
     elif entry.get("first_row"):
-        text = (f"{fmt(entry['mean'], 2)} +- {fmt(entry['se'], 1)} ({entry['runs']} runs, {entry['first_row']} by "
+        text = (f"{fmt(entry['mean'], 2)} +- {fmt(entry['se'], 1)} ({n_runs(entry['runs'])}, {entry['first_row']} by "
                 f"their first record: an upper bound)")
     else:
         text = f"{fmt(entry['mean'], 2)} +- {fmt(entry['se'], 1)}" if entry["runs"] > 1 else fmt(entry["mean"], 2)

@@ -287,12 +287,17 @@ VOLUME_STUDY = "ensemble"
 VOLUME_KEYS = ("scene", "variant", "dt")  # and the rate (Run.log_rate)
 
 
+# what the figure's lines and the strain table read of each run: its whole column
+CURVE_QUANTITIES = (("k_ratio", estimates.k_ratio), ("mu", lambda r: r.column("mu")),
+                    ("phi", lambda r: r.column("phi")))
+ALONG_QUANTITIES = (*CURVE_QUANTITIES, ("largest", lambda r: r.column("largest_fragment")))
+
+
 def curves(runs):
     """<k>/<k>(0), mu and phi against the strain: the runs' mean over blocks of CURVE_BLOCK on the strains
     all of them reach (the figure's lines)."""
     out = {}
-    for key, quantity in (("k_ratio", estimates.k_ratio), ("mu", lambda r: r.column("mu")),
-                          ("phi", lambda r: r.column("phi"))):
+    for key, quantity in CURVE_QUANTITIES:
         curve = estimates.ensemble(runs, quantity)
         centres, means = estimates.block_average(curve.gamma, curve.mean, CURVE_BLOCK)
         out[key] = means.tolist()
@@ -315,14 +320,13 @@ def consolidation_reading(runs):
 def along_strain(runs):
     """<k>/<k>(0), mu, phi and the largest fragment (disks) at STRAINS (each run's nearest row), mean +- SE;
     a strain some run does not reach is left out."""
+    columns = {key: [quantity(r) for r in runs] for key, quantity in ALONG_QUANTITIES}  # once, not per strain
     out = {}
     for strain in STRAINS:
         if not all(reaches(r, strain) for r in runs):
             continue
         rows = [nearest_row(r, strain) for r in runs]
-        out[fmt(strain)] = {key: mean_se([column(r)[i] for r, i in zip(runs, rows)]) for key, column in
-                            (("k_ratio", estimates.k_ratio), ("mu", lambda r: r.column("mu")),
-                             ("phi", lambda r: r.column("phi")), ("largest", lambda r: r.column("largest_fragment")))}
+        out[fmt(strain)] = {key: mean_se([c[i] for c, i in zip(values, rows)]) for key, values in columns.items()}
     return out
 
 
