@@ -228,15 +228,26 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 	cd $(ROOT) && for study in $(ACCURACY_DT_STUDIES) accuracy_scene accuracy_variants; do \
 	  $(PYTHON) -m postproc.study $$study || exit 1; done
 
-# The paper's slow rates at scale: today's model, and the bond dashpots where the plugin is built.
+# The paper's slow rates at scale: today's model, and the bond dashpots where the plugin is built;
+# then their time steps, each slow study's dt against smaller ones on lite (the dt 0.2 and 0.08
+# lines of the time-step tables are the slow studies' runs, unpacked from their archives).
 SLOW_STUDIES = slow_rates $(if $(PLUGIN_BUILT),slow_rates_dashpots)
-study-slow: have-yade ## the paper's slow rates at scale: lite and the paper scene at 10^-4 and 10^-4.5 (the dashpots with the plugin); plans first, resumes from results/ -> reports/slow_rates*.md
-	for study in $(SLOW_STUDIES); do \
+SLOW_DT_STUDIES = accuracy_dt_slowest:slow_rates accuracy_dt_slower:slow_rates \
+  $(if $(PLUGIN_BUILT),accuracy_dt_dashpots_slow:slow_rates_dashpots)
+study-slow: have-yade ## the paper's slow rates at scale: lite and the paper scene at 10^-4 and 10^-4.5 (the dashpots with the plugin), then their time steps; plans first, resumes from results/ -> reports/slow_rates*.md
+	cd $(ROOT) && for study in $(SLOW_STUDIES) $(SLOW_DT_STUDIES); do \
+	  source=$${study#*:}; study=$${study%%:*}; \
 	  $(call UNPACK_IF_ARCHIVED,$$study); \
+	  if [ $$source != $$study ] && [ -d results/$$source ]; then \
+	    names=$$(mktemp) && $(PYTHON) yade_scripts/sweep.py names materials/sweeps/$$study.table > $$names && \
+	    $(PYTHON) -m postproc.archive unpack results/$$source runs/$$study --only $$names; \
+	    status=$$?; rm -f $$names; [ $$status = 0 ] || exit $$status; fi; \
 	  $(MAKE) --no-print-directory plan TABLE=materials/sweeps/$$study.table; \
 	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; \
-	  $(MAKE) --no-print-directory archive STUDY=$$study || exit 1; \
-	  $(PYTHON) -m postproc.study $$study --archive || exit 1; done
+	  $(MAKE) --no-print-directory archive STUDY=$$study || exit 1; done
+	$(MAKE) --no-print-directory dt-verdicts
+	cd $(ROOT) && for study in $(SLOW_STUDIES); do $(PYTHON) -m postproc.study $$study --archive || exit 1; done
+	$(MAKE) --no-print-directory redraw-onset-rate
 
 # The cluster fraction as a lever on the first contacts (lite clusters at 0.80, 0.75, 0.70).
 study-cluster-fraction: have-yade ## does the onset follow the first cluster touches? lite clusters at cluster fraction 0.80, 0.75, 0.70, 2 rates x 5 seeds to gamma 1; plans first, resumes from results/ -> reports/cluster_fraction.md

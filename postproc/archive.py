@@ -1,7 +1,7 @@
 """A study's compact, committed form (results/<study>/) and its way back into runs/<study>/.
 
     python3 -m postproc.archive pack runs/<study> results/<study> [--max-mb 50]
-    python3 -m postproc.archive unpack results/<study> runs/<study>
+    python3 -m postproc.archive unpack results/<study> runs/<study> [--only FILE]
 
 Run outputs (runs/) are git-ignored and a paper-scene study is tens of GB with
 its checkpoints; its archive is what the figures and the report read, small
@@ -41,7 +41,9 @@ format, which the Makefile's figure target watches), and writes the sweep's
 stamp (.done-gamma<gamma_max>) of each finished run, so that `make sweep`
 sees it done and leaves it out (yade_scripts/lib/sweeps/). An unpacked run
 has no checkpoint: a larger gamma_max cannot extend it, and an unpacked
-partial run would be started again from gamma = 0 by the sweep.
+partial run would be started again from gamma = 0 by the sweep. With --only
+(a file of run names) it copies just those: another study's runs that a table
+shares (the slow studies' runs are their time-step studies' largest dt).
 """
 import argparse
 import gzip
@@ -345,8 +347,9 @@ def describe_pack(archive_dir, result, max_mb):
 
 # ---------------------------------------------------------------- unpack
 
-def unpack(archive_dir, study_dir):
-    """Copy the archived runs absent from study_dir there; stamp the finished ones done.
+def unpack(archive_dir, study_dir, only=None):
+    """Copy the archived runs absent from study_dir there (with only, a set of names: just those);
+    stamp the finished ones done.
 
     Returns (copied, present, stamped): run names copied, names left alone, stamps written.
     """
@@ -354,6 +357,7 @@ def unpack(archive_dir, study_dir):
     runs = archived_runs(archive_dir)
     if not runs:
         raise ArchiveError(f"{archive_dir}: no archived run")
+    runs = {name: source for name, source in runs.items() if only is None or name in only}
     study_dir.mkdir(parents=True, exist_ok=True)
     copied, present, stamped = [], [], []
     for name, source in runs.items():
@@ -385,6 +389,14 @@ def unpack(archive_dir, study_dir):
 
 # ---------------------------------------------------------------- command line
 
+def read_names(path):
+    """The run names of a file, one per line (sweep.py names TABLE writes it)."""
+    try:
+        return {line.strip() for line in Path(path).read_text().splitlines() if line.strip()}
+    except OSError as error:
+        raise ArchiveError(f"--only {path}: {error.strerror}") from None
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     commands = p.add_subparsers(dest="command", required=True)
@@ -399,19 +411,17 @@ def main(argv=None):
     up = commands.add_parser("unpack", help="results/<study> -> runs/<study> (only runs absent there)")
     up.add_argument("archive", help="the archive folder, results/<study>")
     up.add_argument("study", help="the study folder, runs/<study>")
+    up.add_argument("--only", metavar="FILE",
+                    help="a file of run names, one per line (another table's: sweep.py names TABLE): "
+                         "only these are unpacked")
     args = p.parse_args(argv)
     try:
+        only = read_names(args.only) if args.only else None
         if args.command == "pack":
-            only = None
-            if args.only:
-                try:
-                    only = {line.strip() for line in Path(args.only).read_text().splitlines() if line.strip()}
-                except OSError as error:
-                    raise ArchiveError(f"--only {args.only}: {error.strerror}") from None
             result = pack(args.study, args.archive, args.max_mb, only)
             print(describe_pack(args.archive, result, args.max_mb))
         else:
-            copied, present, stamped = unpack(args.archive, args.study)
+            copied, present, stamped = unpack(args.archive, args.study, only)
             partial = len(copied) - len(stamped)
             print(f"{paths.display(args.study)}: {len(copied)} run(s) unpacked, {len(stamped)} stamped done, "
                   f"{len(present)} already present (left alone)"

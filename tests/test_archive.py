@@ -388,3 +388,24 @@ def test_unpacked_runs_are_stamped_done_and_left_out_of_the_sweep(study_dir, swe
     copied, present, _ = archive.unpack(target, study)
     assert copied == [] and sorted(present) == sorted([done_line.name, "partial_run"])
     assert unpacked.timeseries.read_text() == "edited\n"
+
+
+def test_a_run_another_study_shares_unpacks_alone_and_is_done_for_a_shorter_line(study_dir, sweep_table, tmp_path):
+    """make study-slow unpacks the slow studies' runs (gamma 5) into their time-step studies (gamma 1):
+    --only copies just the named runs, and a run that went further is done for the shorter line."""
+    short_line, _ = tables.parse_table(sweep_table)
+    longer = tmp_path / "longer.table"
+    longer.write_text("preset  log_rate  seed  gamma_max\ntiny  -2.0  0  0.04\n")
+    (long_line,) = tables.parse_table(longer)
+    assert long_line.name == short_line.name and long_line.gamma_max > short_line.gamma_max
+    source = tmp_path / "runs" / "longer"
+    finished_run_of(long_line, source / long_line.name, study_dir / "synthetic_rate-3_seed01")
+    shutil.copytree(study_dir / "synthetic_rate-3_seed02", source / "not_in_the_table")
+    target = tmp_path / "results" / "longer"
+    archive.pack(source, target)
+    names = tmp_path / "names"
+    names.write_text(short_line.name + "\n")
+    assert archive.main(["unpack", str(target), str(tables.study_dir(sweep_table)), "--only", str(names)]) == 0
+    assert sorted(p.name for p in tables.study_dir(sweep_table).iterdir() if not p.name.startswith(".")) \
+        == [short_line.name]
+    assert executors.run_status(short_line) == "done"
