@@ -17,6 +17,7 @@ from postproc.base import paths
 from yade_scripts.lib.bench import allocator
 from yade_scripts.lib.scene import hand_built_scenes
 
+import makefile_vars  # tests/
 from shear_processes import SHEAR, run_yade  # tests/
 
 pytestmark = [pytest.mark.yade,
@@ -43,8 +44,7 @@ def runs(tmp_path_factory, material):
 
 
 def test_the_makefile_preloads_the_library_the_project_names():
-    lines = [line for line in (paths.ROOT / "Makefile").read_text().splitlines() if line.startswith("JEMALLOC ?=")]
-    assert [line.split("?=", 1)[1].strip() for line in lines] == [str(paths.JEMALLOC)]
+    assert makefile_vars.assigned("JEMALLOC") == [str(paths.JEMALLOC)]
 
 
 def test_each_run_records_the_allocator_it_ran_with(runs):

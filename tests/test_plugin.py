@@ -41,6 +41,7 @@ from yade_scripts.lib.run import shear_run
 from yade_scripts.lib.run.shear_run import ShearRun, resolved
 from yade_scripts.lib.scene import hand_built_scenes
 
+import makefile_vars  # tests/
 from shear_processes import SHEAR, run_yade, shear_lines, yade_run
 
 pytestmark = [pytest.mark.yade]
@@ -217,8 +218,7 @@ def _environment(with_prefix):
 
 def test_the_law_looks_for_the_plugin_where_the_makefile_builds_it():
     # a wrong prefix here turns the compiled-law tests into skips and says 'not built' where it is
-    lines = [line for line in (paths.ROOT / "Makefile").read_text().splitlines() if line.startswith("PLUGIN_PREFIX :=")]
-    assert [line.split(":=", 1)[1].strip().replace("$(ROOT)", str(paths.ROOT)) for line in lines] \
+    assert [value.replace("$(ROOT)", str(paths.ROOT)) for value in makefile_vars.assigned("PLUGIN_PREFIX")] \
         == [contact_law.PLUGIN_PREFIX]
 
 
