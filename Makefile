@@ -125,8 +125,11 @@ archive: ## pack the usable runs of runs/<study> into results/<study>/, no check
 	  only="--only $$names"; fi; \
 	$(PYTHON) -m postproc.archive pack runs/$(STUDY) results/$(STUDY) $$only $(if $(MAX_MB),--max-mb $(MAX_MB))
 
-unpack: ## copy the archived runs absent from runs/<study>/ there, stamped done so that make sweep skips them: make unpack STUDY=x
-	cd $(ROOT) && $(PYTHON) -m postproc.archive unpack results/$(STUDY) runs/$(STUDY)
+unpack: ## copy the archived runs absent from runs/<study>/ there, stamped done so that make sweep skips them: make unpack STUDY=x (FROM=y: y's archived runs that x's table names)
+	cd $(ROOT) && names=$$(mktemp) && trap 'rm -f $$names' EXIT && if [ -n "$(FROM)" ]; then \
+	  $(PYTHON) yade_scripts/sweep.py names materials/sweeps/$(STUDY).table > $$names || exit 2; \
+	  only="--only $$names"; fi; \
+	$(PYTHON) -m postproc.archive unpack results/$(or $(FROM),$(STUDY)) runs/$(STUDY) $$only
 
 redraw: ## figures and report of a study from its archive only, no YADE: make redraw STUDY=x -> figures/x/, reports/x.md
 	cd $(ROOT) && $(PYTHON) -m postproc.study $(STUDY) --archive
@@ -234,14 +237,12 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 SLOW_STUDIES = slow_rates $(if $(PLUGIN_BUILT),slow_rates_dashpots)
 SLOW_DT_STUDIES = accuracy_dt_slowest:slow_rates accuracy_dt_slower:slow_rates \
   $(if $(PLUGIN_BUILT),accuracy_dt_dashpots_slow:slow_rates_dashpots)
-study-slow: have-yade ## the paper's slow rates at scale: lite and the paper scene at 10^-4 and 10^-4.5 (the dashpots with the plugin), then their time steps; plans first, resumes from results/ -> reports/slow_rates*.md
+study-slow: have-yade ## the paper's slow rates at scale: lite and the paper scene at 10^-4 and 10^-4.5 (the dashpots with the plugin), then their time steps; plans first, resumes from results/ -> reports/slow_rates*.md, reports/onset_rate.md
 	cd $(ROOT) && for study in $(SLOW_STUDIES) $(SLOW_DT_STUDIES); do \
 	  source=$${study#*:}; study=$${study%%:*}; \
 	  $(call UNPACK_IF_ARCHIVED,$$study); \
 	  if [ $$source != $$study ] && [ -d results/$$source ]; then \
-	    names=$$(mktemp) && $(PYTHON) yade_scripts/sweep.py names materials/sweeps/$$study.table > $$names && \
-	    $(PYTHON) -m postproc.archive unpack results/$$source runs/$$study --only $$names; \
-	    status=$$?; rm -f $$names; [ $$status = 0 ] || exit $$status; fi; \
+	    $(MAKE) --no-print-directory unpack STUDY=$$study FROM=$$source || exit 1; fi; \
 	  $(MAKE) --no-print-directory plan TABLE=materials/sweeps/$$study.table; \
 	  $(MAKE) --no-print-directory -j$(NPROC) sweep TABLE=materials/sweeps/$$study.table || true; \
 	  $(MAKE) --no-print-directory archive STUDY=$$study || exit 1; done
