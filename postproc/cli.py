@@ -4,7 +4,7 @@ import json
 from pathlib import Path
 
 from postproc.base import paths
-from postproc.runs import open_study, study_name
+from postproc.runs import one_scene, open_study, study_name
 
 DEFAULT_STUDY = paths.RUNS / "demo"
 
@@ -18,6 +18,9 @@ def parser(description):
                    help="output folder (default figures/<study>)")
     p.add_argument("--finished-only", action="store_true",
                    help="use only finished runs (default: also running ones, marked partial)")
+    p.add_argument("--preset", default=None,
+                   help="read only the runs of this scene preset (a paper figure of a study of several scenes "
+                        "reads the one with the most runs by default)")
     return p
 
 
@@ -26,16 +29,21 @@ def figures_dir(study_dir, override=None):
     return Path(override) if override else paths.FIGURES / study_name(study_dir)
 
 
-def start(argv, description, add_arguments=None, study=None):
+def start(argv, description, add_arguments=None, study=None, scene_by_scene=False):
     """Parse the command line and load the study: (args, study). Exits if no run is usable.
 
     A study given (a cross-archive selection, e.g. postproc.studies.paper_rates) is used as it is.
+    A study read from its folder keeps the runs of --preset; scene_by_scene (the paper's figures
+    of a study of rates) reads one scene even without it (runs.one_scene).
     """
     p = parser(description)
     if add_arguments:
         add_arguments(p)
     args = p.parse_args(argv)
-    study = open_study(args.study, args.finished_only) if study is None else study
+    if study is None:
+        study = open_study(args.study, args.finished_only)
+        if scene_by_scene or args.preset:
+            study, _ = one_scene(study, args.preset)
     if not study.used:
         raise SystemExit(f"{args.study}: no usable run (of {len(study.runs)} read)")
     return args, study

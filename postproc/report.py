@@ -27,8 +27,9 @@ from postproc import cli, estimates
 from postproc.base import paths
 from postproc.base.fragments import fragment_stats
 from postproc.paper import PAPER, TOLERANCES, VERDICT_RULE
-from postproc.runs import newest_finish, open_study, study_name
-from postproc.studies import accuracy_dt, accuracy_scene, accuracy_variants, claims, onset, readings, registry
+from postproc.runs import newest_finish, one_scene, open_study, study_name
+from postproc.studies import (accuracy_dt, accuracy_scene, accuracy_variants, claims, onset, onset_rate, paper_scene,
+                              readings, registry)
 from postproc.text import fmt, link, rate_text, seeds_text, table
 
 # The research studies: kind -> (its module, the title of its report). A module has
@@ -160,7 +161,20 @@ def related_section(study, output):
     return "\n".join(lines + [""])
 
 
-def header(study, title):
+def scene_note(whole, study, others):
+    """What the report of one scene of a study of several (whole) says of the others, and where they are read."""
+    if not others:
+        return []
+    preset = study.runs[0].preset
+    left = sum(r.preset in others for r in whole.used)
+    readers = [f"reports/{name}.md" for name, studies in (("paper_scene", paper_scene.STUDIES),
+                                                           ("onset_rate", onset_rate.ARCHIVES)) if study.name in studies]
+    return [f"This study holds runs of several scenes; this report reads the scene `{preset}` alone "
+            f"(`--preset` reads another), and leaves out {left} usable runs of {', '.join(f'`{o}`' for o in others)}"
+            + (f", which {' and '.join(readers)} read beside the other studies' runs." if readers else "."), ""]
+
+
+def header(study, title, scene=()):
     partial = sum(r.partial for r in study.used)
     return [
         f"# Study `{study.name}`: {title}",
@@ -171,6 +185,7 @@ def header(study, title):
         f"{len(study.runs)} runs read, {len(study.used)} used ({partial} partial: still running), "
         f"{len(study.runs) - len(study.used)} not used, {len(study.skipped)} folders skipped as not runs.",
         "",
+        *scene,
     ]
 
 
@@ -180,12 +195,15 @@ def every_run_section(study):
                              "wall time, min", "used", "notes"], run_rows(study)), ""])
 
 
-def build(study, figures, output, n_boot=estimates.N_BOOTSTRAP):
-    """The report of a study of rates: its text and its claims."""
+def build(study, figures, output, n_boot=estimates.N_BOOTSTRAP, preset=None):
+    """The report of a study of rates, one scene at a time (runs.one_scene): its text and its claims."""
+    whole = study
+    study, others = one_scene(whole, preset)
     readings = claims.compute_readings(study, n_boot)
     found, notes = claims.compute_claims(study, n_boot, readings)
     consistency, skipped = consistency_rows(study)
-    lines = header(study, "crushable clusters under constant-volume shear") + [
+    lines = header(study, "crushable clusters under constant-volume shear",
+                   scene_note(whole, study, others)) + [
         "## Scenes",
         "",
         table(["preset", "scene files", "disks", "clusters", "L / d"], scene_rows(study)),
@@ -250,6 +268,8 @@ def main(argv=None):
     p.add_argument("--figures", default=None, help="where the figures are (default figures/<study>)")
     p.add_argument("--finished-only", action="store_true")
     p.add_argument("--n-boot", type=int, default=estimates.N_BOOTSTRAP)
+    p.add_argument("--preset", default=None,
+                   help="a study of rates: the scene preset to read (default: the one with the most runs)")
     args = p.parse_args(argv)
     study = open_study(args.study, args.finished_only)
     if not study.used:
@@ -259,7 +279,7 @@ def main(argv=None):
     figures = cli.figures_dir(args.study, args.figures).resolve()
     kind = args.kind or registry.kind_of(args.study)
     if kind == RATES:
-        text, found = build(study, figures, output, args.n_boot)
+        text, found = build(study, figures, output, args.n_boot, args.preset)
     else:
         text, found = build_research(study, kind, figures, output), []
     output.write_text(text)

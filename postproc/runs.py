@@ -359,6 +359,27 @@ def open_study(study_dir, finished_only=False):
     return Study(Path(study_dir), runs, skipped, used, group_by_rate(used), finished_only)
 
 
+def one_scene(study, preset=None):
+    """(the study narrowed to one scene preset, the presets left out): a study of rates is read
+    scene by scene, since pooling a 9000- and a 30 000-disk scene per rate mixes two systems.
+    preset names the scene; without it a study of one scene is kept whole, and one of several
+    reads the scene with the most usable runs (ties: the first by name)."""
+    counts = {}
+    for run in study.used:
+        counts[run.preset] = counts.get(run.preset, 0) + 1
+    if preset is None:
+        if len(counts) <= 1:
+            return study, []
+        preset = max(sorted(counts), key=counts.get)
+    elif preset not in {r.preset for r in study.runs}:
+        raise SystemExit(f"{study.path}: no run of the scene preset {preset!r} "
+                         f"(it holds {', '.join(sorted({r.preset for r in study.runs})) or 'none'})")
+    runs = [r for r in study.runs if r.preset == preset]
+    used = [r for r in study.used if r.preset == preset]
+    narrowed = Study(study.path, runs, study.skipped, used, group_by_rate(used), study.finished_only)
+    return narrowed, sorted(set(counts) - {preset})
+
+
 def newest_finish(study):
     """When the study's last run finished, from the runs' records: the report's date, the same
     whenever and wherever it is redrawn (an archived study's report equals the committed one)."""

@@ -21,7 +21,7 @@ from postproc.synthetic_study import STRESS_RATE_EXPONENT, write_synthetic_study
 from postproc import estimates, paper, report, text  # noqa: E402
 from postproc.base.runfolder import RunFolder  # noqa: E402
 from postproc.figures import fig3_mean_fragment_size, fig6_shear_stress  # noqa: E402
-from postproc.runs import RunFolderWarning, group_by_rate, load_study, open_study  # noqa: E402
+from postproc.runs import RunFolderWarning, group_by_rate, load_study, one_scene, open_study  # noqa: E402
 
 RATES = (-3.0, -2.5)
 SEEDS = (0, 1)
@@ -173,3 +173,30 @@ def test_report_on_a_study_short_of_gamma_5(tmp_path):
             assert c.verdict.startswith(paper.NOT_MEASURED), c
     strain, note = estimates.distribution_strain(open_study(folder).used)
     assert strain == 1.0 and "largest snapshot strain common" in note
+
+
+def test_a_study_of_two_scenes_is_reported_one_scene_at_a_time(study, tmp_path):
+    """Pooling a small and a large scene per rate would mix two systems (their <k>(0) differ by
+    the disks per cluster): the report reads the scene with the most runs, --preset the other,
+    and says how many runs it leaves out."""
+    folder = tmp_path / "two_scenes"
+    write_synthetic_study(folder, **{**SMALL, "seeds": (0, 1, 2), "preset": "small"})
+    write_synthetic_study(folder, **{**SMALL, "seeds": (0,), "preset": "large", "n_disks": 2 * N_DISKS})
+    assert one_scene(study) == (study, [])                  # one scene: kept whole
+    both = open_study(folder)
+    narrowed, others = one_scene(both)
+    assert {r.preset for r in narrowed.used} == {"small"} and others == ["large"]
+    assert [len(rs) for rs in narrowed.by_rate.values()] == [3] * len(RATES)
+    output = tmp_path / "R.md"
+    _, claims = report.main([str(folder), "--figures", str(tmp_path), "--output", str(output), "--n-boot", "20"])
+    initial = next(c for c in claims if c.key == "initial_size")
+    assert initial.value == pytest.approx(N_DISKS / N_CLUSTERS * np.mean(
+        [1.0 + 0.02 * (s % 5 - 2) for s in (0, 1, 2)]), rel=1e-12)
+    assert f"leaves out {len(RATES)} usable runs of `large`" in output.read_text()
+    _, claims = report.main([str(folder), "--figures", str(tmp_path), "--output", str(output), "--n-boot", "20",
+                             "--preset", "large"])
+    initial = next(c for c in claims if c.key == "initial_size")
+    assert initial.value == pytest.approx(2 * N_DISKS / N_CLUSTERS * (1.0 - 0.04), rel=1e-12)
+    assert f"leaves out {3 * len(RATES)} usable runs of `small`" in output.read_text()
+    with pytest.raises(SystemExit, match="no run of the scene preset 'huge'"):
+        one_scene(both, "huge")

@@ -1,8 +1,9 @@
-"""Every figure of a study: python3 -m postproc.figures.all runs/<study> [--figures DIR] [--finished-only].
+"""Every figure of a study: python3 -m postproc.figures.all runs/<study> [--figures DIR] [--finished-only] [--preset P].
 
 Prints each file written and the seconds each figure took. A figure that
 cannot be made from the study (e.g. no snapshot at the strain it needs) is
-reported and the others still run; the exit status is then 1.
+reported and the others still run; the exit status is then 1. A study of several
+scenes is drawn one scene at a time (--preset; by default the scene with the most runs).
 """
 import sys
 
@@ -16,7 +17,7 @@ FIGURES = (fig2_snapshots, fig3_mean_fragment_size, fig4_fragment_distribution, 
 def main(argv=None):
     args = common.parser(__doc__.splitlines()[0]).parse_args(argv)
     shared = [args.study] + (["--figures", args.figures] if args.figures else []) + \
-             (["--finished-only"] if args.finished_only else [])
+             (["--finished-only"] if args.finished_only else []) + (["--preset", args.preset] if args.preset else [])
     written, failed = [], []
     with common.Timer() as total:
         for module in FIGURES:

@@ -45,7 +45,7 @@ def panels(by_rate):
 
 
 def main(argv=None):
-    args, study = common.start(argv, __doc__.splitlines()[0])
+    args, study = common.start(argv, __doc__.splitlines()[0], scene_by_scene=True)
     fig, axes = plt.subplots(2, 2, figsize=(7.0, 7.6))
     shown = []
     panels_list = panels(study.by_rate)

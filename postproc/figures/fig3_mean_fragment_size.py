@@ -33,7 +33,7 @@ def beta_text(m):
 
 
 def main(argv=None, study=None):
-    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments, study)
+    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments, study, scene_by_scene=True)
     fig, ax = plt.subplots(figsize=(5.0, 4.2))
     ends = []
     for colour, (log_rate, runs) in zip(plt.cm.viridis(np.linspace(0, 0.85, len(study.by_rate))),

@@ -39,7 +39,7 @@ def alpha_text(m):
 
 
 def main(argv=None, study=None):
-    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments, study)
+    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments, study, scene_by_scene=True)
     strain, note = estimates.distribution_strain(study.used, args.strain)
     if strain is None:
         raise SystemExit(f"{STEM}: {note}")

@@ -38,7 +38,7 @@ def shear_field(snap, cell_size, sigma):
 
 
 def main(argv=None):
-    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments)
+    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments, scene_by_scene=True)
     log_rate = estimates.field_rate(study.by_rate, args.rate)
     runs = study.by_rate[log_rate]
     # the lowest seed whose snapshot holds the fields (an archive keeps them for the lowest seed)

@@ -86,7 +86,7 @@ def panel_b(ax, study, strains, window):
 
 
 def main(argv=None, study=None):
-    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments, study)
+    args, study = common.start(argv, __doc__.splitlines()[0], add_arguments, study, scene_by_scene=True)
     fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(9.0, 4.2))
     panel_a(ax_a, study, args.window)
     notes = panel_b(ax_b, study, args.strains, args.window)
