@@ -18,7 +18,7 @@ import json
 import math
 import re
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 
@@ -364,20 +364,17 @@ def one_scene(study, preset=None):
     scene by scene, since pooling a 9000- and a 30 000-disk scene per rate mixes two systems.
     preset names the scene; without it a study of one scene is kept whole, and one of several
     reads the scene with the most usable runs (ties: the first by name)."""
-    counts = {}
-    for run in study.used:
-        counts[run.preset] = counts.get(run.preset, 0) + 1
+    by_preset = group_by(study.used, lambda r: r.preset)
     if preset is None:
-        if len(counts) <= 1:
+        if len(by_preset) <= 1:
             return study, []
-        preset = max(sorted(counts), key=counts.get)
+        preset = max(sorted(by_preset), key=lambda p: len(by_preset[p]))
     elif preset not in {r.preset for r in study.runs}:
         raise SystemExit(f"{study.path}: no run of the scene preset {preset!r} "
                          f"(it holds {', '.join(sorted({r.preset for r in study.runs})) or 'none'})")
-    runs = [r for r in study.runs if r.preset == preset]
-    used = [r for r in study.used if r.preset == preset]
-    narrowed = Study(study.path, runs, study.skipped, used, group_by_rate(used), study.finished_only)
-    return narrowed, sorted(set(counts) - {preset})
+    used = by_preset.get(preset, [])
+    narrowed = replace(study, runs=[r for r in study.runs if r.preset == preset], used=used, by_rate=group_by_rate(used))
+    return narrowed, sorted(set(by_preset) - {preset})
 
 
 def newest_finish(study):
