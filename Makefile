@@ -222,7 +222,7 @@ study-dt-switch: have-yade ## a run started at a small dt and switched to a larg
 study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-size and variant sweeps -> reports/accuracy_*.md
 	$(MAKE) --no-print-directory stability
 	@# the dashpot step study's 10^-2.5 lines at dt 0.025 and 0.05 are accuracy_dt_dashpots_lite's runs
-	$(if $(PLUGIN_BUILT),cd $(ROOT) && $(PYTHON) -m postproc.archive unpack results/accuracy_dt_dashpots_lite runs/accuracy_dt_dashpots_step)
+	$(if $(PLUGIN_BUILT),$(MAKE) --no-print-directory unpack STUDY=accuracy_dt_dashpots_step FROM=accuracy_dt_dashpots_lite)
 	@# a failed run is a result here (viscel overlaps at 10^-2.5): the charts count it, so go on
 	@# a study archived in results/ (make archive) resumes from it instead of running again
 	for study in $(ACCURACY_DT_STUDIES) accuracy_scene accuracy_variants; do \

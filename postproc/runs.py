@@ -372,7 +372,11 @@ def one_scene(study, preset=None):
     elif preset not in {r.preset for r in study.runs}:
         raise SystemExit(f"{study.path}: no run of the scene preset {preset!r} "
                          f"(it holds {', '.join(sorted({r.preset for r in study.runs})) or 'none'})")
-    used = by_preset.get(preset, [])
+    elif preset not in by_preset:
+        # fail here, not deep in a figure that finds no rows
+        raise SystemExit(f"{study.path}: no usable run of the scene preset {preset!r} "
+                         f"({'none finished' if study.finished_only else 'none has a usable record'})")
+    used = by_preset[preset]
     narrowed = replace(study, runs=[r for r in study.runs if r.preset == preset], used=used, by_rate=group_by_rate(used))
     return narrowed, sorted(set(by_preset) - {preset})
 

@@ -6,6 +6,7 @@ constant to gamma = 0.5 and then exactly (n_disks / n_clusters) * c_seed *
 1e-3 rate^0.5 c_seed (noise-free here) so its log-log slope against the rate
 is exactly 0.5 and it does not change with gamma.
 """
+from dataclasses import replace
 import json
 import os
 import re
@@ -200,3 +201,6 @@ def test_a_study_of_two_scenes_is_reported_one_scene_at_a_time(study, tmp_path):
     assert f"leaves out {3 * len(RATES)} usable runs of `small`" in output.read_text()
     with pytest.raises(SystemExit, match="no run of the scene preset 'huge'"):
         one_scene(both, "huge")
+    unfinished = replace(both, used=narrowed.used, finished_only=True)   # `large` has runs, none usable
+    with pytest.raises(SystemExit, match="no usable run of the scene preset 'large' \\(none finished\\)"):
+        one_scene(unfinished, "large")
