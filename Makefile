@@ -235,7 +235,7 @@ study-accuracy: have-yade ## speed against accuracy: stability scan; dt, scene-s
 # then their time steps, each slow study's dt against smaller ones on lite (the dt 0.2 and 0.08
 # lines of the time-step tables are the slow studies' runs, unpacked from their archives).
 SLOW_STUDIES = slow_rates $(if $(PLUGIN_BUILT),slow_rates_dashpots)
-SLOW_DT_STUDIES = accuracy_dt_slowest:slow_rates accuracy_dt_slower:slow_rates \
+SLOW_DT_STUDIES = accuracy_dt_slowest:slow_rates accuracy_dt_slower:slow_rates accuracy_dt_paper_slow:slow_rates \
   $(if $(PLUGIN_BUILT),accuracy_dt_dashpots_slow:slow_rates_dashpots)
 study-slow: have-yade ## the paper's slow rates at scale: lite and the paper scene at 10^-4 and 10^-4.5 (the dashpots with the plugin), then their time steps; plans first, resumes from results/ -> reports/slow_rates*.md, reports/onset_rate.md
 	cd $(ROOT) && for study in $(SLOW_STUDIES) $(SLOW_DT_STUDIES); do \

@@ -29,8 +29,8 @@ NAME = "onset_rate"
 ARCHIVES = ("ensemble", "paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_dashpots",
             "readings_compiled", "accuracy_dt_onset", "accuracy_dt_slow", "accuracy_dt_demo_slow",
             "accuracy_dt_demo_fast", "accuracy_dt_slowest", "accuracy_dt_slower", "accuracy_dt_paper",
-            "accuracy_dt_dashpots", "accuracy_dt_dashpots_lite", "accuracy_dt_dashpots_slow", "slow_rates",
-            "slow_rates_dashpots")
+            "accuracy_dt_paper_slow", "accuracy_dt_dashpots", "accuracy_dt_dashpots_lite",
+            "accuracy_dt_dashpots_slow", "slow_rates", "slow_rates_dashpots")
 MODELS = {"frictvisco": "today's model", "bond_dashpots": "bond dashpots"}
 PRESETS = ("demo", "lite", "paper")
 START = "rigid_clusters"

@@ -36,7 +36,8 @@ STUDIES = ("paper_study", "paper_study_dashpots", "paper_rungs", "paper_rungs_da
 # time-step studies of today's model on these scenes and rates: their runs join the claims' cells only,
 # where each claim reads a cell at the smallest dt that reaches its strain (claims.ClaimViews), and give
 # the side-by-side models their baseline at the dashpot cells' dt (readings.measure's alternates)
-CLAIM_STUDIES = ("accuracy_dt_paper", "accuracy_dt_slow", "accuracy_dt_demo_slow", "accuracy_dt_demo_fast")
+CLAIM_STUDIES = ("accuracy_dt_paper", "accuracy_dt_paper_slow", "accuracy_dt_slow", "accuracy_dt_demo_slow",
+                 "accuracy_dt_demo_fast")
 TIME_STEP_PATTERN = "accuracy_dt*"
 REFERENCE_PRESET = "paper"
 
