@@ -90,3 +90,18 @@ def test_a_line_is_flagged_only_for_the_readings_its_study_makes(tmp_path, verdi
         table.write_text(rows)
         text = dt_check.flags(table, verdicts)
         assert [t.split(" is inadequate for ")[1].split(" (")[0] for t in text] == expected, (stem, text)
+
+
+def test_a_dt_with_one_run_on_either_side_gets_no_verdict(monkeypatch, tmp_path):
+    """One reference run has no seed-to-seed uncertainty: its NaN would read every reading inadequate."""
+    def row(dt, runs):
+        return {"dt": dt, "runs": runs, "horizon": 0.5, **{k: {"error": 0.0, "uncertainty": 0.1}
+                                                           for k in dt_verdicts.TIME_STEP_OBSERVABLES}}
+    cells = {"one reference run": [row(0.1, 1), row(0.2, 3)], "one run at the dt": [row(0.05, 3), row(0.1, 1), row(0.2, 3)]}
+    monkeypatch.setattr(dt_verdicts, "open_study", lambda path, finished_only: None)
+    monkeypatch.setattr(dt_verdicts, "variant_of", lambda study, comparison: "frictvisco")
+    monkeypatch.setattr(dt_verdicts.accuracy_dt, "measure", lambda study: {
+        name: {"preset": "paper", "log_rate": -4.0, "reference_dt": rows[0]["dt"], "rows": rows}
+        for name, rows in cells.items()})
+    judged = [(v["reference_dt"], v["dt"]) for v in dt_verdicts.verdicts_of(tmp_path / "accuracy_dt_x")]
+    assert judged == [(0.05, 0.2)], judged

@@ -5,7 +5,8 @@
 Reads every committed time-step study (results/accuracy_dt*/, the archives of make study-accuracy),
 compares its time steps as postproc.studies.accuracy_dt does, and keeps per cell (preset, rate,
 variant) and dt the readings that dt gets wrong: an error above ADEQUATE_SIGMAS x the seed-to-seed
-uncertainty against the cell's smallest dt. `make plan` and `make sweep` name each table line
+uncertainty against the cell's smallest dt; a dt with one run on either side (the reference or its own)
+gets no verdict: one run has no seed-to-seed uncertainty to judge by. `make plan` and `make sweep` name each table line
 whose dt such a verdict finds inadequate (yade_scripts/lib/sweeps/dt_check.py). --check exits 1 if
 the committed file is not what the archives give. YADE-free; deterministic (no date in the file).
 """
@@ -20,6 +21,7 @@ from postproc.studies import accuracy_dt
 
 TARGET = paths.RESULTS / "dt_verdicts.json"
 STUDIES = "accuracy_dt*"
+MIN_RUNS = 2
 
 
 def verdicts_of(study_dir):
@@ -27,9 +29,13 @@ def verdicts_of(study_dir):
     study = open_study(study_dir, finished_only=True)
     out = []
     for comparison in accuracy_dt.measure(study).values():
+        reference_runs = next(r["runs"] for r in comparison["rows"]
+                              if "variant" not in r and r["dt"] == comparison["reference_dt"])
         for row in comparison["rows"]:
             if "variant" in row or row["dt"] == comparison["reference_dt"]:
                 continue          # an ablation row, or the reference itself
+            if min(row["runs"], reference_runs) < MIN_RUNS:
+                continue          # a study still running its seeds
             out.append({"study": study_dir.name, "preset": comparison["preset"], "log_rate": comparison["log_rate"],
                         "variant": variant_of(study, comparison), "dt": row["dt"],
                         "reference_dt": comparison["reference_dt"], "to_gamma": round(row["horizon"], 6),
