@@ -400,6 +400,18 @@ def test_each_claim_reads_a_cell_at_one_time_step(tmp_path):
         assert by[key, -3.0].interval == single[key, -3.0].interval
 
 
+def test_a_time_step_of_one_run_is_read_only_where_no_other_has_more(tmp_path):
+    """A time-step study that has run one seed at a small dt (seed 0 to gamma 0.6) beside two at the
+    large one: a mean of one run has no seed-to-seed error, so the cell reads the two; alone it reads the one."""
+    folder = tmp_path / "one_seed_small_dt"
+    write_synthetic_study(folder, **{**SMALL, "log_rates": (-3.0,), "seeds": (2, 3), "dt": 0.2})
+    write_synthetic_study(folder, **{**SMALL, "log_rates": (-3.0,), "seeds": (0,), "n_rows": 61,
+                                     "gamma_max": 0.6, "snapshot_strains": (0.0, 0.5)})
+    cell = open_study(folder).by_rate[-3.0]
+    assert {r.seed for r in claims.one_dt(cell, 0.5)} == {2, 3}
+    assert {r.seed for r in claims.one_dt([r for r in cell if r.seed == 0], 0.5)} == {0}
+
+
 def test_the_large_strain_stress_rate_claim_reads_the_paper_slow_rates_only(tmp_path):
     """The paper states the gamma = 5 rate dependence for gamma_dot* <~ 10^-4: the slope there comes
     from the rates up to 10^-4 alone (the synthetic -Pxy goes as rate^0.5 exactly), the faster rates

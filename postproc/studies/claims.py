@@ -12,6 +12,7 @@ import numpy as np
 
 from materials import params
 from postproc import estimates
+from postproc.accuracy import MIN_RUNS
 from postproc.estimates import LEVEL_TEXT
 from postproc.runs import group_by_rate
 from postproc.paper import DISAGREES, NOT_MEASURED, PAPER, TOLERANCES, Claim, verdict
@@ -441,12 +442,19 @@ def reach(runs):
     return round(min(r.gamma_reached + 0.5 * r.record_interval for r in runs), 6)
 
 
+def ensembles(by_dt):
+    """{dt: runs} without the dts of fewer than MIN_RUNS runs, unless no dt has as many."""
+    kept = {dt: rs for dt, rs in by_dt.items() if len(rs) >= MIN_RUNS}
+    return kept or by_dt
+
+
 def one_dt(runs, strain):
     """The runs of one rate cut to one time step for a claim read at `strain`: the smallest dt whose runs
-    all reach it, else (and for WHOLE_RUN) the dt whose runs reach furthest, the smaller on a tie."""
-    by_dt = time_steps(runs)
+    all reach it, else (and for WHOLE_RUN) the dt whose runs reach furthest, the smaller on a tie; a dt
+    of one run only where no dt has more (ensembles)."""
+    by_dt = ensembles(time_steps(runs))
     if len(by_dt) < 2:
-        return list(runs)
+        return [r for rs in by_dt.values() for r in rs]
     reaching = [dt for dt, rs in by_dt.items() if reach(rs) >= strain]
     if reaching:
         return by_dt[reaching[0]]

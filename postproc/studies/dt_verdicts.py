@@ -14,14 +14,13 @@ import argparse
 import json
 import sys
 
-from postproc.accuracy import ADEQUATE_SIGMAS, TEXT_LABELS, TIME_STEP_OBSERVABLES
+from postproc.accuracy import ADEQUATE_SIGMAS, MIN_RUNS, TEXT_LABELS, TIME_STEP_OBSERVABLES
 from postproc.base import paths
 from postproc.runs import open_study
 from postproc.studies import accuracy_dt
 
 TARGET = paths.RESULTS / "dt_verdicts.json"
 STUDIES = "accuracy_dt*"
-MIN_RUNS = 2
 
 
 def verdicts_of(study_dir):

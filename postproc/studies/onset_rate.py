@@ -5,7 +5,7 @@ Reads the committed study archives of results/ (ARCHIVES), keeps the runs that s
 clusters with today's model (frictvisco) or the bond dashpots (bond_dashpots, or its compiled twin:
 the same physics), and per scene preset (demo, lite, paper), model, rate and reading takes the runs
 at the smallest dt any archive holds for that cell whose runs all reach the reading, else those that
-reach furthest (a run found in two archives counts once, as the copy that reached further). Two readings
+reach furthest (a dt of a single run only where no dt of the cell has more) (a run found in two archives counts once, as the copy that reached further). Two readings
 per run: the strain where 5 % of the bonds are broken and the strain where <k> falls below 90 % of
 <k>(0), each censored at the strain the run reached (a run that never gets there reads as where it
 stopped, and the cell says how many did). The paper puts the onset near gamma 0.5 (postproc/paper.py).
@@ -18,7 +18,7 @@ import math
 from materials import params
 from postproc import accuracy, cli, estimates
 from postproc.base import paths, verdicts
-from postproc.studies import impact
+from postproc.studies import claims, impact
 from postproc.ensemble import mean_and_sem
 from postproc.paper import PAPER
 from postproc.runs import open_study
@@ -97,7 +97,9 @@ def inadequate_readings(preset, model, log_rate, dt, known):
 
 def chosen_reading(preset, model, log_rate, by_dt, key, known):
     """The reading of the smallest dt whose runs all reach it, else of the dt whose runs reach furthest
-    (the smaller on a tie), with that dt, its runs and what the time-step verdicts say of it there."""
+    (the smaller on a tie), with that dt, its runs and what the time-step verdicts say of it there; a dt
+    of one run only where no dt of the cell has more (claims.ensembles)."""
+    by_dt = claims.ensembles(by_dt)
     readings = {dt: reading([r for r, _ in rs.values()], key) for dt, rs in sorted(by_dt.items())}
     reach = {dt: round(min(r.gamma_end for r, _ in rs.values()), 6) for dt, rs in by_dt.items()}
     crossed = [dt for dt, e in readings.items() if e["censored"] == 0]
