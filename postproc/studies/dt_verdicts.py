@@ -5,10 +5,11 @@
 Reads every committed time-step study (results/accuracy_dt*/, the archives of make study-accuracy),
 compares its time steps as postproc.studies.accuracy_dt does, and keeps per cell (preset, rate,
 variant) and dt the readings that dt gets wrong: an error above ADEQUATE_SIGMAS x the seed-to-seed
-uncertainty against the cell's smallest dt; a dt with one run on either side (the reference or its own)
-gets no verdict: one run has no seed-to-seed uncertainty to judge by. `make plan` and `make sweep` name each table line
-whose dt such a verdict finds inadequate (yade_scripts/lib/sweeps/dt_check.py). --check exits 1 if
-the committed file is not what the archives give. YADE-free; deterministic (no date in the file).
+uncertainty against the cell's smallest dt; a dt with one run on either side (the reference or its
+own) gets no verdict: one run has no seed-to-seed uncertainty to judge by. `make plan` and `make
+sweep` name each table line whose dt such a verdict finds inadequate
+(yade_scripts/lib/sweeps/dt_check.py). --check exits 1 if the committed file is not what the
+archives give. YADE-free; deterministic (no date in the file).
 """
 import argparse
 import json

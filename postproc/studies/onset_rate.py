@@ -5,10 +5,11 @@ Reads the committed study archives of results/ (ARCHIVES), keeps the runs that s
 clusters with today's model (frictvisco) or the bond dashpots (bond_dashpots, or its compiled twin:
 the same physics), and per scene preset (demo, lite, paper), model, rate and reading takes the runs
 at the smallest dt any archive holds for that cell whose runs all reach the reading, else those that
-reach furthest (a dt of a single run only where no dt of the cell has more) (a run found in two archives counts once, as the copy that reached further). Two readings
-per run: the strain where 5 % of the bonds are broken and the strain where <k> falls below 90 % of
-<k>(0), each censored at the strain the run reached (a run that never gets there reads as where it
-stopped, and the cell says how many did). The paper puts the onset near gamma 0.5 (postproc/paper.py).
+reach furthest (a dt of a single run only where no dt of the cell has more; a run found in two
+archives counts once, as the copy that reached further). Two readings per run: the strain where
+5 % of the bonds are broken and the strain where <k> falls below 90 % of <k>(0), each censored at
+the strain the run reached (a run that never gets there reads as where it stopped, and the cell
+says how many did). The paper puts the onset near gamma 0.5 (postproc/paper.py).
 Writes figures/onset_rate/onset_rate.json and reports/onset_rate.md; the chart is
 postproc/figures/onset_rate.py. YADE-free.
 """
