@@ -24,7 +24,8 @@ rows; a failed run is not packed), a folder of the same name with
   has that snapshot, which is the run fig2_snapshots and fig5_stress_field
   pick (they take the lowest seed whose snapshot holds the fields); kept
   where the snapshot has them, so that packing an unpacked study gives its
-  archive back. A study of EVERY_RUN_FIELDS keeps the fields it names in every
+  archive back. A study of WITHOUT_FIELDS (the time-step studies, whose
+  readings take the snapshots' bonds and never a field) keeps none. A study of EVERY_RUN_FIELDS keeps the fields it names in every
   run at the strains it names (its report reads each run's scene from them).
 Checkpoints, logs, run files, vtk and the other snapshot arrays are not
 packed. Every file is byte-deterministic (gzip mtime 0; npz members with a
@@ -46,6 +47,7 @@ partial run would be started again from gamma = 0 by the sweep. With --only
 shares (the slow studies' runs are their time-step studies' largest dt).
 """
 import argparse
+import fnmatch
 import gzip
 import io
 import math
@@ -72,6 +74,9 @@ EVERY_RUN_FIELDS = {"cluster_fraction": ((0.0,), ("positions",))}
 # studies whose reports and figures read the time series and run.json only (postproc.studies.pressure):
 # their archives keep no snapshot
 WITHOUT_SNAPSHOTS = ("pressure_anchor", "pressure_anchor_arms", "pressure_crushable")
+# study-name patterns whose reports read the snapshots' bonds, radii and cluster ids but no field (the
+# time-step studies: postproc.accuracy's readings; no figure of theirs draws a scene): no run keeps fields
+WITHOUT_FIELDS = ("accuracy_dt*",)
 # the zip members' date and mode: fixed, so that the bytes depend on the arrays only
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 ZIP_MODE = 0o644 << 16
@@ -159,6 +164,11 @@ def field_carriers(runs, every_run=((), ())):
             elif any(abs(strain - s) < 1e-9 for s in strains):
                 carriers[run.name, strain] = tuple(k for k in FIELD_KEYS if k in fields)
     return carriers
+
+
+def keeps_no_fields(study):
+    """Whether the archive of this study (its folder name) keeps no field in any run."""
+    return any(fnmatch.fnmatchcase(study, pattern) for pattern in WITHOUT_FIELDS)
 
 
 def keeps_fields(run, strain, carriers):
@@ -271,7 +281,8 @@ def pack(study_dir, archive_dir, max_mb=DEFAULT_MAX_MB, only=None):
     behind = sorted(r.name for r in used if not r.finished and r.name in existing
                     and reached(existing[r.name]) > r.gamma_end)
     used = [r for r in used if r.name not in behind]
-    carriers = field_carriers(used, EVERY_RUN_FIELDS.get(archive_dir.name, ((), ())))
+    carriers = {} if keeps_no_fields(archive_dir.name) else \
+        field_carriers(used, EVERY_RUN_FIELDS.get(archive_dir.name, ((), ())))
     snapshots = archive_dir.name not in WITHOUT_SNAPSHOTS
     source_names = {p.name for p in study_dir.iterdir() if p.is_dir()} - not_listed
     used_names = {r.name for r in used}

@@ -23,7 +23,7 @@ import pytest  # noqa: E402
 from postproc.synthetic_study import write_synthetic_study  # noqa: E402
 from test_readings import ARMS, K_FACTOR, relabel  # noqa: E402
 
-from postproc import archive, cli, report  # noqa: E402
+from postproc import accuracy, archive, cli, report  # noqa: E402
 from postproc.base import paths  # noqa: E402
 from postproc.base.runfolder import FIELD_KEYS, RUN_JSON_ARCHIVED, TIMESERIES_ARCHIVED, RunFolder  # noqa: E402
 from postproc.figures import all as all_figures, fig2_snapshots, fig5_stress_field  # noqa: E402
@@ -142,6 +142,29 @@ def test_a_study_whose_reports_read_no_snapshot_keeps_none_and_reads_the_same(st
         original = read_run(study_dir / run.name)
         assert run.info == original.info and run.timeseries.equals(original.timeseries)
         assert run.snapshot_strains() == []
+    assert archive.pack(study_dir, target)["files_written"] == 0
+
+
+def test_a_time_step_study_keeps_no_field_and_its_readings_are_the_same(study_dir, archive_dir, tmp_path):
+    """A time-step study's readings take each snapshot's bonds and radii, never a field: packed under
+    such a name (accuracy_dt*), no snapshot keeps positions or disk_stress, every snapshot keeps its
+    bonds and cluster ids as the full archive does, the accuracy readings read the same, and packing
+    again writes nothing. The fields are ~80 % of a carrier's bytes: what the rule frees."""
+    target = tmp_path / "accuracy_dt_tiny"
+    archive.pack(study_dir, target)
+    assert archive.keeps_no_fields(target.name) and not archive.keeps_no_fields(archive_dir.name)
+    packed = list(target.rglob("*.npz"))
+    assert packed and len(packed) == len(list(archive_dir.rglob("*.npz")))
+    for path in packed:
+        with np.load(path) as lean, np.load(archive_dir / path.relative_to(target)) as full:
+            assert not any(k in lean.files for k in FIELD_KEYS), path
+            for key in ("bonds", "cluster_id", "radii"):
+                assert np.array_equal(lean[key], full[key]), (path, key)
+    lean, full = open_study(target).used, open_study(archive_dir).used
+    assert [r.name for r in lean] == [r.name for r in full]
+    for rate in RATES:
+        assert accuracy.observables([r for r in lean if r.log_rate == rate], k_readings=True) == \
+            accuracy.observables([r for r in full if r.log_rate == rate], k_readings=True), rate
     assert archive.pack(study_dir, target)["files_written"] == 0
 
 
