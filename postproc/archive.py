@@ -22,7 +22,9 @@ rows; a failed run is not packed), a folder of the same name with
   absent. The fields (positions, disk_stress: float32) are kept only in
   field_carriers: per rate, variant and snapshot strain, the lowest seed that
   has that snapshot, which is the run fig2_snapshots and fig5_stress_field
-  pick (they take the lowest seed whose snapshot holds the fields); kept
+  pick (they take the lowest seed whose snapshot holds the fields), and there
+  only what those figures draw (figure_fields: the positions at Fig. 2's
+  strains and at the run's last snapshot, both fields at Fig. 5's); kept
   where the snapshot has them, so that packing an unpacked study gives its
   archive back. A study of WITHOUT_FIELDS (the time-step studies, whose
   readings take the snapshots' bonds and never a field) keeps none. A study of EVERY_RUN_FIELDS keeps the fields it names in every
@@ -59,6 +61,7 @@ from pathlib import Path
 import numpy as np
 
 from postproc.base import paths
+from postproc.estimates import FIELD_STRAIN, PANEL_STRAINS
 from postproc.base.runfolder import (ARCHIVED_KEYS, ARCHIVED_SCALARS, FIELD_KEYS, RUN_JSON_ARCHIVED, SNAPSHOTS,
                                 TIMESERIES_ARCHIVED, RunFolder)
 from postproc.runs import SkippedFolder, read_run, scan_study, usable_runs
@@ -148,22 +151,44 @@ def field_carriers(runs, every_run=((), ())):
     """{(run name, snapshot strain): the fields the archive keeps there}.
 
     Per (log_rate, variant, snapshot strain), the first run in (seed, name)
-    order that has the snapshot keeps positions and disk_stress: the run the
-    field figures pick. With every run holding every snapshot, that is the
-    lowest seed of each rate and variant. every_run = (strains, fields): at
-    those strains every other run keeps those fields.
+    order that has the snapshot keeps the fields the field figures draw there
+    (figure_fields): the run they pick. With every run holding every snapshot,
+    that is the lowest seed of each rate and variant. every_run = (strains,
+    fields): at those strains every other run keeps those fields.
     """
     strains, fields = every_run
     carriers, taken = {}, set()
     for run in sorted(runs, key=lambda r: (r.rate, r.seed, r.name)):
-        for strain in run.snapshot_strains():
+        own = run.snapshot_strains()
+        for strain in own:
             group = (run.log_rate, run.config.get("variant"), strain)
             if group not in taken:
                 taken.add(group)
-                carriers[run.name, strain] = FIELD_KEYS
-            elif any(abs(strain - s) < 1e-9 for s in strains):
-                carriers[run.name, strain] = tuple(k for k in FIELD_KEYS if k in fields)
+                kept = figure_fields(strain, own[-1])
+            elif any(same_strain(strain, s) for s in strains):
+                kept = tuple(k for k in FIELD_KEYS if k in fields)
+            else:
+                continue
+            if kept:
+                carriers[run.name, strain] = kept
     return carriers
+
+
+def same_strain(a, b):
+    return abs(a - b) < 1e-9
+
+
+def figure_fields(strain, last):
+    """The fields a carrier keeps of its snapshot at this strain (its last snapshot's: last), in
+    FIELD_KEYS order: Fig. 2 draws the positions at estimates.PANEL_STRAINS and at the last
+    snapshot, Fig. 5 the positions and disk_stress at estimates.FIELD_STRAIN (the report's stress
+    consistency rows read disk_stress where it is kept)."""
+    keys = set()
+    if any(same_strain(strain, s) for s in PANEL_STRAINS) or same_strain(strain, last):
+        keys.add("positions")
+    if same_strain(strain, FIELD_STRAIN):
+        keys.update(("positions", "disk_stress"))
+    return tuple(k for k in FIELD_KEYS if k in keys)
 
 
 def keeps_no_fields(study):

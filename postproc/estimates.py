@@ -48,6 +48,8 @@ BINS_PER_DECADE = 5
 # averaged over windows of this width in gamma
 STRESS_WINDOW = 0.1
 STRESS_STRAINS = (0.5, 5.0)
+# Fig. 2's panels: (a) gamma 0 and (b) 1 at the slowest rate, (c) 1 at the fastest (and (d) the last snapshot)
+PANEL_STRAINS = (0.0, 1.0)
 # Fig. 5
 FIELD_STRAIN = 1.0
 FIELD_RATE = -3.0

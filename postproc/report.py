@@ -240,8 +240,9 @@ def build(study, figures, output, n_boot=estimates.N_BOOTSTRAP, preset=None):
         table(["quantity", "largest relative difference", "where"], consistency),
         "",
     ] + ([f"The stress rows skip {skipped} snapshot(s) without disk_stress: an archived study "
-          "(postproc/archive.py) keeps it only for the lowest seed of each rate and variant, as float32, "
-          "so the stress rows agree there to float32 rounding of the per-disk shares instead.", ""]
+          f"(postproc/archive.py) keeps it only where Fig. 5 draws it (gamma = {fmt(estimates.FIELD_STRAIN)}, "
+          "the lowest seed of each rate and variant), as float32, so the stress rows agree there to float32 "
+          "rounding of the per-disk shares instead.", ""]
          if skipped else []) + [
         "## Figures",
         "",

@@ -111,6 +111,23 @@ def test_the_archive_keeps_what_the_readers_need_and_no_more(study_dir, archive_
             assert np.array_equal(original["cluster_id"], packed["cluster_id"])
 
 
+def test_a_carrier_keeps_only_the_fields_the_field_figures_draw(archive_dir):
+    """Fig. 2 draws positions at gamma 0 and 1 and at the last snapshot (5 here), Fig. 5 positions and
+    disk_stress at gamma 1: the lowest seed of each rate keeps those and nothing at gamma 0.5, the
+    other seeds keep no field, and both figures still find what they draw."""
+    wanted = {0.0: ["positions"], 0.5: [], 1.0: list(FIELD_KEYS), 5.0: ["positions"]}
+    for run in sorted(archive_dir.iterdir()):
+        seed = int(run.name[-2:])
+        for strain, keys in wanted.items():
+            with np.load(run / f"snapshots/gamma_{strain:g}.npz") as snap:
+                assert [k for k in FIELD_KEYS if k in snap.files] == (keys if seed == 0 else []), (run.name, strain)
+    by_rate = open_study(archive_dir).by_rate
+    panels = fig2_snapshots.panels(by_rate)
+    assert [(letter, run.seed, strain) for letter, _, run, strain in panels] == [
+        ("a", 0, 0.0), ("b", 0, 1.0), ("c", 0, 1.0), ("d", 0, 5.0)]
+    assert all(by_rate[rate][0].has_fields(1.0) for rate in RATES)
+
+
 def test_a_study_that_reads_every_scene_keeps_every_runs_fields_at_its_strains(study_dir, tmp_path):
     """cluster_fraction dates each run's first cluster touches from its gamma-0 positions: packed under
     that name, every run keeps its fields at gamma 0, and only the lowest seed elsewhere."""
@@ -120,8 +137,8 @@ def test_a_study_that_reads_every_scene_keeps_every_runs_fields_at_its_strains(s
     for run in sorted(target.iterdir()):
         seed = int(run.name[-2:])
         with np.load(run / "snapshots/gamma_0.npz") as at_0, np.load(run / "snapshots/gamma_1.npz") as at_1:
-            # the lowest seed keeps every field (the field figures'), the others the positions alone
-            assert [k for k in FIELD_KEYS if k in at_0.files] == (list(FIELD_KEYS) if seed == 0 else ["positions"])
+            # every run keeps the positions at gamma 0 (the lowest seed too: Fig. 2 draws no stress there)
+            assert [k for k in FIELD_KEYS if k in at_0.files] == ["positions"]
             assert all(k in at_1.files for k in FIELD_KEYS) == (seed == 0), run.name
     # packing it again writes nothing: what it keeps is what it would keep
     assert archive.pack(study_dir, target)["files_written"] == 0
@@ -241,7 +258,8 @@ def test_report_and_figures_from_the_archive_equal_those_from_the_runs(study_dir
     assert again.read_text() == text_a
     # the claims read time series (gzipped losslessly) and bonds (integers, exact): equal exactly
     assert [c.__dict__ for c in claims] == [c.__dict__ for c in claims_a]
-    assert "stress rows skip 12 snapshot(s) without disk_stress" in text_a and "stress rows skip" not in text
+    # 5 runs x 4 snapshots, of which the lowest seed's gamma-1 snapshot of each rate keeps disk_stress
+    assert "stress rows skip 18 snapshot(s) without disk_stress" in text_a and "stress rows skip" not in text
     assert "6 runs read, 5 used" in text and "5 runs read, 5 used" in text_a   # the failed run is not packed
     lines, lines_a = masked(text, figures), masked(text_a, figures_a)
     assert len(lines) == len(lines_a)

@@ -13,6 +13,7 @@ import math
 import matplotlib.pyplot as plt
 
 from postproc import text
+from postproc.estimates import PANEL_STRAINS
 from postproc.figures import common
 from postproc.plotting import cluster_colours, draw_disks
 
@@ -31,7 +32,8 @@ def first_with_snapshot(runs, gamma):
 def panels(by_rate):
     """[(letter, log_rate, run or None, target strain)] for the four panels."""
     slow, fast = min(by_rate), max(by_rate)
-    chosen = [("a", slow, 0.0), ("b", slow, 1.0), ("c", fast, 1.0)]
+    first, later = PANEL_STRAINS
+    chosen = [("a", slow, first), ("b", slow, later), ("c", fast, later)]
     out = [(letter, lr, first_with_snapshot(by_rate[lr], g), g) for letter, lr, g in chosen]
     # panel d: the paper's gamma = 10 if present, else the largest snapshot of a fast run
     run = first_with_snapshot(by_rate[fast], PAPER_LAST_STRAIN)
