@@ -180,8 +180,11 @@ def test_a_time_step_study_keeps_no_field_and_its_readings_are_the_same(study_di
     lean, full = open_study(target).used, open_study(archive_dir).used
     assert [r.name for r in lean] == [r.name for r in full]
     for rate in RATES:
-        assert accuracy.observables([r for r in lean if r.log_rate == rate], k_readings=True) == \
-            accuracy.observables([r for r in full if r.log_rate == rate], k_readings=True), rate
+        got, want = (accuracy.observables([r for r in runs if r.log_rate == rate], k_readings=True)
+                     for runs in (lean, full))
+        # alpha's fit stops within xatol 1e-10 of its optimum, and the log-sum it starts from can differ in
+        # its last bit between two reads of the same sizes (numpy's vector log): equal to 1e-9, the rest exactly
+        assert got.pop("alpha") == pytest.approx(want.pop("alpha"), rel=1e-9) and got == want, rate
     assert archive.pack(study_dir, target)["files_written"] == 0
 
 
