@@ -25,7 +25,7 @@ GAMMA_FROM = 0.5
 ADEQUATE_SIGMAS = 2.0
 # An ensemble's seed-to-seed uncertainty needs two runs: a dt with fewer (a study still running its
 # seeds) gets no verdict and, where another dt of its cell has more, is not the one a reading is at.
-MIN_RUNS = 2
+MIN_RUNS = estimates.MIN_RUNS
 OBSERVABLES = ("ln_k", "shear_stress", "alpha", "bond_onset")
 # The time-step studies also judge the readings made of <k> early in a run (the claims' "<k> starts
 # to fall" and the strain where it halves), which the means from GAMMA_FROM and the bond onset do

@@ -196,6 +196,10 @@ def relative_stress_change(runs, start=STRESS_STRAINS[0], width=STRESS_WINDOW):
     return estimate_over_runs(changes), (min(ends) if ends else float("nan"))
 
 
+# An estimate over runs has a seed-to-seed error from two runs on.
+MIN_RUNS = 2
+
+
 @dataclass(frozen=True)
 class SlopeFit:
     """Slope of log10 y vs log10 x with its standard error."""
@@ -253,19 +257,31 @@ def loglog_slope(x, y, yerr=None, dof=None, lack_of_fit=False):
 def stress_vs_rate(by_rate, centre, width=STRESS_WINDOW):
     """({log_rate: Estimate of -Pxy at centre}, SlopeFit of log -Pxy vs log rate).
 
-    Rates none of whose runs reach the centre are left out. The slope's dof is
-    the smallest number of runs behind a point, less one, unless the points lie
-    off the line beyond their errors (loglog_slope's lack_of_fit).
+    Rates none of whose runs reach the centre are left out. The slope goes
+    through fitted_rates(points). Its dof is the smallest number of runs behind
+    a fitted point, less one, unless the points lie off the line beyond their
+    errors (loglog_slope's lack_of_fit).
     """
     points = {lr: stress_at(runs, centre, width) for lr, runs in by_rate.items()}
     points = {lr: e for lr, e in points.items() if e.n > 0}
     if not points:
         return points, SlopeFit(float("nan"), float("nan"), float("nan"), 0)
-    rates = 10.0 ** np.array(list(points))
-    values = np.array([e.value for e in points.values()])
-    errors = np.array([e.stderr for e in points.values()])
-    dof = min(e.n for e in points.values()) - 1
+    log_rates = fitted_rates(points)
+    fitted = [points[lr] for lr in log_rates]
+    rates = 10.0 ** np.array(log_rates)
+    values = np.array([e.value for e in fitted])
+    errors = np.array([e.stderr for e in fitted])
+    dof = min(e.n for e in fitted) - 1
     return points, loglog_slope(rates, values, errors, dof=dof if dof >= 1 else None, lack_of_fit=True)
+
+
+def fitted_rates(points):
+    """The rates of stress_vs_rate's points that its slope goes through: those of MIN_RUNS runs or more
+    where two rates have as many. A point of one run has no error, and beside weighted points it would
+    turn the whole fit into an unweighted one; with fewer than two such rates, every point (an ordinary
+    fit, its error from the residuals)."""
+    with_error = [lr for lr, e in points.items() if e.n >= MIN_RUNS]
+    return with_error if len(with_error) >= 2 else list(points)
 
 
 def local_slopes(points):

@@ -300,6 +300,30 @@ def test_intervals_open_on_one_side_are_written_so():
     assert fmt_interval((0.5, 0.7)) == "[0.5, 0.7]" and fmt_interval((np.nan, 1.0)) == "n/a"
 
 
+def test_a_rate_of_one_run_stays_out_of_a_weighted_stress_slope(monkeypatch):
+    """Three rates of 5 runs on -Pxy ~ rate^0.5 with 5 % errors and a fourth of one run, 7 times low (no
+    error: one seed of a slow cell so far): the slope is the three rates' weighted one, its dof theirs, and
+    the claim names the rate it leaves out. Before, the one-run point turned the fit into an unweighted one
+    through all four (slope ~1.2 here, its error from their scatter). With fewer than two rates of two runs,
+    every point is fitted, unweighted, as before."""
+    from postproc.studies import claims
+    monkeypatch.setattr(estimates, "stress_at", lambda estimate, centre, width: estimate)
+    on_line = {lr: estimates.Estimate(10.0 ** (0.5 * lr), 0.05 * 10.0 ** (0.5 * lr), 5, 4)
+               for lr in (-4.0, -3.5, -3.0)}
+    lonely = estimates.Estimate(10.0 ** (0.5 * -4.5) / 7, math.nan, 1, None)
+    points, fit = estimates.stress_vs_rate({-4.5: lonely, **on_line}, 0.5)
+    assert list(points) == [-4.5, -4.0, -3.5, -3.0] and estimates.fitted_rates(points) == [-4.0, -3.5, -3.0]
+    assert fit.slope == pytest.approx(0.5) and fit.n_points == 3 and fit.dof == 4
+    assert fit.reduced_chi2 == pytest.approx(0.0, abs=1e-20)
+    assert claims.rates_fitted_text(points) == "3 rates (10^-4.5: one run, not fitted)"
+    unweighted = estimates.loglog_slope(10.0 ** np.array(list(points)), [e.value for e in points.values()])
+    assert unweighted.slope > 1.0
+    singles = {lr: estimates.Estimate(e.value, math.nan, 1, None) for lr, e in on_line.items()}
+    points, fit = estimates.stress_vs_rate({-4.5: lonely, **singles}, 0.5)
+    assert estimates.fitted_rates(points) == list(points) and fit.n_points == 4 and fit.dof == 2
+    assert fit.slope == pytest.approx(unweighted.slope) and claims.rates_fitted_text(points) == "4 rates"
+
+
 def test_a_table_row_of_another_width_is_refused():
     # Markdown would shift such a row's cells under the wrong columns without a word
     from postproc.text import table

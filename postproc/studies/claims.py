@@ -213,10 +213,17 @@ def claim_stress_rate(study, strains=None):
             "stress_rate", f"rate dependence of -Pxy much weaker than Bagnold (gamma = {fmt(strain)}{range_text})",
             f"Bagnold slope {fmt(paper['value'])}; much weaker: {fmt_range(allowed)}", allowed, e.value, interval,
             f"log-log slope {fmt(e.value)} ± {fmt(e.stderr, 2)}, {fmt_interval(interval)} over "
-            f"{len(points)} rates{fit_note}; -Pxy/kn: {values or 'none'}{local_slopes_text(points, limit)}"
+            f"{rates_fitted_text(points)}{fit_note}; -Pxy/kn: {values or 'none'}{local_slopes_text(points, limit)}"
             f"{faster_text(rest, strain)}",
             runs_text(used) or "-", v, strain=strain))
     return rows
+
+
+def rates_fitted_text(points):
+    """'4 rates (10^-4.5: one run, not fitted)': the rates the slope goes through (estimates.fitted_rates)."""
+    fitted = estimates.fitted_rates(points)
+    left = [rate_text(lr) for lr in points if lr not in fitted]
+    return f"{len(fitted)} rates" + (f" ({', '.join(left)}: one run, not fitted)" if left else "")
 
 
 def faster_text(rest, strain):

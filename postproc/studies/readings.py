@@ -106,7 +106,7 @@ def rate_slope(by_rate, strain):
     rates, means, errors = [], [], []
     for log_rate, runs in sorted(by_rate.items()):
         e = estimates.stress_at(runs, strain)
-        if e.n >= 2 and e.value > 0:
+        if e.n >= estimates.MIN_RUNS and e.value > 0:
             rates.append(10.0 ** log_rate)
             means.append(e.value)
             errors.append(e.stderr)
