@@ -9,12 +9,12 @@ so fragments outside it (dust below, surviving clusters above) do not bias alpha
 The log-likelihood per sample is -alpha <ln k> - ln Z(alpha): the mean of
 ln k is a sufficient statistic, which makes the run bootstrap cheap.
 """
+import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import minimize_scalar
-from scipy.special import logsumexp
 
 
 class ExponentFit(NamedTuple):
@@ -37,7 +37,7 @@ def _support_logs(k_min, k_max):
     """ln k for every integer of the support, refusing an empty or non-positive one."""
     if not (1 <= k_min <= k_max):
         raise ValueError(f"need 1 <= k_min <= k_max, got {k_min}, {k_max}")
-    return np.log(np.arange(k_min, k_max + 1, dtype=float))
+    return np.array([math.log(k) for k in range(k_min, k_max + 1)])
 
 
 def _window(sizes, k_min, k_max):
@@ -45,10 +45,27 @@ def _window(sizes, k_min, k_max):
     return sizes[(sizes >= k_min) & (sizes <= k_max)]
 
 
+# numpy's AVX-512 log and libm's differ in the last bit (for 39 of the integers 1..199 on an AVX-512
+# machine), and which one a numpy call takes can change with the memory layout: under jemalloc two reads
+# of the same sizes gave alphas ~5e-8 apart. The fit's logs are libm's (math.log), and the same sizes give
+# the same alpha, bit for bit, in every read.
+def _log_sum(sizes):
+    """(how many sizes, the sum of their ln k): libm's log of each distinct size, summed exactly, so the
+    same bits whatever the sizes' order or memory."""
+    values, counts = np.unique(sizes, return_counts=True)
+    return int(counts.sum()), math.fsum(c * math.log(v) for v, c in zip(values.tolist(), counts.tolist()))
+
+
+def _log_normaliser(log_weights):
+    """ln sum exp(log_weights), shifted by their largest for range, with libm's log of the sum."""
+    top = float(np.max(log_weights))
+    return top + math.log(float(np.sum(np.exp(log_weights - top))))
+
+
 def _mle_from_mean_log(mean_log, log_support, alpha_bounds):
     """alpha maximising -alpha * mean_log - ln Z(alpha) (per-sample log-likelihood)."""
     def negative_log_likelihood(alpha):
-        return alpha * mean_log + logsumexp(-alpha * log_support)
+        return alpha * mean_log + _log_normaliser(-alpha * log_support)
 
     result = minimize_scalar(negative_log_likelihood, bounds=alpha_bounds,
                              method="bounded", options={"xatol": 1e-10})
@@ -63,11 +80,10 @@ def fit_exponent(sizes, k_min, k_max, alpha_bounds=(0.0, 6.0)):
     no interior maximum and alpha sits at a bound.
     """
     log_support = _support_logs(k_min, k_max)
-    inside = _window(sizes, k_min, k_max)
-    if inside.size == 0:
+    n, log_sum = _log_sum(_window(sizes, k_min, k_max))
+    if n == 0:
         return ExponentFit(float("nan"), 0)
-    mean_log = float(np.mean(np.log(inside)))
-    return ExponentFit(_mle_from_mean_log(mean_log, log_support, alpha_bounds), int(inside.size))
+    return ExponentFit(_mle_from_mean_log(log_sum / n, log_support, alpha_bounds), n)
 
 
 def bootstrap_exponent(size_arrays_per_run, k_min, k_max, n_boot=1000, seed=0,
@@ -83,9 +99,9 @@ def bootstrap_exponent(size_arrays_per_run, k_min, k_max, n_boot=1000, seed=0,
     # per run: number of sizes in the window and their sum of ln k
     counts, log_sums = [], []
     for sizes in size_arrays_per_run:
-        inside = _window(sizes, k_min, k_max)
-        counts.append(inside.size)
-        log_sums.append(np.log(inside).sum())
+        n, log_sum = _log_sum(_window(sizes, k_min, k_max))
+        counts.append(n)
+        log_sums.append(log_sum)
     counts, log_sums = np.array(counts, dtype=float), np.array(log_sums)
     n_runs, n_samples = len(counts), int(counts.sum())
     if n_samples == 0:
@@ -111,7 +127,7 @@ def exponent_standard_error(alpha, k_min, k_max, n):
     """
     log_support = _support_logs(k_min, k_max)
     log_pmf = -alpha * log_support
-    pmf = np.exp(log_pmf - logsumexp(log_pmf))
+    pmf = np.exp(log_pmf - _log_normaliser(log_pmf))
     mean = pmf @ log_support
     variance = pmf @ (log_support - mean) ** 2
     return float(1.0 / np.sqrt(n * variance))
@@ -121,7 +137,7 @@ def sample_discrete_powerlaw(alpha, k_min, k_max, n, rng):
     """n integers drawn from P(k) ∝ k^-alpha on k_min..k_max by inverse CDF."""
     log_support = _support_logs(k_min, k_max)
     log_pmf = -alpha * log_support
-    cdf = np.cumsum(np.exp(log_pmf - logsumexp(log_pmf)))
+    cdf = np.cumsum(np.exp(log_pmf - _log_normaliser(log_pmf)))
     cdf[-1] = 1.0  # rounding must not leave uniforms above the last step
     return k_min + np.searchsorted(cdf, rng.random(n), side="right")
 
@@ -149,7 +165,7 @@ class KMinScan:
 def powerlaw_cdf(alpha, k_min, k_max):
     """P(K <= k) for k = k_min..k_max under P(k) ∝ k^-alpha on that support."""
     log_pmf = -alpha * _support_logs(k_min, k_max)
-    return np.cumsum(np.exp(log_pmf - logsumexp(log_pmf)))
+    return np.cumsum(np.exp(log_pmf - _log_normaliser(log_pmf)))
 
 
 def ks_distance(sizes, alpha, k_min, k_max):

@@ -182,7 +182,8 @@ def test_a_time_step_study_keeps_no_field_and_its_readings_are_the_same(study_di
     for rate in RATES:
         got, want = (accuracy.observables([r for r in runs if r.log_rate == rate], k_readings=True)
                      for runs in (lean, full))
-        assert same_fit(got.pop("alpha"), want.pop("alpha")) and got == want, rate
+        # the same sizes give the same alpha bit for bit (powerlaw's logs are libm's)
+        assert got == want, rate
     assert archive.pack(study_dir, target)["files_written"] == 0
 
 
@@ -207,26 +208,6 @@ def test_packing_an_unpacked_study_gives_the_archive_back(archive_dir, tmp_path)
     again = tmp_path / "results" / archive_dir.name
     archive.pack(tmp_path / "runs" / archive_dir.name, again)
     assert files_of(again) == files_of(archive_dir)
-
-
-# alpha and its bootstrap percentiles are bounded-Brent minima, which stop within sqrt(eps) |alpha| + xatol / 3
-# (~3e-8 at alpha 2) of the optimum; the ln k sums they start from are the same sizes' but not always the same
-# bits: numpy's AVX-512 log and libm's differ in the last bit (39 of the integers 1..199 here), and which one a
-# call takes follows the memory layout. Under make test's jemalloc two reads of one archive gave bootstrap
-# half-widths 5e-8 apart (relative): the exact test failed in each of 3 runs. A fit's floats are so compared to
-# 1e-6 (30 times the minimiser's width, far below any difference of data), its strings and counts exactly.
-FIT_REL = 1e-6
-
-
-def same_fit(a, b):
-    """a == b, floats (also inside tuples, lists and dicts) to FIT_REL."""
-    if isinstance(a, float) and isinstance(b, float):
-        return a == pytest.approx(b, rel=FIT_REL, nan_ok=True)
-    if isinstance(a, (tuple, list)) and isinstance(b, (tuple, list)):
-        return len(a) == len(b) and all(same_fit(x, y) for x, y in zip(a, b))
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(same_fit(a[k], b[k]) for k in a)
-    return a == b
 
 
 def masked(text, figures):
@@ -277,14 +258,8 @@ def test_report_and_figures_from_the_archive_equal_those_from_the_runs(study_dir
     again = tmp_path / "again.md"
     report.main([str(archive_dir), "--figures", str(figures_a), "--output", str(again), "--n-boot", str(N_BOOT)])
     assert again.read_text() == text_a
-    # the claims read time series (gzipped losslessly) and bonds (integers, exact): equal exactly, but for
-    # the fitted exponent's numbers (same_fit)
-    assert [c.key for c in claims] == [c.key for c in claims_a]
-    for c, c_a in zip(claims, claims_a):
-        if c.key.startswith("alpha"):
-            assert same_fit(c.__dict__, c_a.__dict__), (c.__dict__, c_a.__dict__)
-        else:
-            assert c.__dict__ == c_a.__dict__
+    # the claims read time series (gzipped losslessly) and bonds (integers, exact): equal exactly
+    assert [c.__dict__ for c in claims] == [c.__dict__ for c in claims_a]
     # 5 runs x 4 snapshots, of which the lowest seed's gamma-1 snapshot of each rate keeps disk_stress
     assert "stress rows skip 18 snapshot(s) without disk_stress" in text_a and "stress rows skip" not in text
     assert "6 runs read, 5 used" in text and "5 runs read, 5 used" in text_a   # the failed run is not packed

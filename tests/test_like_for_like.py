@@ -207,11 +207,9 @@ def test_alpha_methods_on_a_known_law(large_study):
     n = m.fixed.exponent.n_samples
     assert n > 5000 and m.fixed.k_min == 1 and m.fixed.k_max == 100
     assert abs(m.fixed.exponent.alpha - alpha) < 4 * exponent_standard_error(alpha, 1, 100, n)
-    # the KS cut is a candidate with enough fragments, and its alpha is the scan's: to 1e-7, as two fits of
-    # the same sizes are (the bounded minimiser stops within ~6e-8 at alpha ~ 2, and numpy's vector log and
-    # libm's differ in the last bit: which one a call takes can change)
+    # the KS cut is a candidate with enough fragments, and its alpha is the scan's, bit for bit (the same sizes)
     assert m.scan.chosen in m.scan.candidates and m.scan.n_chosen >= estimates.KS_MIN_SAMPLES
-    assert m.ks.k_min == m.scan.chosen and m.ks.exponent.alpha == pytest.approx(m.scan.alpha_chosen, abs=1e-7)
+    assert m.ks.k_min == m.scan.chosen and m.ks.exponent.alpha == m.scan.alpha_chosen
     assert m.value == m.ks.exponent.alpha
     assert abs(m.ls_estimate.value - alpha) < 0.1
     # the verdict's interval is the union of the methods' intervals, and holds their spread
