@@ -109,19 +109,33 @@ def consistency_rows(study):
             if abs(gamma[row] - snap["gamma"]) > 1e-9 * max(1.0, gamma[row]):
                 continue  # no row at the snapshot's strain
             sizes = fragment_stats(len(snap["radii"]), snap["bonds"])
-            pairs = {"mean_fragment_size": sizes.mean_size}
+            pairs = {("mean_fragment_size", False): sizes.mean_size}
             if with_stress:
                 tensor = snap["disk_stress"].sum(axis=0) / snap["L"] ** 2
-                pairs.update(Pxx=tensor[0], Pyy=tensor[1], Pxy=tensor[2])
-            for column, value in pairs.items():
+                # a run whose per-disk shares lack the dashpots' (compiled laws) is compared apart
+                apart = run.disk_stress_without_dashpots
+                pairs.update({("Pxx", apart): tensor[0], ("Pyy", apart): tensor[1], ("Pxy", apart): tensor[2]})
+            for (column, apart), value in pairs.items():
                 reference = float(run.column(column)[row])
                 diff = abs(value - reference) / max(abs(reference), 1e-300)
-                if column not in worst or diff > worst[column][0]:
-                    worst[column] = (diff, f"{run.name}, gamma {fmt(target)}: {fmt(value, 6)} vs {fmt(reference, 6)}")
+                if (column, apart) not in worst or diff > worst[column, apart][0]:
+                    worst[column, apart] = (diff, f"{run.name}, gamma {fmt(target)}: {fmt(value, 6)} vs "
+                                                  f"{fmt(reference, 6)}")
     labels = {"Pxx": "sum(disk_stress[:, xx]) / L^2 vs Pxx", "Pyy": "sum(disk_stress[:, yy]) / L^2 vs Pyy",
               "Pxy": "sum(disk_stress[:, xy]) / L^2 vs Pxy", "mean_fragment_size": "<k> from snapshot bonds vs mean_fragment_size"}
-    order = [c for c in labels if c in worst]  # the stress rows first, as before
-    return [[labels[c], fmt(worst[c][0], 2), worst[c][1]] for c in order], skipped
+    order = [(c, apart) for apart in (False, True) for c in labels if (c, apart) in worst]   # <k> last
+    order.sort(key=lambda key: key[0] == "mean_fragment_size")
+    return [[labels[c] + (WITHOUT_DASHPOTS if apart else ""), fmt(worst[c, apart][0], 2), worst[c, apart][1]]
+            for c, apart in order], skipped
+
+
+WITHOUT_DASHPOTS = ", compiled dashpots (disk_stress without their share)"
+WITHOUT_DASHPOTS_NOTE = (
+    "The rows marked compiled dashpots compare per-disk shares without the dashpots' forces (the compiled "
+    "laws of `make plugin` keep no per-pair forces, so a snapshot's disk_stress has the contacts, bonds and "
+    "kinetic parts only) with time-series rows that have them (the laws' own virial): their difference is "
+    "the dashpots' share of the stress, not a rounding error, and Fig. 5 of such a run draws the field "
+    "without it.")
 
 
 FIGURE_STEMS = (
@@ -243,7 +257,8 @@ def build(study, figures, output, n_boot=estimates.N_BOOTSTRAP, preset=None):
           f"(postproc/archive.py) keeps it only where Fig. 5 draws it (gamma = {fmt(estimates.FIELD_STRAIN)}, "
           "the lowest seed of each rate and variant), as float32, so the stress rows agree there to float32 "
           "rounding of the per-disk shares instead.", ""]
-         if skipped else []) + [
+         if skipped else []) + ([WITHOUT_DASHPOTS_NOTE, ""] if any(r.disk_stress_without_dashpots for r in study.used)
+                                else []) + [
         "## Figures",
         "",
         figure_section(study, figures, output),

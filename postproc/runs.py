@@ -214,6 +214,15 @@ class Run:
         found = self.snapshot_keys(gamma, tolerance)
         return bool(found) and all(k in found for k in keys)
 
+    @property
+    def disk_stress_without_dashpots(self):
+        """Whether the snapshots' disk_stress lacks the dashpots' share of the stress the time series has:
+        the compiled dashpot laws (variant dashpot_engine = "compiled", make plugin) keep no per-pair
+        forces (yade_scripts/lib/law/dashpots.py, CompiledDashpots). False for a run without that record."""
+        variant = self.info.get("physics", {}).get("variant", {})
+        return (variant.get("dashpot_engine") == "compiled"
+                and bool(variant.get("bond_dashpots") or variant.get("contact_dashpot")))
+
     def describe(self):
         """One line for logs: name, rate, seed, status, rows, strain reached."""
         return (f"{self.name}: rate 10^{self.log_rate:g}, seed {self.seed}, {self.status}, "

@@ -204,3 +204,33 @@ def test_a_study_of_two_scenes_is_reported_one_scene_at_a_time(study, tmp_path):
     unfinished = replace(both, used=narrowed.used, finished_only=True)   # `large` has runs, none usable
     with pytest.raises(SystemExit, match="no usable run of the scene preset 'large' \\(none finished\\)"):
         one_scene(unfinished, "large")
+
+
+def test_a_compiled_dashpot_run_is_compared_apart_in_the_consistency_rows(tmp_path):
+    """The compiled dashpot laws keep no per-pair forces, so a snapshot's disk_stress lacks the dashpots'
+    share that the time series has: such a run's stress rows are labelled apart (their gap is that share,
+    here a made-up 10 %), and the others still agree to rounding."""
+    folder = tmp_path / "dashpots"
+    write_synthetic_study(folder, **{**SMALL, "log_rates": (-3.0,)})
+    compiled = RunFolder(sorted(folder.iterdir())[0])
+    info = json.loads(compiled.run_json.read_text())
+    info["physics"] = {"variant": {"bond_dashpots": True, "contact_dashpot": False, "dashpot_engine": "compiled"}}
+    compiled.run_json.write_text(json.dumps(info))
+    share = 0.1
+    for path in compiled.snapshots.iterdir():
+        with np.load(path) as npz:
+            arrays = dict(npz)
+        arrays["disk_stress"] = arrays["disk_stress"] * (1 - share)
+        np.savez_compressed(path, **arrays)
+    rows, skipped = report.consistency_rows(open_study(folder))
+    assert skipped == 0
+    by_label = {row[0]: float(row[1]) for row in rows}
+    apart = [label for label in by_label if label.endswith(report.WITHOUT_DASHPOTS)]
+    assert len(apart) == 3 and all(compiled.path.name in row[2] for row in rows if row[0] in apart)
+    # the gap is the share removed, to the 2 digits the table prints
+    assert all(by_label[label] == pytest.approx(share, rel=0.05) for label in apart)
+    # the stock run's stress rows: rounding only (synthetic disk_stress sums to the row in float64;
+    # the synthetic snapshots' fragments are not the time series' <k>, so that row is not checked)
+    stock = [label for label in by_label if label.startswith("sum(") and label not in apart]
+    assert len(stock) == 3 and all(by_label[label] < 1e-9 for label in stock)
+    assert rows[-1][0].startswith("<k>")

@@ -56,6 +56,9 @@ def main(argv=None):
     # the snapshot's per-disk shares and the time series should give one tensor
     mismatch = (None if abs(row_value - global_value) <= MISMATCH_TOLERANCE * abs(row_value) else
                 f"the time series row at this strain gives {row_value:.3g} kn")
+    if run.disk_stress_without_dashpots:
+        without = "the per-disk shares leave out the dashpots' (the compiled laws keep no per-pair forces)"
+        mismatch = without if mismatch is None else f"{mismatch}, with them: {without}"
     fig, ax = plt.subplots(figsize=(5.0, 4.6))
     limit = float(np.max(np.abs(field))) or 1.0
     L = snap["L"]
