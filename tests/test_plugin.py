@@ -37,7 +37,8 @@ from postproc.base import paths
 from yade_scripts.lib.bench import benchmarks
 from yade_scripts.lib.checks.pair_checks import KINEMATIC, PairScene
 from yade_scripts.lib.law import contact_law, dashpots
-from yade_scripts.lib.run import shear_run
+from yade_scripts.lib.run import shear_run, shear_state
+from yade_scripts.lib.run.cell import cell_area
 from yade_scripts.lib.run.shear_run import ShearRun, resolved
 from yade_scripts.lib.scene import hand_built_scenes
 
@@ -182,8 +183,12 @@ def _python_engine_run(scene, tmp, variant_name, steps=STEPS):
         positions.append(np.array([[b.state.pos[0], b.state.pos[1]] for b in O.bodies]))
     run.registry.refresh()
     engine = run.dashpots
+    pos, vel, _, mass, _ = shear_state.body_arrays()
+    shares = shear_state.per_disk_stress(pos, shear_state.fluctuation_velocities(pos, vel), mass, engine)
+    total, _ = shear_state.stress_tensor(engine.stress())
     result = {"positions": np.array(positions), "dissipation": engine.dissipation, "stress": engine.stress(),
-              "bonds": run.registry.bonds.copy(), "power": engine.power()}
+              "bonds": run.registry.bonds.copy(), "power": engine.power(),
+              "disk_sum": shares.sum(axis=0) / cell_area(), "total": total[[0, 1, 0], [0, 1, 1]]}
     dashpots.Dashpots.uninstall()
     return result
 
@@ -206,6 +211,13 @@ def test_python_engine_matches_the_compiled_law(lattice, tmp_path, python_varian
     scale = np.abs(python["stress"]).max()
     np.testing.assert_allclose(compiled["stress"], python["stress"], rtol=0, atol=1e-9 * scale)
     assert compiled["power"] == pytest.approx(python["power"], rel=1e-9)
+    # the per-disk shares: the Python engine's hold its forces, the compiled laws' lack exactly their
+    # virial (reports label those runs' stress consistency rows apart, postproc/report.py)
+    dashpot_part = compiled["stress"][[0, 1, 0], [0, 1, 1]]
+    scale = np.abs(python["total"]).max()
+    assert np.abs(dashpot_part).max() > 1e-3 * scale, "the dashpots must carry some stress here"
+    np.testing.assert_allclose(python["disk_sum"], python["total"], rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(compiled["disk_sum"] + dashpot_part, compiled["total"], rtol=0, atol=1e-9 * scale)
 
 
 def _environment(with_prefix):
