@@ -230,28 +230,36 @@ def loglog_slope(x, y, yerr=None, dof=None, lack_of_fit=False):
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     yerr = None if yerr is None else np.asarray(yerr, dtype=float)
     keep = (x > 0) & (y > 0) & np.isfinite(y)
-    lx, ly = np.log10(x[keep]), np.log10(y[keep])
+    # libm's log10 and exact sums: numpy's SIMD log and its sums' order change with memory layout (the
+    # last bit of a log, the order of a few additions), so the same points could give two slopes
+    lx, ly = (np.array([math.log10(v) for v in a[keep]]) for a in (x, y))
     n = lx.size
     if n < 2:
         return SlopeFit(float("nan"), float("nan"), float("nan"), int(n), dof)
     if yerr is not None and np.all(np.isfinite(yerr[keep])) and np.all(yerr[keep] > 0):
-        weights = (y[keep] * np.log(10) / yerr[keep]) ** 2
-        xw = np.sum(weights * lx) / weights.sum()
-        yw = np.sum(weights * ly) / weights.sum()
-        sxx = np.sum(weights * (lx - xw) ** 2)
-        slope = np.sum(weights * (lx - xw) * (ly - yw)) / sxx
-        stderr = np.sqrt(1.0 / sxx)
-        reduced = float(np.sum(weights * (ly - yw - slope * (lx - xw)) ** 2) / (n - 2)) if n > 2 else None
+        weights = (y[keep] * math.log(10) / yerr[keep]) ** 2
+        total = _sum(weights)
+        xw = _sum(weights * lx) / total
+        yw = _sum(weights * ly) / total
+        sxx = _sum(weights * (lx - xw) ** 2)
+        slope = _sum(weights * (lx - xw) * (ly - yw)) / sxx
+        stderr = math.sqrt(1.0 / sxx)
+        reduced = _sum(weights * (ly - yw - slope * (lx - xw)) ** 2) / (n - 2) if n > 2 else None
         if lack_of_fit and reduced is not None and reduced > 1.0:
-            stderr, dof = stderr * np.sqrt(reduced), n - 2
+            stderr, dof = stderr * math.sqrt(reduced), n - 2
         return SlopeFit(float(slope), float(stderr), float(yw - slope * xw), int(n), dof, reduced)
-    dx = lx - lx.mean()
-    sxx = dx @ dx
-    slope = dx @ (ly - ly.mean()) / sxx
-    intercept = ly.mean() - slope * lx.mean()
+    dx = lx - _sum(lx) / n
+    sxx = _sum(dx * dx)
+    slope = _sum(dx * (ly - _sum(ly) / n)) / sxx
+    intercept = _sum(ly) / n - slope * (_sum(lx) / n)
     residuals = ly - intercept - slope * lx
-    stderr = np.sqrt(residuals @ residuals / (n - 2) / sxx) if n > 2 else float("nan")
+    stderr = math.sqrt(_sum(residuals * residuals) / (n - 2) / sxx) if n > 2 else float("nan")
     return SlopeFit(float(slope), float(stderr), float(intercept), int(n), n - 2 if n > 2 else None)
+
+
+def _sum(values):
+    """The exactly rounded sum (math.fsum): the same whatever the order."""
+    return math.fsum(values.tolist())
 
 
 def stress_vs_rate(by_rate, centre, width=STRESS_WINDOW):
