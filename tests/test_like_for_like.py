@@ -455,3 +455,18 @@ def test_the_large_strain_stress_rate_claim_reads_the_paper_slow_rates_only(tmp_
     large = [c for c in rows if c.key == "stress_rate"][1]
     assert large.verdict == paper.NOT_MEASURED + " (no run at gamma_dot* <= 10^-4 reaches gamma = 5)"
     assert "the faster rates (not the claim's): 10^-3:" in large.ours and large.runs == "-"
+
+
+def test_a_stress_slope_does_not_depend_on_the_order_of_its_points():
+    """A report and its archive must give one slope to the bit (tests/test_archive.py compares their json
+    bytes): the fit's sums are exact and its logs libm's, so reversing the points changes nothing. With
+    numpy's sums this differed in the last bit for 179 of these 200 point sets."""
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        x = 10.0 ** rng.uniform(-4.5, -2.5, 5)
+        y = 1e-3 * x ** 0.5 * rng.uniform(0.8, 1.2, 5)
+        errors = 0.1 * y * rng.uniform(0.5, 1.5, 5)
+        for args in ((x, y, errors), (x, y)):
+            forward = estimates.loglog_slope(*args)
+            backward = estimates.loglog_slope(*(a[::-1].copy() for a in args))
+            assert (forward.slope, forward.stderr) == (backward.slope, backward.stderr)
