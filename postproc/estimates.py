@@ -248,10 +248,11 @@ def loglog_slope(x, y, yerr=None, dof=None, lack_of_fit=False):
         if lack_of_fit and reduced is not None and reduced > 1.0:
             stderr, dof = stderr * math.sqrt(reduced), n - 2
         return SlopeFit(float(slope), float(stderr), float(yw - slope * xw), int(n), dof, reduced)
-    dx = lx - _sum(lx) / n
+    mx, my = _sum(lx) / n, _sum(ly) / n
+    dx = lx - mx
     sxx = _sum(dx * dx)
-    slope = _sum(dx * (ly - _sum(ly) / n)) / sxx
-    intercept = _sum(ly) / n - slope * (_sum(lx) / n)
+    slope = _sum(dx * (ly - my)) / sxx
+    intercept = my - slope * mx
     residuals = ly - intercept - slope * lx
     stderr = math.sqrt(_sum(residuals * residuals) / (n - 2) / sxx) if n > 2 else float("nan")
     return SlopeFit(float(slope), float(stderr), float(intercept), int(n), n - 2 if n > 2 else None)
